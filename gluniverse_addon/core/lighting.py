@@ -1,0 +1,102 @@
+"""Lighting parameters: validation and packing into the shader's uniform blocks.
+
+The layout matches shaders/lighting_types.glsl (std140, every member a vec4).
+Validation errors name the field and the allowed range.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+MODELS = ("blinn", "phong")
+LIGHT_FLOATS = 24      # 6 x vec4
+MATERIAL_FLOATS = 16   # 4 x vec4
+
+
+def _number(field, value, *, minimum=0.0):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{field}: expected a number, got {value!r}") from None
+    if not np.isfinite(x) or x < minimum:
+        raise ValueError(f"{field}: must be a finite number >= {minimum}, got {value!r}")
+    return x
+
+
+def _triple(field, value, *, colour):
+    a = np.asarray(value, dtype=np.float64)
+    if a.shape != (3,):
+        raise ValueError(f"{field}: expected 3 numbers, got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{field}: every component must be finite")
+    if colour and np.any(a < 0):
+        raise ValueError(f"{field}: colour components must be in [0, inf), got {a.tolist()}")
+    return a
+
+
+def _field(mapping, owner, key):
+    try:
+        return mapping[key]
+    except (KeyError, TypeError):
+        raise ValueError(f"{owner}.{key}: missing") from None
+
+
+def check_light(light):
+    """Validated copy of a light dict (position, ambient, color, kc, kl, kq, directional)."""
+    out = {
+        "position": _triple("light.position", _field(light, "light", "position"), colour=False),
+        "ambient": _triple("light.ambient", _field(light, "light", "ambient"), colour=True),
+        "color": _triple("light.color", _field(light, "light", "color"), colour=True),
+        "kc": _number("light.kc", _field(light, "light", "kc")),
+        "kl": _number("light.kl", _field(light, "light", "kl")),
+        "kq": _number("light.kq", _field(light, "light", "kq")),
+        "directional": bool(_field(light, "light", "directional")),
+    }
+    if out["kc"] == 0 and out["kl"] == 0 and out["kq"] == 0:
+        raise ValueError("light.kc, light.kl, light.kq: each must be >= 0 and not all 0")
+    if out["directional"]:
+        length = np.linalg.norm(out["position"])
+        if length == 0:
+            raise ValueError("light.position: a directional light needs a non-zero direction")
+        out["position"] = out["position"] / length
+    return out
+
+
+def check_material(material):
+    """Validated copy of a material dict (emissive, ambient, diffuse, specular, shininess)."""
+    out = {k: _triple(f"material.{k}", _field(material, "material", k), colour=True)
+           for k in ("emissive", "ambient", "diffuse", "specular")}
+    out["shininess"] = _number("material.shininess", _field(material, "material", "shininess"))
+    return out
+
+
+def check_model(model):
+    if model not in MODELS:
+        raise ValueError(f"model: must be one of {MODELS}, got {model!r}")
+    return model
+
+
+def pack_light(light, global_ambient, model, eye):
+    """The light block as float32, with a point light's position made eye-relative in float64."""
+    light = check_light(light)
+    ga = _triple("global_ambient", global_ambient, colour=True)
+    eye = _triple("eye", eye, colour=False)
+    block = np.zeros((6, 4), dtype=np.float64)
+    if light["directional"]:
+        block[0, :3], block[0, 3] = light["position"], 1.0
+    else:
+        block[0, :3] = light["position"] - eye
+    block[1, :3] = light["ambient"]
+    block[2, :3] = light["color"]
+    block[3, :3] = light["kc"], light["kl"], light["kq"]
+    block[4, :3] = ga
+    block[5, 0] = 1.0 if check_model(model) == "phong" else 0.0
+    return block.astype(np.float32).ravel()
+
+
+def pack_material(material):
+    m = check_material(material)
+    block = np.zeros((4, 4), dtype=np.float64)
+    for row, key in enumerate(("emissive", "ambient", "diffuse", "specular")):
+        block[row, :3] = m[key]
+    block[3, 3] = m["shininess"]
+    return block.astype(np.float32).ravel()

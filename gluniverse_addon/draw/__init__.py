@@ -1,0 +1,1 @@
+"""Drawing with Blender's gpu module: shaders, batches and the one draw routine."""

@@ -1,0 +1,31 @@
+"""Shared fixtures.
+
+- Tests marked `bpy` start from an empty Blender file (read_factory_settings).
+- The session fixture `gpu_ready` makes a GPU context once (gpu_context.ensure()).
+Core tests import no bpy at all.
+"""
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+
+@pytest.fixture(autouse=True)
+def _blank_blend_file(request):
+    if request.node.get_closest_marker("bpy") is None and request.node.get_closest_marker("gpu") is None:
+        yield
+        return
+    import bpy
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    yield
+
+
+@pytest.fixture(scope="session")
+def gpu_ready():
+    from gluniverse_addon import gpu_context
+    gpu_context.ensure()
+    return True
