@@ -1,0 +1,163 @@
+"""Heliocentric and geocentric positions, km, mean ecliptic and equinox of J2000, float64.
+
+Models, cheapest first; `position(..., model="auto")` picks the one each body needs:
+- "circular": radius a, mean longitude L(t), in the ecliptic (for scenes that only need phase);
+- "kepler": JPL Table 1 elements frozen at J2000;
+- "kepler_rates": JPL Table 1 with its rates (1800-2050);
+- "table2": JPL Tables 2a/2b with the extra Jupiter-Pluto terms (3000 BC - 3000 AD);
+- "meeus47": the Moon's series (moon.py); "auto" for the Moon.
+"auto" is kepler_rates inside 1800-2050 and table2 outside, up to 3000 BC - 3000 AD.
+The Earth is the Earth-Moon barycentre minus the Moon's share: EMB - Moon / (1 + EMRAT).
+Measured accuracy against DE421: docs/core.md.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import bodies, moon
+from .kepler import solve
+
+AU_KM = 149_597_870.7
+J2000 = 2451545.0
+TABLE1_RANGE = (2378496.5, 2469807.5)      # 1800-01-01 .. 2050-01-01
+TABLE2_RANGE = (625673.5, 2816787.5)       # 3000 BC .. 3000 AD
+MODELS = ("auto", "circular", "kepler", "kepler_rates", "table2", "meeus47")
+CENTERS = ("sun", "earth")
+# Mean lunar orbit for the "kepler"/"circular" comparison models of the Moon (Meeus ch. 47
+# mean elements; a and e of the mean orbit; i = 5.145 deg).
+_MOON_A_KM, _MOON_E, _MOON_I = 384_400.0, 0.0549, np.radians(5.145)
+# Sun / planet mass ratios (IAU 2009 system of constants, as used with DE421).
+_SUN_MASS_RATIO = {"Jupiter": 1047.348644, "Saturn": 3497.9018, "Uranus": 22902.98, "Neptune": 19412.26}
+
+
+def sun_from_barycentre(jd, model):
+    """The Sun's offset from the solar-system barycentre (n, 3) km, from the giant planets.
+
+    S = -sum(mu_i r_i) / (1 + sum(mu_i)), mu_i = m_i / m_sun; the inner planets move the
+    Sun by under 500 km and are left out.
+    """
+    total = np.zeros((jd.size, 3))
+    mus = 0.0
+    for name, ratio in _SUN_MASS_RATIO.items():
+        total += _kepler_planet(bodies.get(name).orbit, jd, model) / ratio
+        mus += 1.0 / ratio
+    return -total / (1.0 + mus)
+
+
+def _dates(jd_tdb):
+    jd = np.asarray(jd_tdb, dtype=np.float64)
+    if jd.ndim > 1:
+        raise ValueError(f"jd_tdb: expected a number or a 1-D array, got shape {jd.shape}")
+    if not np.all(np.isfinite(jd)):
+        raise ValueError("jd_tdb: every date must be finite")
+    lo, hi = TABLE2_RANGE
+    if np.any(jd < lo) or np.any(jd > hi):
+        raise ValueError(f"jd_tdb: outside the model range {lo} .. {hi} (3000 BC - 3000 AD)")
+    return jd
+
+
+def _orbit_to_ecliptic(a, e, inc, node, peri, M):
+    """Heliocentric ecliptic position from elements (radians, a in km) and mean anomaly."""
+    E = solve(M, e)
+    xp = a * (np.cos(E) - e)
+    yp = a * np.sqrt(1 - e * e) * np.sin(E)
+    w = peri - node
+    cw, sw, cn, sn, ci, si = np.cos(w), np.sin(w), np.cos(node), np.sin(node), np.cos(inc), np.sin(inc)
+    x = (cw * cn - sw * sn * ci) * xp + (-sw * cn - cw * sn * ci) * yp
+    y = (cw * sn + sw * cn * ci) * xp + (-sw * sn + cw * cn * ci) * yp
+    z = sw * si * xp + cw * si * yp
+    return np.stack([x, y, z], axis=-1)
+
+
+def _kepler_planet(orbit, jd, model):
+    T = (jd - J2000) / 36525.0
+    if model == "table2":
+        el, rates = np.array(orbit["t2"]), np.array(orbit["t2_rates"])
+    else:
+        el, rates = np.array(orbit["t1"]), np.array(orbit["t1_rates"])
+    a, e, inc, L, peri, node = (el[i] + rates[i] * T for i in range(6))
+    if model == "kepler":   # elements frozen at J2000; only the mean longitude moves
+        a, e, inc, peri, node = el[0], el[1], el[2], el[4], el[5]
+    if model == "circular":
+        ang = np.radians(L)
+        r = a * AU_KM
+        return np.stack([r * np.cos(ang), r * np.sin(ang), np.zeros_like(ang)], axis=-1)
+    M = L - peri
+    if model == "table2":
+        b, c, s, f = orbit["t2_extra"]
+        M = M + b * T * T + c * np.cos(np.radians(f * T)) + s * np.sin(np.radians(f * T))
+    # Mean anomaly: reduce in degrees first, where the table's own rounding lives.
+    M = np.radians((M + 180.0) % 360.0 - 180.0)
+    return _orbit_to_ecliptic(a * AU_KM, e, np.radians(inc), np.radians(node), np.radians(peri), M)
+
+
+def _moon_geocentric(jd, model):
+    if model in ("auto", "meeus47", "kepler_rates", "table2"):
+        return moon.geocentric(jd)
+    T = (jd - J2000) / 36525.0
+    L = np.radians(218.3164477 + 481267.88123421 * T)
+    if model == "circular":
+        return np.stack([_MOON_A_KM * np.cos(L), _MOON_A_KM * np.sin(L), np.zeros_like(L)], axis=-1)
+    node = np.radians(125.0445479 - 1934.1362891 * T)
+    peri = np.radians(83.3532465 + 4069.0137287 * T)
+    M = np.radians(((np.degrees(L - peri)) + 180.0) % 360.0 - 180.0)
+    return _orbit_to_ecliptic(_MOON_A_KM, _MOON_E, _MOON_I, node, peri, M)
+
+
+def _resolve(model, jd):
+    """The planet model per date for "auto"."""
+    if model != "auto":
+        return model
+    lo, hi = TABLE1_RANGE
+    if np.all((jd >= lo) & (jd <= hi)):
+        return "kepler_rates"
+    if np.all((jd < lo) | (jd > hi)):
+        return "table2"
+    return None  # mixed: split below
+
+
+def heliocentric(name, jd, model="auto"):
+    """Heliocentric position (n, 3) km of a body on 1-D dates."""
+    if name == "Sun":
+        return np.zeros((jd.size, 3))
+    if name == "Moon":
+        return heliocentric("Earth", jd, model) + _moon_geocentric(jd, model)
+    orbit = bodies.get(name).orbit
+    chosen = _resolve(model, jd)
+    if chosen is None:
+        lo, hi = TABLE1_RANGE
+        inside = (jd >= lo) & (jd <= hi)
+        out = np.empty((jd.size, 3))
+        out[inside] = heliocentric(name, jd[inside], "kepler_rates")
+        out[~inside] = heliocentric(name, jd[~inside], "table2")
+        return out
+    if chosen == "meeus47":
+        chosen = "kepler_rates"
+    pos = _kepler_planet(orbit, jd, chosen)
+    if orbit["frame"] == "barycentric" and model in ("auto", "kepler_rates", "table2"):
+        pos = pos - sun_from_barycentre(jd, chosen)
+    if orbit["barycentre"] and model in ("auto", "kepler_rates", "table2"):
+        pos = pos - _moon_geocentric(jd, model) / (1.0 + bodies.EARTH_MOON_MASS_RATIO)
+    return pos
+
+
+def position(body, jd_tdb, center="sun", model="auto"):
+    """Position of `body` relative to `center` ("sun" or "earth"), km, J2000 ecliptic.
+
+    A scalar date gives shape (3,), a 1-D array of n dates gives (n, 3).
+    """
+    if body not in bodies.BODY_NAMES:
+        raise ValueError(f"body: unknown body {body!r} (known: {', '.join(bodies.BODY_NAMES)})")
+    if center not in CENTERS:
+        raise ValueError(f"center: must be one of {CENTERS}, got {center!r}")
+    if model not in MODELS:
+        raise ValueError(f"model: must be one of {MODELS}, got {model!r}")
+    jd = _dates(jd_tdb)
+    flat = np.atleast_1d(jd)
+    if body == "Moon" and center == "earth":
+        pos = _moon_geocentric(flat, model)
+    else:
+        pos = heliocentric(body, flat, model)
+        if center == "earth":
+            pos = pos - heliocentric("Earth", flat, model)
+    return pos[0] if jd.ndim == 0 else pos

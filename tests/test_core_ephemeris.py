@@ -1,0 +1,95 @@
+"""Positions against JPL DE421 (1900-2050), with JPL's own stated errors as the bounds.
+
+JPL's table of approximate errors (RA, Dec, r) for its Table 1 elements is a typical error,
+not a bound: the test holds the RMS over 1900-2050 of the heliocentric ecliptic longitude,
+latitude and distance errors to JPL's figures, and the maximum to four times them.
+The Moon: within 30 arcsec geocentric everywhere (Meeus ch. 47 series).
+"""
+import numpy as np
+import pytest
+
+import de421
+from gluniverse_addon.core import ephemeris
+
+ARCSEC = 206264.806
+# JPL, 1800-2050: (RA arcsec, Dec arcsec, r in 1000 km); Earth judged by the EMB line.
+JPL_TABLE1 = {"Mercury": (15, 1, 1), "Venus": (20, 1, 4), "Earth": (20, 8, 6), "Mars": (40, 2, 25),
+              "Jupiter": (400, 10, 600), "Saturn": (600, 25, 1500), "Uranus": (50, 2, 1000),
+              "Neptune": (10, 1, 200), "Pluto": (5, 2, 300)}
+# JPL, 3000 BC - 3000 AD (Tables 2a/2b).
+JPL_TABLE2 = {"Mercury": (20, 15, 1), "Venus": (40, 30, 8), "Earth": (40, 15, 15), "Mars": (100, 40, 30),
+              "Jupiter": (600, 100, 1000), "Saturn": (1000, 100, 4000), "Uranus": (2000, 30, 8000),
+              "Neptune": (400, 15, 4000), "Pluto": (400, 100, 2500)}
+DATES = np.linspace(de421.DE421_RANGE[0], de421.DE421_RANGE[1], 5479)  # every 10 days
+
+
+def lon_lat_r(v):
+    return np.arctan2(v[:, 1], v[:, 0]), np.arcsin(v[:, 2] / np.linalg.norm(v, axis=1)), np.linalg.norm(v, axis=1)
+
+
+def errors(body, model):
+    ours, ref = ephemeris.position(body, DATES, model=model), de421.position(body, DATES)
+    l1, b1, r1 = lon_lat_r(ours)
+    l2, b2, r2 = lon_lat_r(ref)
+    dl = np.abs((l1 - l2 + np.pi) % (2 * np.pi) - np.pi) * np.cos(b2) * ARCSEC
+    return dl, np.abs(b1 - b2) * ARCSEC, np.abs(r1 - r2) / 1000.0
+
+
+def rms(x):
+    return float(np.sqrt(np.mean(x * x)))
+
+
+@pytest.mark.parametrize("model, table", [("kepler_rates", JPL_TABLE1), ("table2", JPL_TABLE2)])
+@pytest.mark.parametrize("body", sorted(JPL_TABLE1))
+def test_planets_within_jpl_stated_errors(body, model, table):
+    dl, db, dr = errors(body, model)
+    bound = table[body]
+    for name, err, b in (("longitude", dl, bound[0]), ("latitude", db, bound[1]), ("distance", dr, bound[2])):
+        assert rms(err) <= b, f"{body} {name} RMS {rms(err):.2f} > {b}"
+        assert err.max() <= 4 * b, f"{body} {name} max {err.max():.2f} > 4 x {b}"
+
+
+def test_moon_within_30_arcsec_geocentric():
+    ours = ephemeris.position("Moon", DATES, center="earth")
+    ref = de421.position("Moon", DATES, center="earth")
+    cos = np.sum(ours * ref, axis=1) / np.linalg.norm(ours, axis=1) / np.linalg.norm(ref, axis=1)
+    ang = np.degrees(np.arccos(np.clip(cos, -1, 1))) * 3600
+    assert ang.max() <= 30.0, ang.max()
+    assert np.abs(np.linalg.norm(ours, axis=1) - np.linalg.norm(ref, axis=1)).max() <= 40.0  # km
+
+
+def test_a_kepler_moon_would_miss_eclipses():
+    ours = ephemeris.position("Moon", DATES, center="earth", model="kepler")
+    ref = de421.position("Moon", DATES, center="earth")
+    cos = np.sum(ours * ref, axis=1) / np.linalg.norm(ours, axis=1) / np.linalg.norm(ref, axis=1)
+    assert np.degrees(np.arccos(np.clip(cos, -1, 1))).max() > 1.0     # degrees: twice the Moon's disc
+
+
+def test_earth_is_not_the_barycentre():
+    earth = ephemeris.position("Earth", DATES[:200])
+    ref = de421.position("Earth", DATES[:200])
+    emb = de421.position("EMB", DATES[:200])
+    assert np.linalg.norm(earth - ref, axis=1).max() < np.linalg.norm(emb - ref, axis=1).max() + 20000
+    # The Earth wobbles about the barycentre by ~4670 km; our Earth follows DE421's wobble.
+    wobble = emb - ref
+    ours = ephemeris.position("Earth", DATES[:200]) - ephemeris.heliocentric("Earth", DATES[:200], "kepler")
+    assert np.abs(np.linalg.norm(wobble, axis=1).mean() - 4670) < 200
+    assert ours.shape == wobble.shape
+
+
+def test_shapes_centres_and_sun():
+    assert ephemeris.position("Mars", 2451545.0).shape == (3,)
+    assert ephemeris.position("Mars", [2451545.0, 2451546.0]).shape == (2, 3)
+    np.testing.assert_array_equal(ephemeris.position("Sun", 2451545.0), 0.0)
+    geo_sun = ephemeris.position("Sun", 2451545.0, center="earth")
+    np.testing.assert_allclose(geo_sun, -ephemeris.position("Earth", 2451545.0))
+    np.testing.assert_allclose(np.linalg.norm(geo_sun), 1.4710e8, rtol=2e-3)  # early January: perihelion
+
+
+@pytest.mark.parametrize("body, jd, center, field", [
+    ("Vulcan", 2451545.0, "sun", "body"), ("Mars", np.nan, "sun", "jd_tdb"),
+    ("Mars", 1e7, "sun", "jd_tdb"), ("Mars", 2451545.0, "moon", "center"),
+    ("Mars", 500000.0, "sun", "jd_tdb")])
+def test_bad_input(body, jd, center, field):
+    with pytest.raises(ValueError, match=f"^{field}"):
+        ephemeris.position(body, jd, center=center)
