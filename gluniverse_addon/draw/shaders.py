@@ -30,3 +30,37 @@ def eval_shader():
     info.vertex_source(source("eval_vert.glsl"))
     info.fragment_source(source("eval_frag.glsl"))
     return gpu.shader.create_from_info(info)
+
+
+def _body_info(fragment_file):
+    import gpu
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(source("lighting_types.glsl") + source("transform_types.glsl"))
+    info.uniform_buf(0, "GluLight", "light")
+    info.uniform_buf(1, "GluMaterial", "material")
+    info.uniform_buf(2, "GluTransform", "xf")
+    info.sampler(0, "FLOAT_2D", "albedo")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_in(1, "VEC3", "nor")
+    info.vertex_in(2, "VEC2", "uv")
+    iface = gpu.types.GPUStageInterfaceInfo("glu_body_iface")
+    iface.smooth("VEC3", "v_position")
+    iface.smooth("VEC3", "v_normal")
+    iface.smooth("VEC2", "v_uv")
+    info.vertex_out(iface)
+    info.fragment_out(0, "VEC4", "fragColor")
+    info.vertex_source(source("lit_vert.glsl"))
+    info.fragment_source(source(fragment_file))
+    return gpu.shader.create_from_info(info)
+
+
+@cache
+def lit_shader():
+    """Textured bodies with the lighting model."""
+    return _body_info("lit_frag.glsl")
+
+
+@cache
+def unlit_shader():
+    """The Sun's unlit core (the 2016 'simple colour' shader)."""
+    return _body_info("unlit_frag.glsl")

@@ -1,0 +1,50 @@
+"""UV-sphere meshes built with bmesh from core.sphere arrays (seam duplicated, exact normals)."""
+import bmesh
+import bpy
+import numpy as np
+
+from ..core import sphere
+
+
+def uv_sphere_mesh(name, segments, rings, radius_eq=1.0, radius_polar=1.0, *, inside=False):
+    """A new mesh datablock; inside=True flips the faces (a sky sphere seen from within)."""
+    pos, nrm, uvs, tris = sphere.uv_sphere(segments, rings, radius_eq, radius_polar)
+    if inside:
+        tris = tris[:, ::-1]
+        nrm = -nrm
+    bm = bmesh.new()
+    verts = [bm.verts.new(p) for p in pos.tolist()]
+    bm.verts.ensure_lookup_table()
+    uv_layer = bm.loops.layers.uv.new("UVMap")
+    for tri in tris.tolist():
+        face = bm.faces.new((verts[tri[0]], verts[tri[1]], verts[tri[2]]))
+        face.smooth = True
+        for loop, vi in zip(face.loops, tri):
+            loop[uv_layer].uv = uvs[vi]
+    me = bpy.data.meshes.new(name)
+    bm.to_mesh(me)
+    bm.free()
+    me.normals_split_custom_set_from_vertices(nrm.tolist())
+    me["gl_universe_owned"] = True
+    me["gl_universe_sphere"] = (int(segments), int(rings))
+    return me
+
+
+def mesh_arrays(me):
+    """(positions, normals, uvs) per triangle corner, float32, for GPU batches."""
+    me.calc_loop_triangles()
+    n_tri = len(me.loop_triangles)
+    loops = np.empty(n_tri * 3, dtype=np.int32)
+    me.loop_triangles.foreach_get("loops", loops)
+    verts = np.empty(len(me.loops), dtype=np.int32)
+    me.loops.foreach_get("vertex_index", verts)
+    co = np.empty(len(me.vertices) * 3, dtype=np.float32)
+    me.vertices.foreach_get("co", co)
+    normals = np.empty(len(me.loops) * 3, dtype=np.float32)
+    me.corner_normals.foreach_get("vector", normals) if hasattr(me, "corner_normals") else \
+        me.loops.foreach_get("normal", normals)
+    uv = np.zeros(len(me.loops) * 2, dtype=np.float32)
+    if me.uv_layers.active:
+        me.uv_layers.active.data.foreach_get("uv", uv)
+    co = co.reshape(-1, 3)[verts[loops]]
+    return co, normals.reshape(-1, 3)[loops], uv.reshape(-1, 2)[loops]

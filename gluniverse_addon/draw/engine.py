@@ -1,0 +1,71 @@
+"""GL_UNIVERSE: a render engine whose final render is draw_scene() into an offscreen buffer.
+
+`blender -b scene.blend --engine GL_UNIVERSE --render-anim` and bpy.ops.render.render()
+produce frames with the report's lighting; farms that drive `blender -b` work unchanged.
+"""
+import bpy
+import numpy as np
+
+
+def render_pixels(scene, depsgraph, width, height):
+    """Linear RGBA float32 pixels (height, width, 4) of the scene's camera view."""
+    import gpu
+    from .. import gpu_context
+    from .scene_draw import draw_scene
+    gpu_context.ensure()
+    cam = scene.camera
+    if cam is None:
+        raise RuntimeError("GL-Universe: the scene has no camera")
+    cam_eval = cam.evaluated_get(depsgraph)
+    proj = cam_eval.calc_matrix_camera(depsgraph, x=width, y=height,
+                                       scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y)
+    world = np.array([list(r) for r in cam_eval.matrix_world], dtype=np.float64)
+    view = np.linalg.inv(world)
+    offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    try:
+        with offscreen.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+            draw_scene(scene, depsgraph, view, proj, encode_srgb=False)
+            buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+    finally:
+        offscreen.free()
+    buf.dimensions = width * height * 4
+    px = np.asarray(buf, dtype=np.float32).reshape(height, width, 4).copy()
+    px[..., 3] = 1.0
+    return px
+
+
+class GLU_RE_engine(bpy.types.RenderEngine):
+    bl_idname = "GL_UNIVERSE"
+    bl_label = "GL-Universe"
+    bl_use_gpu_context = True
+    bl_use_preview = False
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+
+    def render(self, depsgraph):
+        scene = depsgraph.scene
+        pct = scene.render.resolution_percentage / 100.0
+        w = max(1, int(scene.render.resolution_x * pct))
+        h = max(1, int(scene.render.resolution_y * pct))
+        try:
+            px = render_pixels(scene, depsgraph, w, h)
+        except Exception as exc:                      # report, never leave a half frame
+            self.report({"ERROR"}, f"GL-Universe render failed: {exc}")
+            raise
+        result = self.begin_result(0, 0, w, h)
+        result.layers[0].passes["Combined"].rect = px.reshape(-1, 4)
+        self.end_result(result)
+
+
+CLASSES = (GLU_RE_engine,)
+
+
+def register():
+    bpy.utils.register_class(GLU_RE_engine)
+
+
+def unregister():
+    bpy.utils.unregister_class(GLU_RE_engine)

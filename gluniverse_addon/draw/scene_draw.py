@@ -1,0 +1,133 @@
+"""draw_scene(): the one draw routine used by the viewport handler, the render engine and tests.
+
+Camera-relative in float64: every model-view matrix is view @ model formed in float64 on the
+CPU from the objects' evaluated world matrices before the cast to float32, so the GPU only
+ever sees coordinates measured from the eye.  Normals use the inverse-transpose of the
+model-view 3x3, which keeps oblate bodies right.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..build.scene import body_objects
+from ..core import lighting as params
+from . import batches
+from .shaders import lit_shader, unlit_shader
+
+TRANSFORM_FLOATS = 16 * 3 + 4
+
+
+def _m64(matrix):
+    return np.array([list(row) for row in matrix], dtype=np.float64)
+
+
+def light_dict(scene, sun_world):
+    g = scene.gl_universe
+    return {"position": sun_world, "ambient": tuple(g.light_ambient), "color": tuple(g.light_color),
+            "kc": g.kc, "kl": g.kl, "kq": g.kq, "directional": False}
+
+
+def material_dict(ob):
+    g = ob.gl_universe
+    return {"emissive": tuple(g.emissive), "ambient": tuple(g.ambient), "diffuse": tuple(g.diffuse),
+            "specular": tuple(g.specular), "shininess": g.shininess}
+
+
+def _transform_block(model_view, projection, encode_srgb):
+    normal = np.eye(4)
+    normal[:3, :3] = np.linalg.inv(model_view[:3, :3]).T
+    block = np.concatenate([model_view.T.ravel(), projection.T.ravel(), normal.T.ravel(),
+                            [1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0]])   # column-major
+    return block.astype(np.float32)
+
+
+class _Ubos:
+    """Uniform buffers reused across draws (update() instead of re-creating)."""
+    def __init__(self):
+        import gpu
+        self.gpu = gpu
+        self.cache = {}
+
+    def get(self, key, data):
+        ubo = self.cache.get(key)
+        if ubo is None:
+            ubo = self.cache[key] = self.gpu.types.GPUUniformBuf(data.tobytes())
+        else:
+            ubo.update(data.tobytes())
+        return ubo
+
+
+_ubos = None
+
+
+def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False):
+    """Draw the GL-Universe bodies of `scene` into the bound framebuffer.
+
+    view_matrix: world -> camera (4x4, any sequence of rows); projection_matrix: camera -> clip.
+    encode_srgb: True for a display framebuffer, False to write linear light (render files).
+    """
+    import gpu
+    global _ubos
+    if _ubos is None:
+        _ubos = _Ubos()
+    view = _m64(view_matrix)
+    proj = _m64(projection_matrix)
+    objs = body_objects(scene)
+    worlds = {name: _m64(ob.evaluated_get(depsgraph).matrix_world) for name, ob in objs.items()}
+    sun = objs.get("Sun")
+    sun_world = worlds["Sun"][:3, 3] if sun is not None else np.zeros(3)
+    light = light_dict(scene, sun_world)
+    g = scene.gl_universe
+    eye_world = np.linalg.inv(view)[:3, 3]
+    light_block = params.pack_light(light, tuple(g.global_ambient), g.shading_model, eye_world)
+    # pack_light made the light eye-relative in world axes; turn it into view axes.
+    light_block[:3] = (view[:3, :3] @ (sun_world - eye_world)).astype(np.float32)
+    light_ubo = _ubos.get("light", light_block)
+
+    lit, unlit = lit_shader(), unlit_shader()
+    gpu.state.depth_test_set("LESS_EQUAL")
+    gpu.state.depth_mask_set(True)
+    gpu.state.blend_set("NONE")
+    try:
+        stars = objs.get("Stars")
+        if stars is not None and stars.visible_get() if hasattr(stars, "visible_get") else stars is not None:
+            # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
+            rot_only = np.eye(4)
+            rot_only[:3, :3] = view[:3, :3]
+            model = worlds["Stars"].copy()
+            model[:3, 3] = 0.0
+            mv = rot_only @ model
+            gpu.state.depth_mask_set(False)
+            gpu.state.face_culling_set("NONE")
+            _draw_body(lit, stars, mv, proj, light_ubo, encode_srgb, "stars")
+            gpu.state.depth_mask_set(True)
+        gpu.state.face_culling_set("BACK")
+        for name, ob in objs.items():
+            if name == "Stars":
+                continue
+            mv = view @ worlds[name]
+            if name == "Sun":
+                core = float(ob.get("gl_universe_core_radius", 1.0))
+                radius = float(max(ob.dimensions)) / 2 or 1.0
+                s = np.diag([core / radius] * 3 + [1.0])
+                _draw_body(unlit, ob, mv @ s, proj, light_ubo, encode_srgb, name + " core")
+                if ob.get("gl_universe_unlit_only"):
+                    continue
+            _draw_body(lit, ob, mv, proj, light_ubo, encode_srgb, name)
+    finally:
+        gpu.state.face_culling_set("NONE")
+        gpu.state.depth_test_set("NONE")
+        gpu.state.depth_mask_set(False)
+
+
+def _draw_body(shader, ob, model_view, projection, light_ubo, encode_srgb, key):
+    batch = batches.body_batch(shader, ob.data)
+    tex = batches.albedo_texture(ob)
+    material_ubo = _ubos.get(("material", key), params.pack_material(material_dict(ob)))
+    xf_ubo = _ubos.get(("xf", key), _transform_block(model_view, projection, encode_srgb))
+    shader.bind()
+    shader.uniform_block("light", light_ubo)
+    shader.uniform_block("material", material_ubo)
+    shader.uniform_block("xf", xf_ubo)
+    shader.uniform_sampler("albedo", tex)
+    batch.draw(shader)

@@ -1,0 +1,8 @@
+void main()
+{
+  vec4 view_pos = xf.model_view * vec4(pos, 1.0);
+  v_position = view_pos.xyz;
+  v_normal = mat3(xf.normal_matrix) * nor;
+  v_uv = uv;
+  gl_Position = xf.projection * view_pos;
+}
