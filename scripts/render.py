@@ -110,8 +110,6 @@ def main(argv=None):
     except ValueError as exc:
         print(f"render.py: {exc}", file=sys.stderr)
         return 2
-    if args.camera != "default":
-        _aim_camera(scene, args.camera)
     scene.gl_universe.shading_model = args.shading
     scene.render.engine = _engine_id(bpy, args.engine)
     scene.render.resolution_x, scene.render.resolution_y = args.resolution
@@ -125,6 +123,8 @@ def main(argv=None):
     window = bpy.context.window
     if window is not None:
         window.scene = scene
+    if args.camera != "default":
+        _aim_camera(scene, args.camera)
     if args.engine == "gl":
         gpu_context.ensure()
     out = Path(args.out).resolve()

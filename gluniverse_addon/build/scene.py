@@ -230,6 +230,7 @@ def _build_solar_system(b):
     cam_dist = extent / math.tan(math.radians(fov) / 2) if o["scale"] != "true" else extent
     units_per_px = 2 * cam_dist * math.tan(math.radians(fov) / 2) / REFERENCE_HEIGHT_PX
     budget = o["tolerance_px"] * units_per_px
+    b.scene["gl_universe_key_budget"] = budget         # scene units; tests and the UI read it
     radii = {n: scale.radius(bodies.get(n).radius_equatorial_km, o["scale"]) for n in bodies.BODY_NAMES}
     seg, rings = _tessellation(o, max(radii.values()) / units_per_px if o["scale"] != "true" else 400.0)
     days_per_frame = o["days_per_frame"]

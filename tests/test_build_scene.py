@@ -1,0 +1,161 @@
+"""build_scene against the core model: positions, directions, spin, classic rates, rebuild safety."""
+import math
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.bpy
+
+
+def evaluated(scene, ob, frame):
+    """World matrix after Blender evaluates the animation at `frame` (what renders see)."""
+    whole = math.floor(frame)
+    scene.frame_set(whole, subframe=frame - whole)
+    return ob.evaluated_get(scene.view_layers[0].depsgraph).matrix_world
+
+
+def world(scene, ob, frame):
+    return np.array(evaluated(scene, ob, frame).translation, dtype=np.float64)
+
+
+@pytest.fixture
+def bpy_mod():
+    import bpy
+    return bpy
+
+
+def test_classic_heliocentric_rates_and_distances(bpy_mod):
+    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.core import classic
+    scene = build_scene("heliocentric", textures=False, fps=24)
+    objs = body_objects(scene)
+    assert set(objs) == {"Sun", "Venus", "Earth", "Moon", "Mars", "Jupiter", "Neptune", "Stars"}
+    c = classic.scene("heliocentric")
+    for name in ("Venus", "Earth", "Mars", "Jupiter", "Neptune"):
+        for frame in (1, 37, 500):
+            p = world(scene, objs[name], frame)
+            t = (frame - 1) / 24.0
+            ang = math.radians(c[name].orbit_rate * t)
+            expect = c[name].orbit_radius * np.array([math.cos(ang), math.sin(ang), 0.0])
+            np.testing.assert_allclose(p, expect, atol=1e-3 * c[name].orbit_radius)
+        assert max(objs[name].dimensions) == pytest.approx(2 * c[name].radius, rel=1e-3)
+    # The Moon circles the Earth at 8 units, backwards (about -Y in 2016 terms).
+    for frame in (1, 13, 101):
+        d = world(scene, objs["Moon"], frame) - world(scene, objs["Earth"], frame)
+        assert np.linalg.norm(d) == pytest.approx(8.0, rel=1e-4)
+
+
+def test_classic_spin_rates(bpy_mod):
+    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.build.scene import body_objects
+    scene = build_scene("geocentric", textures=False, fps=24)
+    earth = body_objects(scene)["Earth"]
+    for frame in (1, 7, 100, 1000):
+        expect = math.radians(5.0 * (frame - 1) / 24.0) % (2 * math.pi)
+        got = evaluated(scene, earth, frame).to_euler().z % (2 * math.pi)
+        assert abs((got - expect + math.pi) % (2 * math.pi) - math.pi) < 1e-4
+
+
+@pytest.mark.parametrize("scale_mode", ["compressed", "true"])
+def test_solar_system_matches_the_core_within_budget(bpy_mod, scale_mode):
+    from gluniverse_addon.build import build_scene, frame_to_jd
+    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.core import bodies, ephemeris, scale
+    scene = build_scene("solar_system", scale=scale_mode, frame_end=400, days_per_frame=2.0, textures=False)
+    objs = body_objects(scene)
+    assert set(objs) == set(bodies.BODY_NAMES) | {"Stars"}
+    for frame in (1, 77.5, 250, 400):
+        jd = frame_to_jd(scene, frame)
+        sun = world(scene, objs["Sun"], frame)
+        for name in ("Mercury", "Earth", "Mars", "Jupiter", "Neptune"):
+            p = world(scene, objs[name], frame) - sun
+            helio = ephemeris.position(name, jd)
+            cos = p @ helio / np.linalg.norm(p) / np.linalg.norm(helio)
+            angle = math.acos(min(1.0, cos))
+            # the keys may be off by the budget (in scene units) in any direction
+            assert angle <= 1.01 * scene["gl_universe_key_budget"] / np.linalg.norm(p) + 1e-6, (name, frame)
+            if scale_mode == "compressed":
+                expect = scale.heliocentric(helio, "compressed")
+                assert np.linalg.norm(p - expect) <= scene["gl_universe_key_budget"] * 1.01 + 1e-5
+        moon = world(scene, objs["Moon"], frame) - world(scene, objs["Earth"], frame)
+        geo = ephemeris.position("Moon", jd, center="earth")
+        cos = moon @ geo / np.linalg.norm(moon) / np.linalg.norm(geo)
+        assert math.acos(min(1.0, cos)) <= 1.01 * scene["gl_universe_key_budget"] / np.linalg.norm(moon) + 1e-6
+
+
+def test_spin_period_is_the_sidereal_period(bpy_mod):
+    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.core import rotation
+    scene = build_scene("solar_system", days_per_frame=0.01, frame_end=300, textures=False)
+    mars = body_objects(scene)["Mars"]
+    period_frames = rotation.sidereal_period_days("Mars") / 0.01
+    a = np.array(evaluated(scene, mars, 1).to_3x3())
+    b = np.array(evaluated(scene, mars, 1 + period_frames).to_3x3())
+    np.testing.assert_allclose(a, b, atol=2e-4)
+    c = np.array(evaluated(scene, mars, 1 + period_frames / 2).to_3x3())
+    assert np.abs(a - c).max() > 1.0        # half a turn later it faces the other way
+
+
+def test_frame_to_jd_is_float64_and_linear(bpy_mod):
+    from gluniverse_addon.build import build_scene, frame_to_jd
+    from gluniverse_addon.core import timescale
+    scene = build_scene("solar_system", date="2024-04-08T18:17:00Z", days_per_frame=0.5, textures=False)
+    jd0 = timescale.iso_to_jd_tdb("2024-04-08T18:17:00Z")
+    assert frame_to_jd(scene, 1) == jd0
+    assert frame_to_jd(scene, 11) == pytest.approx(jd0 + 5.0, abs=1e-9)
+
+
+def test_rebuild_replaces_only_what_it_made(bpy_mod):
+    bpy = bpy_mod
+    from gluniverse_addon.build import build_scene
+    scene = build_scene("heliocentric", textures=False)
+    coll = bpy.data.collections[scene["gl_universe_collection"]]
+    mine = bpy.data.objects.new("My Probe", None)
+    coll.objects.link(mine)                      # a user object inside the builder's collection
+    other = bpy.data.objects.new("My Cube", bpy.data.meshes.new("My Cube"))
+    scene.collection.objects.link(other)
+    counts = (len(bpy.data.objects), len(bpy.data.meshes), len(bpy.data.materials), len(bpy.data.actions))
+    again = build_scene("heliocentric", textures=False)
+    assert again == scene
+    assert (len(bpy.data.objects), len(bpy.data.meshes), len(bpy.data.materials), len(bpy.data.actions)) == counts
+    assert "My Probe" in bpy.data.objects and "My Cube" in bpy.data.objects
+    assert bpy.data.objects["My Cube"].name in scene.objects
+
+
+@pytest.mark.parametrize("options, field", [
+    (dict(days_per_frame=-1), "days_per_frame"), (dict(frame_end=0), "frame_end"),
+    (dict(scale="huge"), "scale"), (dict(scale="classic"), "scale"), (dict(focus="Vulcan"), "focus"),
+    (dict(segments=8), "segments"), (dict(tolerance_px=0), "tolerance_px"), (dict(date="soon"), "date"),
+    (dict(textures="yes"), "textures"), (dict(colour="red"), "colour"),
+    (dict(date="2999-06-01", days_per_frame=3650, frame_end=1000), "date"),
+])
+def test_bad_options_change_nothing(bpy_mod, options, field):
+    bpy = bpy_mod
+    from gluniverse_addon.build import build_scene
+    build_scene("solar_system", textures=False)
+    before = (len(bpy.data.objects), len(bpy.data.scenes), len(bpy.data.meshes))
+    with pytest.raises(ValueError, match=f"^{field}"):
+        build_scene("solar_system", **options)
+    assert (len(bpy.data.objects), len(bpy.data.scenes), len(bpy.data.meshes)) == before
+
+
+def test_classic_preset_refuses_real_scales(bpy_mod):
+    from gluniverse_addon.build import build_scene
+    with pytest.raises(ValueError, match="^scale"):
+        build_scene("geocentric", scale="true")
+    with pytest.raises(ValueError, match="^preset"):
+        build_scene("galaxy")
+
+
+def test_uv_sphere_mesh(bpy_mod):
+    from gluniverse_addon.build import mesh
+    me = mesh.uv_sphere_mesh("probe", 64, 32, 2.0, 1.5)
+    co, nor, uv = mesh.mesh_arrays(me)
+    assert len(me.uv_layers) == 1 and all(p.use_smooth for p in me.polygons)
+    # exact ellipsoid normals: n is parallel to (x/a^2, y/a^2, z/c^2)
+    g = co / np.array([4.0, 4.0, 2.25])
+    g /= np.linalg.norm(g, axis=1, keepdims=True)
+    np.testing.assert_allclose(np.sum(g * nor, axis=1), 1.0, atol=1e-5)
+    assert uv.min() >= 0 and uv.max() <= 1
