@@ -7,6 +7,7 @@ removes exactly that and nothing the user made.
 """
 from __future__ import annotations
 
+import ast
 import math
 
 import bpy
@@ -32,6 +33,33 @@ def frame_to_jd(scene, frame) -> float:
     if EPOCH_KEY not in scene:
         raise ValueError(f"scene: {scene.name!r} was not built by GL-Universe")
     return float(scene[EPOCH_KEY]) + (float(frame) - scene.frame_start) * float(scene[DAYS_KEY])
+
+
+def exact_translations(scene, frame):
+    """float64 world positions of the bodies (and a camera parented to a body's System empty)
+    recomputed from the core model, for true-scale scenes; {} for the others.
+
+    Blender stores transforms and keys in float32 (512 km steps at 30 AU); the draw routine
+    uses these instead, so a true-scale view far from the focus body does not jitter.
+    """
+    options = scene.get("gl_universe_options")
+    if not options:
+        return {}
+    opts = ast.literal_eval(options)
+    if opts.get("preset") != "solar_system" or opts.get("scale") != "true":
+        return {}
+    out = {}
+    for name in bodies.BODY_NAMES:
+        out[name] = _solar_positions(opts, name, np.array([float(frame)]))[0]
+    out["Moon"] = out["Moon"] + out["Earth"]
+    cam = scene.camera
+    parent = cam.parent if cam is not None else None
+    if parent is not None and parent.get(OWNED) and parent.name.endswith(" System"):
+        body = parent.name[: -len(" System")]
+        if body in out:
+            local = np.array([list(r) for r in cam.matrix_parent_inverse @ cam.matrix_basis], dtype=np.float64)
+            out["__camera__"] = (out[body], local)
+    return out
 
 
 def find_scene(preset):
@@ -118,11 +146,13 @@ class _Builder:
         image = None
         if self.o["textures"] and texture:
             image = materials.load_image(texture, name)
-        colour = tuple(flat) if self.o["textures"] else (1.0, 1.0, 1.0)
+        # textures=False: flat white bodies (for comparisons); the sky keeps its dark flat colour.
+        colour = tuple(flat) if self.o["textures"] or role == "STARS" else (1.0, 1.0, 1.0)
         emissive = role in ("SUN", "STARS")
         me.materials.append(materials.body_material(f"GL-Universe {name}", image, colour, emissive=emissive))
         ob["gl_universe_image"] = image.name if image else ""
         ob["gl_universe_flat_color"] = colour
+        ob["gl_universe_radii"] = (float(radius_eq), float(radius_eq), float(radius_polar))
         g = ob.gl_universe
         g.body, g.role = name, role
         for key in ("emissive", "ambient", "diffuse", "specular"):
@@ -167,7 +197,7 @@ def _stars(b, radius, segments):
     white = {"emissive": (1.0,) * 3, "ambient": (0.0,) * 3, "diffuse": (0.0,) * 3,
              "specular": (0.0,) * 3, "shininess": 1.0}
     return b.body("Stars", radius, radius, segments, max(sphere.MIN_RINGS, segments // 2), white,
-                  role="STARS", texture="stars.png", flat=(0.02, 0.02, 0.03), inside=True)
+                  role="STARS", texture="stars.png", flat=(0.002, 0.002, 0.003), inside=True)
 
 
 def _tessellation(opts, max_radius_px):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..build.scene import body_objects
+from ..build.scene import body_objects, exact_translations
 from ..core import lighting as params
 from . import batches
 from .shaders import lit_shader, unlit_shader
@@ -60,7 +60,11 @@ class _Ubos:
 _ubos = None
 
 
-def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False):
+def _shown(ob, for_render):
+    return not (ob.hide_render if for_render else ob.hide_viewport)
+
+
+def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True):
     """Draw the GL-Universe bodies of `scene` into the bound framebuffer.
 
     view_matrix: world -> camera (4x4, any sequence of rows); projection_matrix: camera -> clip.
@@ -72,8 +76,12 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         _ubos = _Ubos()
     view = _m64(view_matrix)
     proj = _m64(projection_matrix)
-    objs = body_objects(scene)
+    objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
     worlds = {name: _m64(ob.evaluated_get(depsgraph).matrix_world) for name, ob in objs.items()}
+    exact = exact_translations(scene, scene.frame_current + scene.frame_subframe)
+    for name, position in exact.items():
+        if name in worlds:
+            worlds[name][:3, 3] = position
     sun = objs.get("Sun")
     sun_world = worlds["Sun"][:3, 3] if sun is not None else np.zeros(3)
     light = light_dict(scene, sun_world)
@@ -90,7 +98,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     gpu.state.blend_set("NONE")
     try:
         stars = objs.get("Stars")
-        if stars is not None and stars.visible_get() if hasattr(stars, "visible_get") else stars is not None:
+        if stars is not None:
             # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
             rot_only = np.eye(4)
             rot_only[:3, :3] = view[:3, :3]
@@ -108,7 +116,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
             mv = view @ worlds[name]
             if name == "Sun":
                 core = float(ob.get("gl_universe_core_radius", 1.0))
-                radius = float(max(ob.dimensions)) / 2 or 1.0
+                radius = float(ob.get("gl_universe_radii", (1.0,))[0])
                 s = np.diag([core / radius] * 3 + [1.0])
                 _draw_body(unlit, ob, mv @ s, proj, light_ubo, encode_srgb, name + " core")
                 if ob.get("gl_universe_unlit_only"):

@@ -1,0 +1,62 @@
+"""Helpers for frame tests: GL pixels through the render engine's routine, and the ray-traced reference."""
+import numpy as np
+
+from glsl_reference import colour, raytrace
+
+
+def m64(matrix):
+    return np.array([list(r) for r in matrix], dtype=np.float64)
+
+
+def camera(scene, depsgraph, width, height):
+    cam = scene.camera.evaluated_get(depsgraph)
+    proj = m64(cam.calc_matrix_camera(depsgraph, x=width, y=height))
+    return np.linalg.inv(m64(cam.matrix_world)), proj
+
+
+def gl_frame(scene, width, height):
+    from gluniverse_addon.draw import engine
+    dg = scene.view_layers[0].depsgraph
+    return engine.render_pixels(scene, dg, width, height)[..., :3].astype(np.float64)
+
+
+def reference_frame(scene, width, height, normals_out=None):
+    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.draw.scene_draw import light_dict, material_dict
+    dg = scene.view_layers[0].depsgraph
+    view, proj = camera(scene, dg, width, height)
+    objs = body_objects(scene)
+    bodies = []
+    for name, ob in objs.items():
+        if name == "Stars":
+            continue
+        world = m64(ob.evaluated_get(dg).matrix_world)
+        radii = tuple(ob["gl_universe_radii"])
+        unlit = bool(ob.get("gl_universe_unlit_only"))
+        if unlit:
+            k = float(ob["gl_universe_core_radius"]) / radii[0]
+            radii = tuple(r * k for r in radii)
+        bodies.append(dict(world=world, radii=radii, material=material_dict(ob), unlit=unlit,
+                           albedo=tuple(ob["gl_universe_flat_color"])))
+    sun = m64(objs["Sun"].evaluated_get(dg).matrix_world)[:3, 3]
+    g = scene.gl_universe
+    stars = objs["Stars"]
+    background = np.asarray(stars["gl_universe_flat_color"]) * np.asarray(stars.gl_universe.emissive)
+    return raytrace.render(width, height, view, proj, bodies, light=light_dict(scene, sun),
+                           global_ambient=tuple(g.global_ambient), model=g.shading_model,
+                           background=background, normals_out=normals_out)
+
+
+def interior(index, margin=2):
+    """Pixels whose (2 margin + 1)^2 neighbourhood shows one body (or only background)."""
+    h, w = index.shape
+    ok = np.ones((h, w), dtype=bool)
+    pad = np.pad(index, margin, mode="edge")
+    for dy in range(2 * margin + 1):
+        for dx in range(2 * margin + 1):
+            ok &= pad[dy:dy + h, dx:dx + w] == index
+    return ok
+
+
+def levels(linear):
+    return colour.to_8bit(linear).astype(int)

@@ -1,0 +1,115 @@
+"""GL_UNIVERSE frames against an exact ray-traced reference, and what a viewer must see."""
+import math
+
+import numpy as np
+import pytest
+from frames import gl_frame, interior, levels, reference_frame
+
+pytestmark = pytest.mark.gpu
+W, H = 480, 270
+
+
+def close_up(scene, body, offset, frame):
+    from mathutils import Vector
+    from gluniverse_addon.build.scene import body_objects
+    scene.frame_set(frame)
+    dg = scene.view_layers[0].depsgraph
+    target = body_objects(scene)[body].evaluated_get(dg).matrix_world.translation
+    scene.camera.location = target + Vector(offset)
+    scene.camera.rotation_euler = (-Vector(offset)).to_track_quat("-Z", "Y").to_euler()
+    dg.update()
+
+
+@pytest.fixture
+def helio(gpu_ready):
+    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.draw import engine
+    if not any(getattr(c, "bl_idname", "") == "GL_UNIVERSE" and c.is_registered
+               for c in __import__("bpy").types.RenderEngine.__subclasses__()):
+        engine.register()
+    return build_scene("heliocentric", textures=False, segments=128, rings=64)
+
+
+@pytest.mark.parametrize("model", ["blinn", "phong"])
+@pytest.mark.parametrize("view", ["overview", "earth close-up", "jupiter close-up"])
+def test_gl_frame_matches_ray_traced_reference(helio, model, view):
+    helio.gl_universe.shading_model = model
+    if view == "overview":
+        helio.camera.location, helio.camera.rotation_euler = (0, -120, 90), (0.93, 0, 0)
+        helio.frame_set(30)
+        helio.view_layers[0].depsgraph.update()
+    else:
+        name = view.split()[0].capitalize()
+        close_up(helio, name, (-6.0, -10.0, 3.0) if name == "Earth" else (-9.0, -15.0, 6.0), 40)
+    gl = levels(gl_frame(helio, W, H))
+    ref_linear, index = reference_frame(helio, W, H)
+    ok = interior(index)
+    diff = np.abs(gl - levels(ref_linear)).max(axis=-1)[ok]
+    within = np.mean(diff <= 1)
+    assert ok.sum() > 0.5 * W * H
+    assert within >= 0.999, f"{100 * within:.3f} % of interior pixels within 1 level"
+
+
+def test_day_side_faces_the_sun_and_sun_is_brightest(helio):
+    from gluniverse_addon.build.scene import body_objects
+    close_up(helio, "Earth", (-6.0, -10.0, 3.0), 40)
+    gl = gl_frame(helio, W, H)
+    normals = np.zeros((H, W, 3))
+    _, index = reference_frame(helio, W, H, normals_out=normals)
+    dg = helio.view_layers[0].depsgraph
+    objs = body_objects(helio)
+    earth = np.array(objs["Earth"].evaluated_get(dg).matrix_world.translation)
+    sun = np.array(objs["Sun"].evaluated_get(dg).matrix_world.translation)
+    to_sun = (sun - earth) / np.linalg.norm(sun - earth)
+    lum = gl @ np.array([0.2126, 0.7152, 0.0722])
+    body = index >= 0
+    facing = (normals @ to_sun) > 0.3
+    away = (normals @ to_sun) < -0.3
+    assert lum[body & facing].mean() > 3 * lum[body & away].mean()
+    # Overview: the Sun's pixels are the brightest in the frame.
+    helio.camera.location, helio.camera.rotation_euler = (0, -120, 90), (0.93, 0, 0)
+    helio.view_layers[0].depsgraph.update()
+    gl = gl_frame(helio, W, H)
+    _, index = reference_frame(helio, W, H)
+    names = [n for n in body_objects(helio) if n != "Stars"]
+    lum = gl @ np.array([0.2126, 0.7152, 0.0722])
+    sun_index = names.index("Sun")
+    ok = interior(index)
+    sun_mean = lum[ok & (index == sun_index)].mean()
+    others = [lum[ok & (index == i)].mean() for i in range(len(names)) if i != sun_index and np.any(ok & (index == i))]
+    assert others and sun_mean > max(others)
+
+
+def test_phong_and_blinn_differ_only_in_highlights(helio):
+    close_up(helio, "Earth", (-6.0, -10.0, 3.0), 40)
+    helio.gl_universe.shading_model = "blinn"
+    blinn = gl_frame(helio, W, H)
+    helio.gl_universe.shading_model = "phong"
+    phong = gl_frame(helio, W, H)
+    d = np.abs(blinn - phong).max(axis=-1)
+    assert d.max() > 0.05                            # the highlights differ
+    assert np.mean(d < 1e-6) > 0.3                   # unlit side and background do not
+
+
+def test_true_scale_far_from_origin_does_not_jitter(gpu_ready):
+    """Neptune at 30 AU with the Sun at the origin renders like the same view re-centred on Neptune."""
+    import bpy
+    from gluniverse_addon.build import build_scene
+    images = []
+    for focus in ("Sun", "Neptune"):
+        scene = build_scene("solar_system", scale="true", focus=focus, textures=False, frame_end=10)
+        cam = scene.camera
+        cam.parent = bpy.data.objects["Neptune System"]
+        cam.matrix_parent_inverse.identity()
+        from mathutils import Vector
+        offset = Vector((-40.0, -90.0, 20.0))
+        cam.location = offset
+        cam.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
+        cam.data.clip_start, cam.data.clip_end = 1.0, 1e8
+        scene.frame_set(5)
+        scene.view_layers[0].depsgraph.update()
+        images.append(levels(gl_frame(scene, 320, 180)))
+    far, near = images
+    lit = near.max(axis=-1) > 10
+    assert lit.sum() > 2000                           # Neptune fills part of the frame
+    assert np.abs(far - near).max() <= 1
