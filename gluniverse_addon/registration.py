@@ -1,11 +1,15 @@
-"""Registers every Blender class and property of the add-on, in order; unregister mirrors it."""
+"""Registers every Blender class, property, handler and keymap of the add-on, in order.
+
+PropertyGroups first (the rest refers to them); unregister runs the list backwards.
+"""
 _registered = False
 
 
 def _modules():
     from .build import props
-    from .draw import engine
-    return (props, engine)        # PropertyGroups first: the rest refers to them
+    from .draw import engine, viewport
+    from .ui import keymaps, operators, panels, preferences, properties
+    return (props, properties, preferences, engine, viewport, operators, panels, keymaps)
 
 
 def register():
@@ -16,7 +20,7 @@ def register():
     from .build import props
     for module in _modules():
         if module is props and hasattr(bpy.types.Object, "gl_universe"):
-            continue               # already registered by a script (build.props.ensure_registered)
+            continue              # a script registered them already (build.props.ensure_registered)
         module.register()
     _registered = True
 
@@ -25,8 +29,16 @@ def unregister():
     global _registered
     if not _registered:
         return
+    import bpy
+    from .build import props
     from .draw import batches
     batches.invalidate()
     for module in reversed(_modules()):
+        if module is props and not hasattr(bpy.types.Object, "gl_universe"):
+            continue
         module.unregister()
     _registered = False
+
+
+def is_registered():
+    return _registered

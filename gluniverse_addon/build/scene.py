@@ -62,6 +62,16 @@ def exact_translations(scene, frame):
     return out
 
 
+def reset_material(ob):
+    """Put the object's lighting material back to the values it was built with."""
+    saved = ob.get("gl_universe_default_material")
+    if not saved:
+        raise ValueError(f"object: {ob.name!r} was not built by GL-Universe")
+    material = ast.literal_eval(saved)
+    for key in ("emissive", "ambient", "diffuse", "specular", "shininess"):
+        setattr(ob.gl_universe, key, material[key])
+
+
 def find_scene(preset):
     for s in bpy.data.scenes:
         if s.get(OWNED) and s.get("gl_universe_preset") == preset:
@@ -153,6 +163,8 @@ class _Builder:
         ob["gl_universe_image"] = image.name if image else ""
         ob["gl_universe_flat_color"] = colour
         ob["gl_universe_radii"] = (float(radius_eq), float(radius_eq), float(radius_polar))
+        ob["gl_universe_default_material"] = repr({k: (tuple(v) if isinstance(v, (list, tuple)) else v)
+                                                   for k, v in material.items()})
         g = ob.gl_universe
         g.body, g.role = name, role
         for key in ("emissive", "ambient", "diffuse", "specular"):

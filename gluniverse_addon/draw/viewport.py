@@ -1,0 +1,114 @@
+"""The GL-Universe draw handler in the 3D viewport (SpaceView3D, POST_VIEW).
+
+Added once, removed on disable and unregister, re-established after a file load when the
+scene had it on, harmless in background mode (the callback never runs there).  While it is on,
+the bodies' own display is set to bounds so Blender's shading does not z-fight with ours;
+turning it off restores each object's display type.  The callback never raises: the first
+error is reported once and the handler turns itself off.
+"""
+from __future__ import annotations
+
+import bpy
+
+from ..build.scene import body_objects
+
+FLAG = "gl_universe_viewport"          # scene custom property: handler wanted in this scene
+SAVED = "gl_universe_saved_display"    # object custom property: display type before
+_handle = None
+_last_error = None
+
+
+def is_enabled() -> bool:
+    return _handle is not None
+
+
+def last_error():
+    return _last_error
+
+
+def _hide_bodies(scene):
+    for ob in body_objects(scene).values():
+        if SAVED not in ob:
+            ob[SAVED] = ob.display_type
+            ob.display_type = "BOUNDS"
+
+
+def _restore_bodies(scene):
+    for ob in body_objects(scene).values():
+        if SAVED in ob:
+            ob.display_type = ob[SAVED]
+            del ob[SAVED]
+
+
+def draw_callback():
+    """What the handler runs: draw the active scene with the region's matrices."""
+    global _last_error
+    try:
+        context = bpy.context
+        region_data = context.region_data
+        scene = context.scene
+        if region_data is None or scene is None or not body_objects(scene):
+            return
+        from .scene_draw import draw_scene
+        draw_scene(scene, context.evaluated_depsgraph_get(), region_data.view_matrix,
+                   region_data.window_matrix, encode_srgb=True, for_render=False)
+    except Exception as exc:                  # never raise inside Blender's draw loop
+        _last_error = f"{type(exc).__name__}: {exc}"
+        print(f"GL-Universe: viewport drawing failed and was turned off: {_last_error}")
+        bpy.app.timers.register(lambda: (remove(), None)[1], first_interval=0.0)
+
+
+def add():
+    """Install the handler (once)."""
+    global _handle, _last_error
+    if _handle is None:
+        _last_error = None
+        _handle = bpy.types.SpaceView3D.draw_handler_add(draw_callback, (), "WINDOW", "POST_VIEW")
+    _redraw()
+
+
+def remove():
+    global _handle
+    if _handle is not None:
+        bpy.types.SpaceView3D.draw_handler_remove(_handle, "WINDOW")
+        _handle = None
+    _redraw()
+
+
+def enable(scene):
+    scene[FLAG] = True
+    _hide_bodies(scene)
+    add()
+
+
+def disable(scene):
+    scene[FLAG] = False
+    _restore_bodies(scene)
+    remove()
+
+
+def _redraw():
+    wm = getattr(bpy.context, "window_manager", None)
+    for window in (wm.windows if wm else []):
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()
+
+
+@bpy.app.handlers.persistent
+def _on_load_post(*_args):
+    remove()
+    scene = bpy.context.scene
+    if scene is not None and scene.get(FLAG):
+        add()
+
+
+def register():
+    if _on_load_post not in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.append(_on_load_post)
+
+
+def unregister():
+    if _on_load_post in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.remove(_on_load_post)
+    remove()

@@ -1,0 +1,1 @@
+"""Thin Blender interface: panels, operators, preferences and keymaps that call build/draw."""

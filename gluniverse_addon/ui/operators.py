@@ -1,0 +1,197 @@
+"""Operators: each gathers the context and calls the functions scripts use."""
+import datetime
+
+import bpy
+from bpy.props import EnumProperty, StringProperty
+
+from ..build import scene as scene_build
+from ..core import timescale
+from ..core.bodies import BODY_NAMES
+from ..draw import viewport
+from . import ids, preferences
+
+
+def _switch_window(context, scene):
+    window = context.window
+    if window is not None and scene is not None:
+        window.scene = scene
+
+
+class GLU_OT_build_scene(bpy.types.Operator):
+    """Build (or rebuild) the chosen GL-Universe preset; only what GL-Universe made is replaced"""
+    bl_idname = ids.BUILD_SCENE
+    bl_label = "Build"
+    bl_options = {"REGISTER", "UNDO"}
+
+    preset: StringProperty(name="Preset", description="Override the panel's preset", default="")
+
+    def execute(self, context):
+        settings = context.scene.gl_universe_build
+        preset = self.preset or settings.preset
+        wm = context.window_manager
+        wm.progress_begin(0, 3)
+        try:
+            wm.progress_update(1)
+            options = settings.options()
+            if preset != settings.preset:
+                options = {k: v for k, v in options.items() if k in ("frame_start", "frame_end", "textures")}
+            built = scene_build.build_scene(preset, **options)
+            wm.progress_update(2)
+            for key in settings.bl_rna.properties.keys():
+                if key != "rna_type" and not settings.bl_rna.properties[key].is_readonly:
+                    setattr(built.gl_universe_build, key, getattr(settings, key))
+            built.gl_universe_build.preset = preset
+            _switch_window(context, built)
+            if preferences.get(context).viewport_on_start:
+                viewport.enable(built)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        finally:
+            wm.progress_end()
+        self.report({"INFO"}, f"Built {preset}: {len(scene_build.body_objects(built))} bodies")
+        return {"FINISHED"}
+
+
+class GLU_OT_toggle_scene(bpy.types.Operator):
+    """Switch between the 2016 geocentric and heliocentric scenes (builds the other if needed)"""
+    bl_idname = ids.TOGGLE_SCENE
+    bl_label = "Toggle 2016 Scene"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        current = context.scene.get("gl_universe_preset")
+        target = "geocentric" if current == "heliocentric" else "heliocentric"
+        scene = scene_build.find_scene(target)
+        if scene is None:
+            try:
+                scene = scene_build.build_scene(target)
+            except ValueError as exc:
+                self.report({"ERROR"}, str(exc))
+                return {"CANCELLED"}
+        _switch_window(context, scene)
+        return {"FINISHED"}
+
+
+class GLU_OT_focus_body(bpy.types.Operator):
+    """Aim the GL-Universe camera at a body and follow it"""
+    bl_idname = ids.FOCUS_BODY
+    bl_label = "Focus Body"
+    bl_options = {"REGISTER", "UNDO"}
+
+    body: EnumProperty(name="Body", items=[(n, n, "") for n in BODY_NAMES])
+
+    def execute(self, context):
+        from mathutils import Vector
+        scene = context.scene
+        objs = scene_build.body_objects(scene)
+        if self.body not in objs or scene.camera is None:
+            self.report({"ERROR"}, f"body: {self.body} is not in this GL-Universe scene")
+            return {"CANCELLED"}
+        ob = objs[self.body]
+        radius = float(ob.get("gl_universe_radii", (1.0,))[0])
+        cam = scene.camera
+        offset = Vector((0.0, -1.0, 0.35)).normalized() * radius * 6.0
+        anchor = bpy.data.objects.get(f"{self.body} System")
+        if anchor is not None and anchor.get(scene_build.OWNED) and anchor.name in scene.objects:
+            cam.parent = anchor                      # follows the body's orbit, not its spin
+            cam.matrix_parent_inverse.identity()
+            cam.location = offset
+        else:
+            cam.parent = None
+            cam.location = ob.matrix_world.translation + offset
+        cam.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
+        cam.data.clip_start = max(1e-4, radius * 0.01)
+        return {"FINISHED"}
+
+
+class GLU_OT_jump_to_date(bpy.types.Operator):
+    """Go to the frame that shows a date (solar_system scenes)"""
+    bl_idname = ids.JUMP_TO_DATE
+    bl_label = "Jump to Date"
+    bl_options = {"REGISTER", "UNDO"}
+
+    date: StringProperty(name="Date (UTC)", description="ISO 8601")
+
+    def execute(self, context):
+        scene = context.scene
+        try:
+            jd = timescale.iso_to_jd_tdb(self.date or scene.gl_universe_build.date)
+            start = scene_build.frame_to_jd(scene, scene.frame_start)
+            frame = scene.frame_start + (jd - start) / float(scene[scene_build.DAYS_KEY])
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        if not scene.frame_start <= frame <= scene.frame_end:
+            self.report({"ERROR"}, f"date: frame {frame:.1f} is outside {scene.frame_start}-{scene.frame_end}")
+            return {"CANCELLED"}
+        whole = int(frame)
+        scene.frame_set(whole, subframe=frame - whole)
+        return {"FINISHED"}
+
+
+class GLU_OT_date_now(bpy.types.Operator):
+    """Set the build date to the current time (UTC)"""
+    bl_idname = ids.DATE_NOW
+    bl_label = "Now"
+    bl_options = {"REGISTER", "UNDO"}
+
+    def execute(self, context):
+        now = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
+        context.scene.gl_universe_build.date = now.strftime("%Y-%m-%dT%H:%M:%SZ")
+        return {"FINISHED"}
+
+
+class GLU_OT_reset_material(bpy.types.Operator):
+    """Reset the active body's lighting material to its default"""
+    bl_idname = ids.RESET_MATERIAL
+    bl_label = "Reset Material"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        ob = context.object
+        return ob is not None and bool(ob.get("gl_universe_default_material"))
+
+    def execute(self, context):
+        scene_build.reset_material(context.object)
+        return {"FINISHED"}
+
+
+class GLU_OT_toggle_viewport(bpy.types.Operator):
+    """Turn GL-Universe drawing in the 3D viewport on or off"""
+    bl_idname = ids.TOGGLE_VIEWPORT
+    bl_label = "Viewport Drawing"
+    bl_options = {"REGISTER"}
+
+    def execute(self, context):
+        if viewport.is_enabled():
+            viewport.disable(context.scene)
+        else:
+            viewport.enable(context.scene)
+        return {"FINISHED"}
+
+
+class GLU_OT_render_animation(bpy.types.Operator):
+    """Render the animation with the GL_UNIVERSE engine to the output folder"""
+    bl_idname = ids.RENDER_ANIMATION
+    bl_label = "Render Animation"
+    bl_options = {"REGISTER"}
+
+    directory: StringProperty(name="Output", subtype="DIR_PATH", default="//renders/")
+
+    def execute(self, context):
+        scene = context.scene
+        scene.render.engine = "GL_UNIVERSE"
+        scene.render.filepath = self.directory + "frame_"
+        scene.render.image_settings.file_format = "PNG"
+        if bpy.app.background:
+            bpy.ops.render.render(animation=True, scene=scene.name)
+        else:
+            bpy.ops.render.render("INVOKE_DEFAULT", animation=True)
+        return {"FINISHED"}
+
+
+CLASSES = (GLU_OT_build_scene, GLU_OT_toggle_scene, GLU_OT_focus_body, GLU_OT_jump_to_date,
+           GLU_OT_date_now, GLU_OT_reset_material, GLU_OT_toggle_viewport, GLU_OT_render_animation)
+register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -1,0 +1,101 @@
+"""The GL-Universe sidebar tab in the 3D viewport (N panel)."""
+import bpy
+
+from ..draw import viewport
+from . import ids
+
+
+class _Panel:
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = ids.CATEGORY
+
+
+class GLU_PT_main(_Panel, bpy.types.Panel):
+    bl_idname = "GLU_PT_main"
+    bl_label = "GL-Universe"
+
+    def draw(self, context):
+        s = context.scene.gl_universe_build
+        col = self.layout.column(align=True)
+        col.prop(s, "preset")
+        if s.preset == "solar_system":
+            row = col.row(align=True)
+            row.prop(s, "date")
+            row.operator(ids.DATE_NOW, text="", icon="TIME")
+            col.prop(s, "days_per_frame")
+            col.prop(s, "scale")
+            if s.scale == "true":
+                col.prop(s, "focus")
+        row = col.row(align=True)
+        row.prop(s, "frame_start")
+        row.prop(s, "frame_end")
+        row = col.row(align=True)
+        row.prop(s, "segments")
+        row.prop(s, "rings")
+        col.prop(s, "tolerance_px")
+        col.prop(s, "textures")
+        self.layout.operator(ids.BUILD_SCENE, icon="WORLD")
+        row = self.layout.row(align=True)
+        row.operator(ids.TOGGLE_SCENE, icon="FILE_REFRESH")
+        row.operator_menu_enum(ids.FOCUS_BODY, "body", text="Focus", icon="VIEW_CAMERA")
+        if "gl_universe_days_per_frame" in context.scene and context.scene.get("gl_universe_preset") == "solar_system":
+            self.layout.operator(ids.JUMP_TO_DATE, icon="NEXT_KEYFRAME")
+
+
+class GLU_PT_lighting(_Panel, bpy.types.Panel):
+    bl_idname = "GLU_PT_lighting"
+    bl_label = "Lighting"
+    bl_parent_id = "GLU_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return hasattr(context.scene, "gl_universe")
+
+    def draw(self, context):
+        g = context.scene.gl_universe
+        col = self.layout.column()
+        col.prop(g, "shading_model", expand=True)
+        col.prop(g, "global_ambient")
+        col.prop(g, "light_ambient")
+        col.prop(g, "light_color")
+        att = col.column(align=True)
+        att.label(text="Attenuation 1 / (kc + kl d + kq d\u00b2)")
+        att.prop(g, "kc")
+        att.prop(g, "kl")
+        att.prop(g, "kq")
+        ob = context.object
+        if ob is not None and ob.get("gl_universe_default_material"):
+            box = self.layout.box()
+            box.label(text=f"Material: {ob.gl_universe.body}")
+            for key in ("emissive", "ambient", "diffuse", "specular", "shininess"):
+                box.prop(ob.gl_universe, key)
+            box.operator(ids.RESET_MATERIAL, icon="LOOP_BACK")
+
+
+class GLU_PT_viewport(_Panel, bpy.types.Panel):
+    bl_idname = "GLU_PT_viewport"
+    bl_label = "Viewport"
+    bl_parent_id = "GLU_PT_main"
+
+    def draw(self, context):
+        on = viewport.is_enabled()
+        self.layout.operator(ids.TOGGLE_VIEWPORT, text="Stop Drawing" if on else "Draw with GL-Universe",
+                             icon="HIDE_OFF" if on else "HIDE_ON", depress=on)
+        if viewport.last_error():
+            self.layout.label(text=viewport.last_error(), icon="ERROR")
+        self.layout.label(text="Fly: Shift+` (WASD, Q/E, Shift faster)", icon="INFO")
+
+
+class GLU_PT_render(_Panel, bpy.types.Panel):
+    bl_idname = "GLU_PT_render"
+    bl_label = "Render"
+    bl_parent_id = "GLU_PT_main"
+
+    def draw(self, context):
+        self.layout.prop(context.scene.render, "filepath", text="Output")
+        self.layout.operator(ids.RENDER_ANIMATION, icon="RENDER_ANIMATION")
+
+
+CLASSES = (GLU_PT_main, GLU_PT_lighting, GLU_PT_viewport, GLU_PT_render)
+register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -1,0 +1,203 @@
+"""Operators through bpy.ops, registration cycles, preferences, property limits, viewport handler."""
+import tempfile
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.bpy
+
+
+@pytest.fixture
+def addon():
+    import bpy
+    from gluniverse_addon import registration
+    registration.register()
+    yield bpy
+    registration.unregister()
+
+
+def _view3d_override(bpy):
+    window = bpy.context.window
+    area = next(a for a in window.screen.areas if a.type == "VIEW_3D")
+    region = next(r for r in area.regions if r.type == "WINDOW")
+    return bpy.context.temp_override(window=window, area=area, region=region)
+
+
+def test_build_operator_builds_and_switches_the_window(addon):
+    bpy = addon
+    bpy.context.scene.gl_universe_build.preset = "solar_system"
+    bpy.context.scene.gl_universe_build.frame_end = 50
+    assert bpy.ops.glu.build_scene() == {"FINISHED"}
+    assert bpy.context.window.scene.get("gl_universe_preset") == "solar_system"
+    assert bpy.context.window.scene.gl_universe_build.frame_end == 50
+    assert "Neptune" in bpy.data.objects
+
+
+def test_build_operator_reports_bad_settings(addon):
+    bpy = addon
+    s = bpy.context.scene.gl_universe_build
+    s.preset, s.date = "solar_system", "not a date"
+    before = len(bpy.data.objects)
+    with pytest.raises(RuntimeError, match="date"):
+        bpy.ops.glu.build_scene()          # Blender turns the ERROR report into RuntimeError here
+    assert len(bpy.data.objects) == before
+
+
+def test_toggle_switches_between_the_2016_scenes(addon):
+    bpy = addon
+    bpy.ops.glu.build_scene(preset="heliocentric")
+    assert bpy.context.window.scene.get("gl_universe_preset") == "heliocentric"
+    bpy.ops.glu.toggle_scene()
+    assert bpy.context.window.scene.get("gl_universe_preset") == "geocentric"
+    bpy.ops.glu.toggle_scene()
+    assert bpy.context.window.scene.get("gl_universe_preset") == "heliocentric"
+
+
+def test_focus_follows_the_body(addon):
+    bpy = addon
+    bpy.ops.glu.build_scene(preset="heliocentric")
+    scene = bpy.context.window.scene
+    assert bpy.ops.glu.focus_body(body="Jupiter") == {"FINISHED"}
+    assert scene.camera.parent.name == "Jupiter System"
+    scene.frame_set(100)
+    cam = scene.camera.matrix_world.translation
+    jup = bpy.data.objects["Jupiter"].matrix_world.translation
+    assert (cam - jup).length == pytest.approx(6 * 5.0, rel=1e-4)   # six radii away, at any frame
+
+
+def test_jump_to_date(addon):
+    bpy = addon
+    s = bpy.context.scene.gl_universe_build
+    s.preset, s.date, s.days_per_frame, s.frame_end = "solar_system", "2024-01-01T00:00:00Z", 1.0, 400
+    bpy.ops.glu.build_scene()
+    scene = bpy.context.window.scene
+    bpy.ops.glu.jump_to_date(date="2024-02-01T00:00:00Z")
+    assert scene.frame_current == 32
+    with pytest.raises(RuntimeError, match="outside"):
+        bpy.ops.glu.jump_to_date(date="2030-01-01T00:00:00Z")
+
+
+def test_reset_material(addon):
+    bpy = addon
+    bpy.ops.glu.build_scene(preset="heliocentric")
+    earth = bpy.data.objects["Earth"]
+    earth.gl_universe.shininess = 3.0
+    with bpy.context.temp_override(object=earth, active_object=earth):
+        assert bpy.ops.glu.reset_material() == {"FINISHED"}
+    assert earth.gl_universe.shininess == 50.0
+
+
+def test_operators_support_undo(addon):
+    """Blender keeps no undo stack in background mode, so undo itself cannot run headless;
+    what can be checked is that every data-changing operator registers for it."""
+    bpy = addon
+    for name in ("build_scene", "toggle_scene", "focus_body", "jump_to_date", "reset_material", "date_now"):
+        cls = next(c for c in bpy.types.Operator.__subclasses__() if getattr(c, "bl_idname", "") == f"glu.{name}")
+        assert {"REGISTER", "UNDO"} <= cls.bl_options
+
+
+def test_property_limits_clamp_out_of_range_values(addon):
+    bpy = addon
+    bpy.ops.glu.build_scene(preset="geocentric")
+    g = bpy.data.objects["Earth"].gl_universe
+    g.shininess = 1e6
+    assert g.shininess == 4096.0
+    g.shininess = -3
+    assert g.shininess == 0.0
+    sg = bpy.context.window.scene.gl_universe
+    sg.kc = -1.0
+    assert sg.kc == 0.0
+    bpy.context.scene.gl_universe_build.tolerance_px = 0.0
+    assert bpy.context.scene.gl_universe_build.tolerance_px == pytest.approx(0.01)
+
+
+def test_preferences_defaults_without_installation(addon):
+    from gluniverse_addon.ui import preferences
+    p = preferences.get()
+    assert (p.default_preset, p.texture_resolution, p.viewport_on_start) == ("heliocentric", "2048", False)
+
+
+def test_toggle_key_does_not_clash_with_blender_defaults(addon):
+    bpy = addon
+    from gluniverse_addon.ui import ids
+    default = bpy.context.window_manager.keyconfigs.default
+    clashes = [(km.name, kmi.idname) for km in default.keymaps for kmi in km.keymap_items
+               if kmi.type == ids.TOGGLE_SCENE_KEY and not (kmi.ctrl or kmi.shift or kmi.alt or kmi.oskey)]
+    assert clashes == []
+    addon_kc = bpy.context.window_manager.keyconfigs.addon
+    ours = [kmi for km in addon_kc.keymaps for kmi in km.keymap_items if kmi.idname == ids.TOGGLE_SCENE]
+    assert len(ours) == 1 and ours[0].type == ids.TOGGLE_SCENE_KEY
+
+
+def test_enable_disable_100_times_leaves_nothing_behind():
+    import bpy
+    from gluniverse_addon import registration
+    from gluniverse_addon.draw import viewport
+    for _ in range(100):
+        registration.register()
+        viewport.add()
+        registration.unregister()
+    assert not registration.is_registered()
+    assert not viewport.is_enabled()
+    assert not hasattr(bpy.types.Scene, "gl_universe_build")
+    assert not any(getattr(h, "__module__", "").startswith("gluniverse_addon") for h in bpy.app.handlers.load_post)
+    kc = bpy.context.window_manager.keyconfigs.addon
+    assert not [kmi for km in kc.keymaps for kmi in km.keymap_items if kmi.idname.startswith("glu.")]
+    assert not any(getattr(c, "bl_idname", "") == "GL_UNIVERSE" and c.is_registered
+                   for c in bpy.types.RenderEngine.__subclasses__())
+
+
+@pytest.mark.gpu
+def test_viewport_handler_lifecycle(addon, gpu_ready):
+    bpy = addon
+    import numpy as np
+    from gluniverse_addon.draw import viewport
+    bpy.ops.glu.build_scene(preset="heliocentric")
+    scene = bpy.context.window.scene
+    earth = bpy.data.objects["Earth"]
+    earth.display_type = "WIRE"                             # a user choice to be restored
+    viewport.enable(scene)
+    first = viewport._handle
+    viewport.add()
+    assert viewport._handle is first and earth.display_type == "BOUNDS"
+    # What the handler draws, into an offscreen with a given view (the region's matrices).
+    import gpu
+    with _view3d_override(bpy):
+        assert bpy.context.region_data is not None
+        off = gpu.types.GPUOffScreen(64, 36, format="RGBA32F")
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0, 0, 0, 0), depth=1.0)
+            viewport.draw_callback()
+            px = np.asarray(fb.read_color(0, 0, 64, 36, 4, 0, "FLOAT").to_list(), dtype=np.float32)
+        off.free()
+    assert viewport.last_error() is None
+    assert px.size == 64 * 36 * 4
+    # A file saved with the handler on gets it back on load; one without does not.
+    with tempfile.TemporaryDirectory() as tmp:
+        path = str(Path(tmp) / "on.blend")
+        bpy.ops.wm.save_as_mainfile(filepath=path)
+        viewport.remove()
+        bpy.ops.wm.open_mainfile(filepath=path)
+        assert viewport.is_enabled()
+        viewport.disable(bpy.context.scene)
+        assert not viewport.is_enabled()
+        assert bpy.data.objects["Earth"].display_type == "WIRE"
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        assert not viewport.is_enabled()
+
+
+@pytest.mark.gpu
+def test_callback_error_is_reported_once_and_turns_the_handler_off(addon, gpu_ready, monkeypatch):
+    bpy = addon
+    from gluniverse_addon.draw import scene_draw, viewport
+    bpy.ops.glu.build_scene(preset="geocentric")
+    viewport.enable(bpy.context.window.scene)
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("shader compile error (simulated)")
+    monkeypatch.setattr(scene_draw, "draw_scene", broken)
+    with _view3d_override(bpy):
+        viewport.draw_callback()                          # must not raise
+    assert "simulated" in viewport.last_error()
+    viewport.remove()
