@@ -18,10 +18,17 @@ def register():
         return
     import bpy
     from .build import props
-    for module in _modules():
-        if module is props and hasattr(bpy.types.Object, "gl_universe"):
-            continue              # a script registered them already (build.props.ensure_registered)
-        module.register()
+    done = []
+    try:
+        for module in _modules():
+            if module is props and hasattr(bpy.types.Object, "gl_universe"):
+                continue          # a script registered them already (build.props.ensure_registered)
+            module.register()
+            done.append(module)
+    except Exception:
+        for module in reversed(done):   # all or nothing: never leave half an add-on behind
+            module.unregister()
+        raise
     _registered = True
 
 

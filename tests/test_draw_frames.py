@@ -23,10 +23,6 @@ def close_up(scene, body, offset, frame):
 @pytest.fixture
 def helio(gpu_ready):
     from gluniverse_addon.build import build_scene
-    from gluniverse_addon.draw import engine
-    if not any(getattr(c, "bl_idname", "") == "GL_UNIVERSE" and c.is_registered
-               for c in __import__("bpy").types.RenderEngine.__subclasses__()):
-        engine.register()
     return build_scene("heliocentric", textures=False, segments=128, rings=64)
 
 
