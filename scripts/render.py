@@ -53,7 +53,8 @@ def parser():
     p.add_argument("--scale", choices=("classic", "compressed", "true"), default=None)
     p.add_argument("--days-per-frame", type=float, default=None)
     p.add_argument("--camera", default="default",
-                   help="'default' (the preset's camera) or the name of a body to frame")
+                   help="'default' (the preset's camera), 'top' (looking down on the ecliptic) "
+                        "or the name of a body to frame and follow")
     p.add_argument("--no-textures", action="store_true", help="flat white textures")
     p.add_argument("--out", default="renders")
     p.add_argument("--skip-existing", action="store_true")
@@ -76,19 +77,24 @@ def _engine_id(bpy, name):
     return "BLENDER_EEVEE_NEXT" if "BLENDER_EEVEE_NEXT" in items else "BLENDER_EEVEE"
 
 
+def _top_view(scene):
+    """Look straight down on the ecliptic from above, framing what the default camera frames."""
+    cam = scene.camera
+    distance = cam.matrix_world.translation.length
+    cam.parent = None
+    cam.location = (0.0, 0.0, distance)
+    cam.rotation_euler = (0.0, 0.0, 0.0)
+
+
 def _aim_camera(scene, body_name):
-    from mathutils import Vector
     from gluniverse_addon.build.scene import body_objects
     objs = body_objects(scene)
     if body_name not in objs:
         raise SystemExit(f"--camera: no body {body_name!r} in this scene (have: {', '.join(sorted(objs))})")
-    target = objs[body_name].matrix_world.translation
-    radius = max(objs[body_name].dimensions) / 2
-    cam = scene.camera
-    offset = Vector((0.0, -1.0, 0.35)).normalized() * radius * 6.0
-    cam.location = target + offset
-    cam.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
-    cam.data.clip_start = radius * 0.01
+    import bpy
+    result = bpy.ops.glu.focus_body(body=body_name)       # aims and follows, as in the add-on
+    if result != {"FINISHED"}:
+        raise SystemExit(f"--camera: could not focus {body_name}")
 
 
 def main(argv=None):
@@ -123,7 +129,9 @@ def main(argv=None):
     window = bpy.context.window
     if window is not None:
         window.scene = scene
-    if args.camera != "default":
+    if args.camera == "top":
+        _top_view(scene)
+    elif args.camera != "default":
         _aim_camera(scene, args.camera)
     if args.engine == "gl":
         gpu_context.ensure()

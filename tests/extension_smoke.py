@@ -16,7 +16,9 @@ def engine_registered():
 
 
 assert hasattr(bpy.types.Object, "gl_universe") and engine_registered()
-for _ in range(3):
+prefs = bpy.context.preferences.addons[module].preferences
+assert (prefs.default_preset, prefs.texture_resolution, prefs.viewport_on_start) == ("heliocentric", "2048", False)
+for _ in range(100):
     addon_utils.disable(module, default_set=True)
     assert not hasattr(bpy.types.Object, "gl_universe"), "properties left behind"
     assert not engine_registered(), "engine left behind"
@@ -31,4 +33,10 @@ bpy.context.window.scene = scene
 bpy.ops.render.render(scene=scene.name)
 img = bpy.data.images["Render Result"]
 assert img is not None
+addon_utils.disable(module, default_set=True)
+repo_index = next(i for i, r in enumerate(bpy.context.preferences.extensions.repos) if r.module == "user_default")
+res = bpy.ops.extensions.package_uninstall(repo_index=repo_index, pkg_id="gl_universe")
+assert res == {"FINISHED"}, res
+assert module not in bpy.context.preferences.addons
+assert not hasattr(bpy.types.Object, "gl_universe")
 print("EXTENSION-OK", mod.__name__)

@@ -159,3 +159,20 @@ def test_uv_sphere_mesh(bpy_mod):
     g /= np.linalg.norm(g, axis=1, keepdims=True)
     np.testing.assert_allclose(np.sum(g * nor, axis=1), 1.0, atol=1e-5)
     assert uv.min() >= 0 and uv.max() <= 1
+
+
+@pytest.mark.parametrize("body", ["Earth", "Mars", "Jupiter", "Uranus", "Moon"])
+def test_orientation_at_the_date_matches_iau(bpy_mod, body):
+    """The mesh's x axis (texture longitude 0) and pole follow core.rotation.orientation."""
+    from gluniverse_addon.build import build_scene, frame_to_jd
+    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.core import rotation
+    scene = build_scene("solar_system", days_per_frame=0.05, frame_end=100, textures=False)
+    ob = body_objects(scene)[body]
+    for frame in (1, 37, 100):
+        m = np.array(evaluated(scene, ob, frame).to_3x3())
+        m /= np.linalg.norm(m, axis=0, keepdims=True)              # remove the scale
+        want = rotation.orientation(body, frame_to_jd(scene, frame))
+        # spin keys are linear in W from the start date: the Moon's periodic terms drift slowly
+        tol = 2e-3 if body == "Moon" else 2e-4
+        np.testing.assert_allclose(m, want, atol=tol)

@@ -264,6 +264,24 @@ def _solar_positions(o, name, frames):
     return scale.heliocentric(helio, o["scale"])
 
 
+MOON_SIDEREAL_DAYS = 27.321661
+
+
+def _segments_guess(name, trajectory, o, budget):
+    """Key count that a circle of this radius and period needs for `budget` (the planner refines it)."""
+    if name == "Moon":
+        period = MOON_SIDEREAL_DAYS
+    else:
+        orbit = bodies.get(name).orbit
+        period = 36525.0 * 360.0 / orbit["t1_rates"][3] if orbit and orbit.get("model") == "kepler" else 365.25
+    radius = float(np.linalg.norm(trajectory(np.array([float(o["frame_start"])]))[0]))
+    span_days = (o["frame_end"] - o["frame_start"]) * o["days_per_frame"]
+    if radius <= budget:
+        return 8
+    per_orbit = 1.25 * math.pi / math.sqrt(2.0 * budget / radius)   # chord sagitta of a circle, 25 % margin
+    return max(8, int(math.ceil(per_orbit * span_days / period)))
+
+
 def _build_solar_system(b):
     o = b.o
     extent = scale.heliocentric(np.array([49.0 * scale.AU_KM, 0, 0]), o["scale"])[0] if o["scale"] != "true" \
@@ -292,7 +310,9 @@ def _build_solar_system(b):
                 M0 = math.radians((el[3] - el[4]) + (rt[3] - rt[4]) * T)
                 ellipse = dict(eccentricity=float(el[1]), mean_anomaly0=M0,
                                rate=math.radians(rt[3] - rt[4]) / 36525 * days_per_frame)
-            b.path(system, lambda f, n=name: _solar_positions(o, n, f), budget, **ellipse)
+            trajectory = (lambda f, n=name: _solar_positions(o, n, f))
+            ellipse["initial_segments"] = _segments_guess(name, trajectory, o, budget)
+            b.path(system, trajectory, budget, **ellipse)
         axis = b.obj(f"{name} Axis", parent=system)
         R = rotation.orientation(name, o["jd_tdb"])
         w = rotation.elements(name, o["jd_tdb"])[2][0]

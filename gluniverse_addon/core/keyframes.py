@@ -17,7 +17,7 @@ import numpy as np
 
 from .kepler import solve
 
-SAMPLES_PER_SEGMENT = 16
+SAMPLES_PER_SEGMENT = 5   # the error of a LINEAR segment on a smooth arc peaks mid-segment
 MAX_KEYS = 1_000_000
 
 
