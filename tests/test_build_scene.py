@@ -176,3 +176,31 @@ def test_orientation_at_the_date_matches_iau(bpy_mod, body):
         # spin keys are linear in W from the start date: the Moon's periodic terms drift slowly
         tol = 2e-3 if body == "Moon" else 2e-4
         np.testing.assert_allclose(m, want, atol=tol)
+
+
+def test_earth_texture_faces_the_sun_at_the_right_longitude(bpy_mod):
+    """At 2024-04-08 18:17 UTC the Sun stands over longitude -93.8 (GHA = 15 (UT - 12) + EoT,
+    EoT = -1.7 min that day), so the texture column under the Sun is u = (360 - 93.8) / 360."""
+    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.build.scene import body_objects
+    scene = build_scene("solar_system", date="2024-04-08T18:17:00Z", textures=False)
+    objs = body_objects(scene)
+    m = np.array(evaluated(scene, objs["Earth"], 1))
+    to_sun = np.array(evaluated(scene, objs["Sun"], 1).translation) - m[:3, 3]
+    axes = m[:3, :3] / np.linalg.norm(m[:3, :3], axis=0)
+    local = axes.T @ to_sun                          # the Sun in the Earth's body frame (u = 0 on +x)
+    lon = math.degrees(math.atan2(local[1], local[0]))
+    assert abs(lon - (-93.8)) < 0.5, lon
+
+
+def test_texture_longitude_zero_is_the_body_x_axis(bpy_mod):
+    """u = 0 on +x (the prime meridian), u = 0.25 on +y (90 E), v = 1 at the north pole (+z)."""
+    from gluniverse_addon.build import mesh
+    co, _, uv = mesh.mesh_arrays(mesh.uv_sphere_mesh("probe", 64, 32))
+    lon = np.degrees(np.arctan2(co[:, 1], co[:, 0])) % 360
+    lat = np.degrees(np.arcsin(np.clip(co[:, 2], -1, 1)))
+    body = np.abs(lat) < 80
+    u_expect = lon[body] / 360
+    du = np.abs((uv[body, 0] - u_expect + 0.5) % 1.0 - 0.5)
+    assert du.max() < 1e-5
+    np.testing.assert_allclose(uv[body, 1], (lat[body] + 90) / 180, atol=1e-5)

@@ -109,3 +109,14 @@ def test_true_scale_far_from_origin_does_not_jitter(gpu_ready):
     lit = near.max(axis=-1) > 10
     assert lit.sum() > 2000                           # Neptune fills part of the frame
     assert np.abs(far - near).max() <= 1
+
+
+def test_stars_are_visible_behind_the_bodies(gpu_ready):
+    from gluniverse_addon.build import build_scene
+    scene = build_scene("heliocentric", textures=True)
+    scene.frame_set(1)
+    gl = levels(gl_frame(scene, W, H))
+    _, index = reference_frame(scene, W, H)
+    sky = gl[index < 0].max(axis=-1)
+    assert np.count_nonzero(sky > 60) > 20          # individual stars stand out of the black
+    assert np.median(sky) < 30                      # ... against a dark sky

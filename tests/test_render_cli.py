@@ -32,6 +32,7 @@ def test_renders_frames_and_resumes(tmp_path):
 
 def test_blender_style_arguments_after_double_dash(tmp_path):
     r = run("--", "--preset", "solar_system", "--frames", "3", "--resolution", "64x36", "--camera", "Earth",
+            "--engine", "workbench",
             "--shading", "phong", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr[-3000:]
     assert (tmp_path / "frame_0003.png").exists()

@@ -201,3 +201,25 @@ def test_callback_error_is_reported_once_and_turns_the_handler_off(addon, gpu_re
         viewport.draw_callback()                          # must not raise
     assert "simulated" in viewport.last_error()
     viewport.remove()
+
+
+@pytest.mark.gpu
+def test_render_animation_operator_writes_frames(addon, gpu_ready, tmp_path):
+    bpy = addon
+    bpy.ops.glu.build_scene(preset="geocentric")
+    scene = bpy.context.window.scene
+    scene.frame_start, scene.frame_end = 1, 2
+    scene.render.resolution_x, scene.render.resolution_y = 64, 36
+    assert bpy.ops.glu.render_animation(directory=str(tmp_path) + "/") == {"FINISHED"}
+    assert sorted(p.name for p in tmp_path.glob("frame_*.png")) == ["frame_0001.png", "frame_0002.png"]
+    assert scene.render.engine == "GL_UNIVERSE"
+
+
+def test_build_uses_the_preferences_default_preset(addon, monkeypatch):
+    bpy = addon
+    from gluniverse_addon.ui import preferences
+    monkeypatch.setattr(preferences, "get", lambda context=None: type(
+        "P", (), {"default_preset": "geocentric", "texture_resolution": "2048", "viewport_on_start": False})())
+    assert not bpy.context.scene.gl_universe_build.is_property_set("preset")
+    bpy.ops.glu.build_scene()
+    assert bpy.context.window.scene.get("gl_universe_preset") == "geocentric"

@@ -9,17 +9,27 @@ _HERE = Path(__file__).resolve().parent.parent
 TEXTURE_DIRS = (_HERE / "textures", _HERE.parent / "textures")   # installed zip, then checkout
 
 
-def texture_path(file_name):
+SHIPPED_SIZE = 2048
+
+
+def texture_path(file_name, size=SHIPPED_SIZE):
+    """The map file: textures/<size>/<file> for a non-shipped size, else textures/<file>."""
     for folder in TEXTURE_DIRS:
-        path = folder / file_name
+        path = folder / file_name if size == SHIPPED_SIZE else folder / str(size) / file_name
         if path.is_file():
             return path
+    if size != SHIPPED_SIZE:
+        shipped = texture_path(file_name)
+        if shipped is not None:
+            warnings.warn(f"GL-Universe: no {size}-wide {file_name} (make it with scripts/make_textures.py "
+                          f"--size {size} --out textures/{size}); using the {SHIPPED_SIZE}-wide one")
+        return shipped
     return None
 
 
-def load_image(file_name, body):
+def load_image(file_name, body, size=SHIPPED_SIZE):
     """The body's texture image, or None (with a warning) if the file is missing or unreadable."""
-    path = texture_path(file_name)
+    path = texture_path(file_name, size)
     if path is None:
         warnings.warn(f"GL-Universe: texture {file_name!r} for {body} not found; using a flat colour")
         return None

@@ -6,6 +6,7 @@ from ..core import bodies, scale, sphere, timescale
 PRESETS = ("geocentric", "heliocentric", "solar_system")
 DEFAULT_DATE = "2024-04-08T18:17:00Z"     # the total solar eclipse over North America
 MAX_FRAME = 1_048_574                      # Blender's frame limit
+TEXTURE_SIZES = (1024, 2048, 4096, 8192)   # map widths; 2048 ships, others from make_textures.py
 
 
 def _int(name, value, lo, hi):
@@ -32,7 +33,7 @@ def validate(preset, options):
     if preset not in PRESETS:
         raise ValueError(f"preset: must be one of {PRESETS}, got {preset!r}")
     known = {"date", "days_per_frame", "frame_start", "frame_end", "scale", "focus", "segments",
-             "rings", "tolerance_px", "textures", "fps"}
+             "rings", "tolerance_px", "textures", "texture_size", "fps"}
     unknown = sorted(set(options) - known)
     if unknown:
         raise ValueError(f"{unknown[0]}: unknown option (known: {', '.join(sorted(known))})")
@@ -63,6 +64,10 @@ def validate(preset, options):
     if not isinstance(textures, bool):
         raise ValueError(f"textures: must be True or False, got {textures!r}")
     out["textures"] = textures
+    size = o.get("texture_size", 2048)
+    if size not in TEXTURE_SIZES:
+        raise ValueError(f"texture_size: must be one of {TEXTURE_SIZES}, got {size!r}")
+    out["texture_size"] = int(size)
     last_jd = out["jd_tdb"] + (out["frame_end"] - out["frame_start"]) * out["days_per_frame"]
     from ..core import ephemeris
     lo, hi = ephemeris.TABLE2_RANGE

@@ -155,7 +155,7 @@ class _Builder:
         ob = self.obj(name, me, parent, location)
         image = None
         if self.o["textures"] and texture:
-            image = materials.load_image(texture, name)
+            image = materials.load_image(texture, name, self.o["texture_size"])
         # textures=False: flat white bodies (for comparisons); the sky keeps its dark flat colour.
         colour = tuple(flat) if self.o["textures"] or role == "STARS" else (1.0, 1.0, 1.0)
         emissive = role in ("SUN", "STARS")
@@ -258,10 +258,9 @@ def _solar_positions(o, name, frames):
     if name == "Moon":
         geo = ephemeris.position("Moon", jd, center="earth")
         return scale.satellite(geo, bodies.get("Earth").radius_equatorial_km, o["scale"])
-    helio = ephemeris.position(name, jd)
     if o["scale"] == "true":
-        return (helio - ephemeris.position(o["focus"], jd)) / scale.TRUE_KM_PER_UNIT
-    return scale.heliocentric(helio, o["scale"])
+        return ephemeris.relative_to(name, o["focus"], jd) / scale.TRUE_KM_PER_UNIT
+    return scale.heliocentric(ephemeris.position(name, jd), o["scale"])
 
 
 MOON_SIDEREAL_DAYS = 27.321661
@@ -352,6 +351,7 @@ def build_scene(preset, **options) -> "bpy.types.Scene":
     scene.frame_start, scene.frame_end = opts["frame_start"], opts["frame_end"]
     scene.render.fps, scene.render.fps_base = opts["fps"], 1.0
     scene.render.resolution_x, scene.render.resolution_y = 1280, 720
+    scene.view_settings.view_transform = "Standard"   # GL_UNIVERSE frames: plain sRGB of linear light
     scene.gl_universe.preset = preset
     b = _Builder(scene, coll, opts)
     if preset == "solar_system":

@@ -161,3 +161,11 @@ def position(body, jd_tdb, center="sun", model="auto"):
         if center == "earth":
             pos = pos - heliocentric("Earth", flat, model)
     return pos[0] if jd.ndim == 0 else pos
+
+
+def relative_to(body, focus, jd_tdb, model="auto"):
+    """Position of `body` relative to any `focus` body, km, float64 (true-scale scenes put the
+    focus at the origin so that float32 storage near it keeps metre-level precision)."""
+    if focus not in bodies.BODY_NAMES:
+        raise ValueError(f"focus: unknown body {focus!r} (known: {', '.join(bodies.BODY_NAMES)})")
+    return position(body, jd_tdb, model=model) - position(focus, jd_tdb, model=model)

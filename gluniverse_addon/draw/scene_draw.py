@@ -93,6 +93,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     light_ubo = _ubos.get("light", light_block)
 
     lit, unlit = lit_shader(), unlit_shader()
+    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)
     gpu.state.blend_set("NONE")
@@ -122,10 +123,11 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
                 if ob.get("gl_universe_unlit_only"):
                     continue
             _draw_body(lit, ob, mv, proj, light_ubo, encode_srgb, name)
-    finally:
+    finally:                                  # give Blender back the state it had
         gpu.state.face_culling_set("NONE")
-        gpu.state.depth_test_set("NONE")
-        gpu.state.depth_mask_set(False)
+        gpu.state.depth_test_set(saved[0])
+        gpu.state.depth_mask_set(saved[1])
+        gpu.state.blend_set(saved[2])
 
 
 def _draw_body(shader, ob, model_view, projection, light_ubo, encode_srgb, key):

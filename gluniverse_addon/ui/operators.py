@@ -27,7 +27,9 @@ class GLU_OT_build_scene(bpy.types.Operator):
 
     def execute(self, context):
         settings = context.scene.gl_universe_build
-        preset = self.preset or settings.preset
+        prefs = preferences.get(context)
+        # A scene whose preset was never chosen builds the preferences' default preset.
+        preset = self.preset or (settings.preset if settings.is_property_set("preset") else prefs.default_preset)
         wm = context.window_manager
         wm.progress_begin(0, 3)
         try:
@@ -35,6 +37,7 @@ class GLU_OT_build_scene(bpy.types.Operator):
             options = settings.options()
             if preset != settings.preset:
                 options = {k: v for k, v in options.items() if k in ("frame_start", "frame_end", "textures")}
+            options["texture_size"] = int(prefs.texture_resolution)
             built = scene_build.build_scene(preset, **options)
             wm.progress_update(2)
             for key in settings.bl_rna.properties.keys():
@@ -42,7 +45,7 @@ class GLU_OT_build_scene(bpy.types.Operator):
                     setattr(built.gl_universe_build, key, getattr(settings, key))
             built.gl_universe_build.preset = preset
             _switch_window(context, built)
-            if preferences.get(context).viewport_on_start:
+            if prefs.viewport_on_start:
                 viewport.enable(built)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))

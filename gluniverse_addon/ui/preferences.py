@@ -14,7 +14,8 @@ class GLU_AP_preferences(bpy.types.AddonPreferences):
     texture_resolution: EnumProperty(
         name="Texture Resolution", default=DEFAULTS["texture_resolution"],
         items=[("2048", "2048 x 1024", "The shipped textures"),
-               ("8192", "8192 x 4096", "Regenerate with scripts/make_textures.py --size 8192")])
+               ("8192", "8192 x 4096", "Made by scripts/make_textures.py --size 8192 --out textures/8192; "
+                "falls back to 2048 with a warning when missing")])
     viewport_on_start: BoolProperty(name="Draw in Viewport After Building", default=DEFAULTS["viewport_on_start"],
                                     description="Turn the GL-Universe viewport drawing on after each build")
 
