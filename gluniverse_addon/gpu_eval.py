@@ -16,17 +16,6 @@ MAX_WIDTH = 2048
 MAX_SAMPLES = MAX_WIDTH * 2048
 
 
-def _samples(name, value, n=None):
-    a = np.asarray(value, dtype=np.float64)
-    if a.ndim != 2 or a.shape[1] != 3:
-        raise ValueError(f"{name}: expected an array of shape (n, 3), got {a.shape}")
-    if n is not None and a.shape[0] != n:
-        raise ValueError(f"{name}: has {a.shape[0]} rows but P has {n}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name}: every value must be finite")
-    return a
-
-
 def _texture(rows, width, height):
     import gpu
     data = np.zeros((width * height, 4), dtype=np.float32)
@@ -37,12 +26,8 @@ def _texture(rows, width, height):
 
 def shade(P, N, T, *, eye, light, material, global_ambient, model="blinn"):
     """GPU colour of each sample, (n, 3) float64 (float32 values), linear RGB, unclamped."""
-    P = _samples("P", P)
+    P, N, T = params.check_samples(P, N, T)
     n = P.shape[0]
-    N = _samples("N", N, n)
-    T = _samples("T", T, n)
-    if np.any(T < 0):
-        raise ValueError("T: texture colours must be in [0, inf)")
     light_block = params.pack_light(light, global_ambient, model, eye)
     material_block = params.pack_material(material)
     eye = np.asarray(eye, dtype=np.float64)

@@ -37,6 +37,15 @@ class Report:
     def __init__(self):
         self.sections, self.plots, self.headline = [], [], {}
 
+    def figure(self, file_name, xlabel, ylabel):
+        """A new 5 x 3 inch plot saved as docs/<file_name> with the report."""
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(5, 3))
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        self.plots.append((file_name, fig))
+        return ax
+
     def table(self, title, intro, header, rows, choice):
         lines = [f"## {title}", "", intro, "", "| " + " | ".join(header) + " |",
                  "|" + "---|" * len(header)]
@@ -83,15 +92,10 @@ def bench_lighting(rep, quick, plot):
               "the GPU path for drawing (it is what users see); the reference only for checking. The error stays "
               "a fraction of the tolerance for every shininess, so no precision mode is needed.")
     if plot:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(5, 3))
+        ax = rep.figure("bench_lighting.png", "shininess alpha", "worst error / tolerance")
         for model, pts in series.items():
             ax.semilogx(*zip(*pts), marker="o", label=model)
-        ax.set_xlabel("shininess alpha")
-        ax.set_ylabel("worst error / tolerance")
         ax.legend()
-        fig.tight_layout()
-        rep.plots.append(("bench_lighting.png", fig))
 
 
 # ----------------------------------------------------------------------------- Kepler
@@ -157,15 +161,10 @@ def bench_kepler(rep, quick, plot):
               "Markley + one careful Newton step: the only one that meets 1e-15 rad in the corner "
               "e -> 1, M -> 0 (naive Newton stalls or overshoots there) at a fixed cost.")
     if plot:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(5, 3))
+        ax = rep.figure("bench_kepler.png", "ns per solve", "max error (rad)")
         for name, label, ns, worst in pts:
             ax.loglog(ns, max(worst, 1e-17), "o" if "typical" in label else "s", label=f"{name[:22]} / {label[:8]}")
-        ax.set_xlabel("ns per solve")
-        ax.set_ylabel("max error (rad)")
         ax.legend(fontsize=6)
-        fig.tight_layout()
-        rep.plots.append(("bench_kepler.png", fig))
 
 
 # ----------------------------------------------------------------------------- positions
@@ -212,15 +211,10 @@ def bench_positions(rep, quick, plot):
               "(0.5 px = about 0.05 degrees = 180 arcsec), and the Moon within 30 arcsec so eclipses happen on the "
               "right day; a Kepler Moon is off by degrees.")
     if plot:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(5, 3))
+        ax = rep.figure("bench_positions.png", "us per position", "max error (arcsec)")
         for name, us, err in pts:
             ax.loglog(us, err, "o")
             ax.annotate(name, (us, err), fontsize=6)
-        ax.set_xlabel("us per position")
-        ax.set_ylabel("max error (arcsec)")
-        fig.tight_layout()
-        rep.plots.append(("bench_positions.png", fig))
 
 
 # ----------------------------------------------------------------------------- keyframes
@@ -333,16 +327,11 @@ def bench_keyframes(rep, quick, plot):
               f"the calls; bulk writes of planned keys are {t_same / max(t_bulk, 1e-9):.0f}x faster than "
               "keyframe_insert for the same keys.")
     if plot:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(5, 3))
+        ax = rep.figure("bench_keyframes.png", "budget (fraction of a)", "keys per orbit")
         for e, pts in curves.items():
             ax.loglog([p[2] for p in pts], [p[0] for p in pts], "o-", label=f"uniform in E, e={e}")
             ax.loglog([p[2] for p in pts], [p[1] for p in pts], "s--", label=f"uniform in t, e={e}")
-        ax.set_xlabel("budget (fraction of a)")
-        ax.set_ylabel("keys per orbit")
         ax.legend(fontsize=6)
-        fig.tight_layout()
-        rep.plots.append(("bench_keyframes.png", fig))
 
 
 # ----------------------------------------------------------------------------- tessellation + rendering
@@ -374,16 +363,11 @@ def bench_tessellation(rep, quick, plot):
               "(S >= pi sqrt(2 R)), never below the 2016 32 x 32: 60 x 32 for the heliocentric scene; the frame "
               "time barely moves with the mesh on llvmpipe, the error falls as 1/S^2.")
     if plot:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(5, 3))
+        ax = rep.figure("bench_tessellation.png", "segments", "silhouette error (px)")
         ax.loglog([p[0] for p in pts], [100 * p[1] for p in pts], "o-", label="R = 100 px")
         ax.loglog([p[0] for p in pts], [500 * p[1] for p in pts], "s-", label="R = 500 px")
         ax.axhline(0.5, color="grey", lw=0.8)
-        ax.set_xlabel("segments")
-        ax.set_ylabel("silhouette error (px)")
         ax.legend()
-        fig.tight_layout()
-        rep.plots.append(("bench_tessellation.png", fig))
 
 
 def bench_rendering(rep, quick, plot):
@@ -419,12 +403,8 @@ def bench_rendering(rep, quick, plot):
               "GL_UNIVERSE for the report's lighting; EEVEE and Cycles remain available through the node "
               "materials the builder also makes.")
     if plot:
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(5, 3))
+        ax = rep.figure("bench_rendering.png", "engine", "frames / s")
         ax.bar(list(fps), list(fps.values()))
-        ax.set_ylabel("frames / s")
-        fig.tight_layout()
-        rep.plots.append(("bench_rendering.png", fig))
 
 
 # ----------------------------------------------------------------------------- report
@@ -483,6 +463,7 @@ def main(argv=None):
         print(f"{bench.__name__}: {time.perf_counter() - t:.1f} s", flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
     for name, fig in rep.plots:
+        fig.tight_layout()
         fig.savefig(args.out / name, dpi=110)
     plots = "\n".join(f"![{n}]({n})" for n, _ in rep.plots)
     mode = "quick" if args.quick else "full"

@@ -302,8 +302,9 @@ def _build_solar_system(b):
         if name != "Sun" or (o["scale"] == "true" and o["focus"] != "Sun"):
             ellipse = {}
             orbit = body.orbit
-            # Keys uniform in eccentric anomaly where the path is a heliocentric ellipse.
-            if orbit and orbit.get("model") == "kepler" and (o["scale"] == "true" and o["focus"] == "Sun"):
+            # Keys uniform in eccentric anomaly where the path is a heliocentric ellipse (or its
+            # compressed image, which keeps the ellipse's crowding near perihelion).
+            if orbit and orbit.get("model") == "kepler" and o["focus"] == "Sun":
                 T = (o["jd_tdb"] - 2451545.0) / 36525
                 el, rt = np.array(orbit["t1"]), np.array(orbit["t1_rates"])
                 M0 = math.radians((el[3] - el[4]) + (rt[3] - rt[4]) * T)

@@ -40,6 +40,25 @@ def _field(mapping, owner, key):
         raise ValueError(f"{owner}.{key}: missing") from None
 
 
+def check_samples(P, N, T):
+    """Per-sample inputs as float64 (n, 3) arrays: finite, matching rows, texture colours >= 0."""
+    out = []
+    n = None
+    for name, value in (("P", P), ("N", N), ("T", T)):
+        a = np.asarray(value, dtype=np.float64)
+        if a.ndim != 2 or a.shape[1] != 3:
+            raise ValueError(f"{name}: expected an array of shape (n, 3), got {a.shape}")
+        if n is not None and a.shape[0] != n:
+            raise ValueError(f"{name}: has {a.shape[0]} rows but P has {n}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name}: every value must be finite")
+        n = a.shape[0]
+        out.append(a)
+    if np.any(out[2] < 0):
+        raise ValueError("T: texture colours must be in [0, inf)")
+    return out
+
+
 def check_light(light):
     """Validated copy of a light dict (position, ambient, color, kc, kl, kq, directional)."""
     out = {
