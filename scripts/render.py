@@ -160,7 +160,24 @@ def main(argv=None):
     return 0
 
 
-if __name__ == "__main__":
-    code = main()
+def _finish(code):
+    """Exit with `code`.  As a bpy module, skip interpreter finalisation: the bpy modules of
+    Blender 4.2 crash there once an operator class is registered (4.5 can hang), after every frame
+    is already on disk.  Inside a Blender binary, Blender itself exits."""
+    import bpy
+    if not bpy.app.binary_path:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
     if code:
         sys.exit(code)
+
+
+if __name__ == "__main__":
+    try:
+        exit_code = main()
+    except SystemExit as stop:          # argparse and explicit errors: keep their code and message
+        exit_code = stop.code if isinstance(stop.code, int) else 1
+        if not isinstance(stop.code, int) and stop.code is not None:
+            print(stop.code, file=sys.stderr)
+    _finish(exit_code)

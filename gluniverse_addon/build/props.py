@@ -8,11 +8,16 @@ ROLES = [("NONE", "None", "Not made by GL-Universe"), ("BODY", "Body", "A lit bo
          ("SUN", "Sun", "The light source"), ("STARS", "Stars", "The sky sphere, seen from inside")]
 
 
-def _redraw(self, context):
+def _redraw_areas(self, context):
     screen = getattr(context, "screen", None)
     for area in (screen.areas if screen else []):
         if area.type == "VIEW_3D":
             area.tag_redraw()
+
+
+# Blender 4.2's bpy module crashes at interpreter exit when a registered property holds a Python
+# update callback; headless there is no viewport to redraw, so the callback is left out.
+_redraw = None if (bpy.app.version < (4, 3, 0) and not bpy.app.binary_path) else _redraw_areas
 
 
 def _colour(name, default, description):
