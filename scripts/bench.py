@@ -337,7 +337,6 @@ def bench_keyframes(rep, quick, plot):
 # ----------------------------------------------------------------------------- tessellation + rendering
 
 def bench_tessellation(rep, quick, plot):
-    import bpy
     from gluniverse_addon.build import build_scene
     from gluniverse_addon.core import sphere
     from gluniverse_addon.draw import engine

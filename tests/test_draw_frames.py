@@ -1,5 +1,4 @@
 """GL_UNIVERSE frames against an exact ray-traced reference, and what a viewer must see."""
-import math
 
 import numpy as np
 import pytest
