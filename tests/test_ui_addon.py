@@ -87,9 +87,26 @@ def test_reset_material(addon):
     assert earth.gl_universe.shininess == 50.0
 
 
+def test_undo_of_a_build(addon):
+    """Background mode starts without an undo stack (ed.undo_push initialises it) and does not push
+    the step an UNDO operator gets in the interface, so the test pushes it as the window manager would."""
+    bpy = addon
+    with _view3d_override(bpy):
+        bpy.ops.ed.undo_push(message="initialise")
+        bpy.ops.ed.undo_push(message="before the build")
+        objects, scenes = len(bpy.data.objects), len(bpy.data.scenes)
+        assert bpy.ops.glu.build_scene(preset="geocentric") == {"FINISHED"}
+        assert len(bpy.data.scenes) == scenes + 1 and len(bpy.data.objects) > objects
+        bpy.ops.ed.undo_push(message="GL-Universe build")
+        bpy.ops.ed.undo()
+        assert (len(bpy.data.objects), len(bpy.data.scenes)) == (objects, scenes)
+        assert "GL-Universe geocentric" not in bpy.data.scenes
+        bpy.ops.ed.redo()
+        assert "GL-Universe geocentric" in bpy.data.scenes
+
+
 def test_operators_support_undo(addon):
-    """Blender keeps no undo stack in background mode, so undo itself cannot run headless;
-    what can be checked is that every data-changing operator registers for it."""
+    """Every data-changing operator registers for undo."""
     bpy = addon
     for name in ("build_scene", "toggle_scene", "focus_body", "jump_to_date", "reset_material", "date_now"):
         cls = next(c for c in bpy.types.Operator.__subclasses__() if getattr(c, "bl_idname", "") == f"glu.{name}")
