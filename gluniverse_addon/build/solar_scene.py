@@ -6,6 +6,7 @@ import numpy as np
 from mathutils import Matrix
 
 from ..core import bodies, ephemeris, rotation, scale
+from ..core.frames import rz
 from .builder import REFERENCE_HEIGHT_PX, camera, stars, tessellation
 from .ownership import OWNED
 
@@ -49,7 +50,9 @@ def build(b):
     budget = o["tolerance_px"] * units_per_px
     b.scene["gl_universe_key_budget"] = budget         # scene units; tests and the UI read it
     radii = {n: scale.radius(bodies.get(n).radius_equatorial_km, o["scale"]) for n in bodies.BODY_NAMES}
-    seg, rings = tessellation(o, max(radii.values()) / units_per_px if o["scale"] != "true" else 400.0)
+    # The largest body on screen at the default camera: the Sun (compressed) or the focus (true).
+    on_screen = radii[o["focus"]] if o["scale"] == "true" else max(radii.values())
+    seg, rings = tessellation(o, on_screen / units_per_px)
     days_per_frame = o["days_per_frame"]
     systems = {}
     for name in bodies.BODY_NAMES:
@@ -72,10 +75,9 @@ def build(b):
             ellipse["initial_segments"] = _segments_guess(name, trajectory, o, budget)
             b.path(system, trajectory, budget, **ellipse)
         axis = b.obj(f"{name} Axis", parent=system)
-        R = rotation.orientation(name, o["jd_tdb"])
+        # Axis empty: the pole and node at the start date; the body spins W about its z from there.
         w = rotation.elements(name, o["jd_tdb"])[2][0]
-        tilt = R @ np.array([[math.cos(-math.radians(w)), -math.sin(-math.radians(w)), 0],
-                             [math.sin(-math.radians(w)), math.cos(-math.radians(w)), 0], [0, 0, 1]])
+        tilt = rotation.orientation(name, o["jd_tdb"]) @ rz(-math.radians(w))
         axis.rotation_euler = Matrix(tilt.tolist()).to_euler("XYZ")
         r_eq = radii[name]
         r_pol = r_eq * body.radius_polar_km / body.radius_equatorial_km
