@@ -183,19 +183,21 @@ def sky_pixel(lon_deg, lat_deg, w, h):
 
 
 def stars(w, h, seed):
+    """Every catalogue star as a dot of constant angular size: one pixel high and 1/cos(latitude)
+    pixels wide (an equirectangular pixel narrows toward the poles), brightness from magnitude."""
     s = _gaia()
     lon, lat = ecliptic(s["ra"], s["dec"])
     col, row = sky_pixel(lon, lat, w, h)
-    ci = np.minimum(col.astype(np.int64), w - 1)
     ri = np.clip(row.astype(np.int64), 0, h - 1)
-    # Flux relative to a magnitude-1 star; equirectangular pixels shrink as cos(lat).
-    flux = 10 ** (-0.4 * (s["mag"].astype(np.float64) - 1.0))
+    width = np.minimum(w, np.ceil(1.0 / np.maximum(np.cos(np.radians(lat)), 1e-4))).astype(np.int64)
+    idx = np.repeat(np.arange(len(s)), width)
+    offset = np.arange(idx.size) - np.repeat(np.cumsum(width) - width, width) - (width[idx] - 1) / 2.0
+    ci = np.floor(col[idx] + offset).astype(np.int64) % w
+    # Flux relative to a magnitude-1 star, which fills its dot.
+    flux = 10 ** (-0.4 * (s["mag"].astype(np.float64) - 1.0)) * (2048 / w) ** 2
     img = np.zeros(h * w)
-    np.add.at(img, ri * w + ci, flux)
-    img = img.reshape(h, w)
-    area = np.cos(np.radians(90 - (np.arange(h) + 0.5) / h * 180))[:, None]
-    img = img / np.maximum(area, 0.05) * (2048 / w) ** 2
-    level = np.clip(np.sqrt(img / 1.0), 0, 1)        # a mag-1 star fills its pixel
+    np.maximum.at(img, ri[idx] * w + ci, flux[idx])       # overlapping dots: the brighter wins
+    level = np.clip(np.sqrt(img.reshape(h, w)), 0, 1)
     tint = np.array([0.95, 0.97, 1.0])
     return level[..., None] * tint
 

@@ -78,12 +78,19 @@ def _engine_id(bpy, name):
 
 
 def _top_view(scene):
-    """Look straight down on the ecliptic from above, framing what the default camera frames."""
+    """Look straight down on the ecliptic from above, framing every body at the first frame."""
+    import math
+    from gluniverse_addon.build.scene import body_objects
+    scene.frame_set(scene.frame_start)
+    dg = scene.view_layers[0].depsgraph
+    extent = max((ob.evaluated_get(dg).matrix_world.translation.length + max(ob.dimensions) / 2
+                  for name, ob in body_objects(scene).items() if name != "Stars"), default=1.0)
     cam = scene.camera
-    distance = cam.matrix_world.translation.length
+    half_height = cam.data.angle_y / 2 if cam.data.sensor_fit == "VERTICAL" else cam.data.angle / 2
     cam.parent = None
-    cam.location = (0.0, 0.0, distance)
+    cam.location = (0.0, 0.0, 1.1 * extent / math.tan(half_height))
     cam.rotation_euler = (0.0, 0.0, 0.0)
+    cam.data.clip_end = max(cam.data.clip_end, 4 * cam.location.z)
 
 
 def _aim_camera(scene, body_name):

@@ -50,11 +50,14 @@ def test_named_stars_sit_at_their_catalogue_ecliptic_coordinates():
         lon, lat = to_ecliptic(ra, dec)
         col, row = lon / 360 * w, (90 - lat) / 180 * h
         r0, c0 = int(row), int(col)
-        win = sky[max(0, r0 - 3):r0 + 4, :][:, [(c0 + k) % w for k in range(-3, 4)]]
-        rr, cc = np.unravel_index(np.argmax(win), win.shape)
-        peak_row, peak_col = max(0, r0 - 3) + rr + 0.5, c0 - 3 + cc + 0.5
-        assert abs(peak_row - row) <= 1.0 and abs((peak_col - col + w / 2) % w - w / 2) <= 1.0, name
-        assert win.max() >= 240, f"{name} should be one of the brightest pixels"  # saturated (tint 0.95-1)
+        rows = np.arange(max(0, r0 - 3), min(h, r0 + 4))
+        cols = np.arange(c0 - 8, c0 + 9)                    # a dot is 1/cos(lat) pixels wide
+        win = sky[rows][:, cols % w]
+        assert win.max() >= 128, f"{name} should stand out"   # magnitude <= 2: at least half-bright
+        bright = win >= 0.9 * win.max()
+        rr, cc = np.nonzero(bright)
+        peak_row, peak_col = rows[rr].mean() + 0.5, cols[cc].mean() + 0.5   # centre of the dot
+        assert abs(peak_row - row) <= 1.0 and abs(peak_col - col) <= 1.0, (name, peak_row - row, peak_col - col)
 
 
 def test_milky_way_emerges_from_the_catalogue():
