@@ -1,23 +1,12 @@
-# The two commands of the README: `make render` and `make test`.
-PY := .venv/bin/python
-FRAMES ?= 1-4
-OUT ?= renders
-
-.PHONY: render test venv bench extension clean
-venv:
-	@bash scripts/bootstrap.sh
-
-render: venv
-	$(PY) scripts/render.py --preset heliocentric --frames $(FRAMES) --resolution 640x360 --out $(OUT)
-
-test: venv
-	$(PY) -m pytest -q
-
-bench: venv
-	$(PY) scripts/bench.py
-
-extension: venv
-	$(PY) scripts/build_extension.py
-
+# Convenience targets; each calls scripts/run, which needs only bash and Python 3.11.
+.PHONY: render test bench extension clean
+render:
+	@scripts/run render
+test:
+	@scripts/run test
+bench:
+	@scripts/run bench
+extension:
+	@scripts/run extension
 clean:
 	rm -rf dist build_stage renders .pytest_cache
