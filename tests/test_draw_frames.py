@@ -119,3 +119,18 @@ def test_stars_are_visible_behind_the_bodies(gpu_ready):
     sky = gl[index < 0].max(axis=-1)
     assert np.count_nonzero(sky > 60) > 20          # individual stars stand out of the black
     assert np.median(sky) < 30                      # ... against a dark sky
+
+
+def test_batches_follow_mesh_edits_and_rebuilds(gpu_ready):
+    import bpy
+    from gluniverse_addon.build.mesh import uv_sphere_mesh
+    from gluniverse_addon.draw import batches
+    from gluniverse_addon.draw.shaders import lit_shader
+    me = uv_sphere_mesh("probe", 32, 32)
+    first = batches.body_batch(lit_shader(), me)
+    assert batches.body_batch(lit_shader(), me) is first            # reused while unchanged
+    me.vertices[5].co.x += 0.5
+    assert batches.body_batch(lit_shader(), me) is not first        # an edit rebuilds it
+    bpy.data.meshes.remove(me)
+    again = uv_sphere_mesh("probe", 32, 32, 2.0, 2.0)               # same name, maybe same address
+    assert batches.body_batch(lit_shader(), again) is not first

@@ -12,17 +12,30 @@ def invalidate():
     _textures.clear()
 
 
+def _signature(me):
+    """Changes whenever the mesh's geometry does (a user edit, a rebuild)."""
+    co = np.empty(len(me.vertices) * 3, dtype=np.float32)
+    me.vertices.foreach_get("co", co)
+    return len(me.vertices), len(me.loops), hash(co.tobytes())
+
+
 def body_batch(shader, me):
+    """The mesh's batch for `shader`, rebuilt only when the geometry changed.
+
+    Keyed by session_uid, which Blender never reuses within a session (a freed mesh's memory
+    address can be, which made address-keyed caches hand out a stale sphere after a rebuild).
+    """
     from gpu_extras.batch import batch_for_shader
     from ..build.mesh import mesh_arrays
-    key = (id(shader), me.name, me.as_pointer(), len(me.vertices), len(me.polygons))
-    batch = _batches.get(key)
-    if batch is None:
+    key = (id(shader), me.session_uid)
+    signature = _signature(me)
+    cached = _batches.get(key)
+    if cached is None or cached[0] != signature:
         co, nor, uv = mesh_arrays(me)
         wanted = {name for name, _ in shader.attrs_info_get()}   # the compiler drops unused inputs
         data = {k: v for k, v in {"pos": co, "nor": nor, "uv": uv}.items() if k in wanted}
-        batch = _batches[key] = batch_for_shader(shader, "TRIS", data)
-    return batch
+        cached = _batches[key] = (signature, batch_for_shader(shader, "TRIS", data))
+    return cached[1]
 
 
 def albedo_texture(ob):
