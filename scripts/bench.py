@@ -432,7 +432,7 @@ def update_readme(rep, readme):
              f"- Kepler solver: worst {h['kepler_worst']:.1e} rad against 40-digit mpmath, up to e = 1 - 1e-9.\n"
              f"- Moon against DE421 (1900-2050): {h['moon_max_arcsec']:.1f} arcsec max.\n"
              f"- `solar_system`, {h['build_frames']:,} frames: built in {h['build_seconds']:.2f} s, "
-             f"{h['build_speedup']:.0f}x faster than a keyframe_insert loop.\n"
+             f"{h['build_speedup']:.0f}x faster than keyframe_insert on every frame.\n"
              f"- GL_UNIVERSE renders the heliocentric scene at {h['gl_fps']:.1f} frames/s ({h['render_res']}).\n")
     text = readme.read_text()
     start, end = "<!-- bench:start -->", "<!-- bench:end -->"
