@@ -28,9 +28,9 @@ class Builder:
         return ob
 
     def body(self, name, radius_eq, radius_polar, segments, rings, material, *, parent=None,
-             location=(0, 0, 0), role="BODY", texture=None, flat=(1, 1, 1), inside=False):
+             role="BODY", texture=None, flat=(1, 1, 1), inside=False):
         me = mesh.uv_sphere_mesh(name, segments, rings, radius_eq, radius_polar, inside=inside)
-        ob = self.obj(name, me, parent, location)
+        ob = self.obj(name, me, parent)
         image = None
         if self.o["textures"] and texture:
             image = materials.load_image(texture, name, self.o["texture_size"])

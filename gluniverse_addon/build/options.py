@@ -1,7 +1,7 @@
 """build_scene options: defaults and validation (every error names the option and its range)."""
 import math
 
-from ..core import bodies, scale, sphere, timescale
+from ..core import bodies, ephemeris, scale, sphere, timescale
 
 PRESETS = ("geocentric", "heliocentric", "solar_system")
 DEFAULT_DATE = "2024-04-08T18:17:00Z"     # the total solar eclipse over North America
@@ -69,7 +69,6 @@ def validate(preset, options):
         raise ValueError(f"texture_size: must be one of {TEXTURE_SIZES}, got {size!r}")
     out["texture_size"] = int(size)
     last_jd = out["jd_tdb"] + (out["frame_end"] - out["frame_start"]) * out["days_per_frame"]
-    from ..core import ephemeris
     lo, hi = ephemeris.TABLE2_RANGE
     if not classic and not (lo <= out["jd_tdb"] and last_jd <= hi):
         raise ValueError("date, days_per_frame, frame_end: the animation must stay within 3000 BC - 3000 AD")

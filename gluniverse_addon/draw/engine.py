@@ -21,7 +21,8 @@ def render_pixels(scene, depsgraph, width, height):
                                        scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y)
     world = np.array([list(r) for r in cam_eval.matrix_world], dtype=np.float64)
     from ..build.solar_scene import exact_translations
-    follow = exact_translations(scene, scene.frame_current + scene.frame_subframe).get("__camera__")
+    exact = exact_translations(scene, scene.frame_current + scene.frame_subframe)
+    follow = exact.get("__camera__")
     if follow is not None:                  # a camera riding a body's System empty: float64 from the core
         anchor, local = follow
         world = local.copy()
@@ -32,7 +33,7 @@ def render_pixels(scene, depsgraph, width, height):
         with offscreen.bind():
             fb = gpu.state.active_framebuffer_get()
             fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-            draw_scene(scene, depsgraph, view, proj, encode_srgb=False)
+            draw_scene(scene, depsgraph, view, proj, encode_srgb=False, exact=exact)
             buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
     finally:
         offscreen.free()

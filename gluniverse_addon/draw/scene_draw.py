@@ -15,9 +15,6 @@ from ..core import lighting as params
 from . import batches
 from .shaders import lit_shader, unlit_shader
 
-TRANSFORM_FLOATS = 16 * 3 + 4
-
-
 def _m64(matrix):
     return np.array([list(row) for row in matrix], dtype=np.float64)
 
@@ -65,11 +62,13 @@ def _shown(ob, for_render):
     return not (ob.hide_render if for_render else ob.hide_viewport)
 
 
-def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True):
+def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True,
+               exact=None):
     """Draw the GL-Universe bodies of `scene` into the bound framebuffer.
 
     view_matrix: world -> camera (4x4, any sequence of rows); projection_matrix: camera -> clip.
     encode_srgb: True for a display framebuffer, False to write linear light (render files).
+    exact: exact_translations() of this frame when the caller already has them.
     """
     import gpu
     global _ubos
@@ -79,18 +78,17 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     proj = _m64(projection_matrix)
     objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
     worlds = {name: _m64(ob.evaluated_get(depsgraph).matrix_world) for name, ob in objs.items()}
-    exact = exact_translations(scene, scene.frame_current + scene.frame_subframe)
+    if exact is None:
+        exact = exact_translations(scene, scene.frame_current + scene.frame_subframe)
     for name, position in exact.items():
         if name in worlds:
             worlds[name][:3, 3] = position
-    sun = objs.get("Sun")
-    sun_world = worlds["Sun"][:3, 3] if sun is not None else np.zeros(3)
-    light = light_dict(scene, sun_world)
+    sun_world = worlds["Sun"][:3, 3] if "Sun" in worlds else np.zeros(3)
+    # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
+    sun_view = view[:3, :3] @ sun_world + view[:3, 3]
     g = scene.gl_universe
-    eye_world = np.linalg.inv(view)[:3, 3]
-    light_block = params.pack_light(light, tuple(g.global_ambient), g.shading_model, eye_world)
-    # pack_light made the light eye-relative in world axes; turn it into view axes.
-    light_block[:3] = (view[:3, :3] @ (sun_world - eye_world)).astype(np.float32)
+    light_block = params.pack_light(light_dict(scene, sun_view), tuple(g.global_ambient), g.shading_model,
+                                    np.zeros(3))
     light_ubo = _ubos.get("light", light_block)
 
     lit, unlit = lit_shader(), unlit_shader()

@@ -55,7 +55,12 @@ def draw_callback():
     except Exception as exc:                  # never raise inside Blender's draw loop
         _last_error = f"{type(exc).__name__}: {exc}"
         print(f"GL-Universe: viewport drawing failed and was turned off: {_last_error}")
-        bpy.app.timers.register(lambda: (remove(), None)[1], first_interval=0.0)
+        bpy.app.timers.register(_remove_later, first_interval=0.0)   # not from inside the callback
+
+
+def _remove_later():
+    remove()
+    return None                    # a timer that returns None runs once
 
 
 def add():
