@@ -6,7 +6,7 @@ _registered = False
 
 
 def _modules():
-    from .build import props
+    from .scene import props
     from .draw import engine, viewport
     from .ui import keymaps, operators, panels, preferences, properties
     return (props, properties, preferences, engine, viewport, operators, panels, keymaps)
@@ -17,7 +17,7 @@ def register():
     if _registered:
         return
     import bpy
-    from .build import props
+    from .scene import props
     done = []
     try:
         for module in _modules():
@@ -37,7 +37,7 @@ def unregister():
     if not _registered:
         return
     import bpy
-    from .build import props
+    from .scene import props
     from .draw import batches
     batches.invalidate()
     for module in reversed(_modules()):

@@ -234,7 +234,7 @@ def _insert_loop(plans):
 
 def bench_keyframes(rep, quick, plot):
     import bpy
-    from gluniverse_addon.build import build_scene, fcurves
+    from gluniverse_addon.scene import build_scene, fcurves
     from gluniverse_addon.core import keyframes
     from gluniverse_addon.core.kepler import solve
     rows = []
@@ -337,7 +337,7 @@ def bench_keyframes(rep, quick, plot):
 # ----------------------------------------------------------------------------- tessellation + rendering
 
 def bench_tessellation(rep, quick, plot):
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     from gluniverse_addon.core import sphere
     from gluniverse_addon.draw import engine
     rows, pts = [], []
@@ -372,7 +372,7 @@ def bench_tessellation(rep, quick, plot):
 def bench_rendering(rep, quick, plot):
     import bpy
     from gluniverse_addon import registration
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     registration.register()
     scene = build_scene("heliocentric")
     bpy.context.window.scene = scene

@@ -80,7 +80,7 @@ def _engine_id(bpy, name):
 def _top_view(scene):
     """Look straight down on the ecliptic from above, framing every body at the first frame."""
     import math
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import body_objects
     scene.frame_set(scene.frame_start)
     dg = scene.view_layers[0].depsgraph
     extent = max((ob.evaluated_get(dg).matrix_world.translation.length + max(ob.dimensions) / 2
@@ -94,7 +94,7 @@ def _top_view(scene):
 
 
 def _aim_camera(scene, body_name):
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import body_objects
     objs = body_objects(scene)
     if body_name not in objs:
         raise SystemExit(f"--camera: no body {body_name!r} in this scene (have: {', '.join(sorted(objs))})")
@@ -111,7 +111,7 @@ def main(argv=None):
     sys.path.insert(0, str(ROOT))
     import bpy
     from gluniverse_addon import gpu_context, registration
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     options = {"textures": not args.no_textures, "frame_start": min(args.frames),
                "frame_end": max(max(args.frames), min(args.frames) + 1)}
     for key, value in (("date", args.date), ("scale", args.scale), ("days_per_frame", args.days_per_frame)):

@@ -25,7 +25,7 @@ for _ in range(100):
     addon_utils.enable(module, default_set=True)
     assert hasattr(bpy.types.Object, "gl_universe")
 mod = sys.modules[module]
-build = sys.modules[module + ".build"]
+build = sys.modules[module + ".scene"]
 scene = build.build_scene("geocentric", textures=True)
 scene.render.engine = "GL_UNIVERSE"
 scene.render.resolution_x, scene.render.resolution_y = 64, 36

@@ -21,7 +21,7 @@ def gl_frame(scene, width, height):
 
 
 def reference_frame(scene, width, height, normals_out=None):
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import body_objects
     from gluniverse_addon.draw.scene_draw import light_dict, material_dict
     dg = scene.view_layers[0].depsgraph
     view, proj = camera(scene, dg, width, height)

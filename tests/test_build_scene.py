@@ -25,8 +25,8 @@ def bpy_mod():
 
 
 def test_classic_heliocentric_rates_and_distances(bpy_mod):
-    from gluniverse_addon.build import build_scene
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import build_scene
+    from gluniverse_addon.scene import body_objects
     from gluniverse_addon.core import classic
     scene = build_scene("heliocentric", textures=False, fps=24)
     objs = body_objects(scene)
@@ -47,8 +47,8 @@ def test_classic_heliocentric_rates_and_distances(bpy_mod):
 
 
 def test_classic_spin_rates(bpy_mod):
-    from gluniverse_addon.build import build_scene
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import build_scene
+    from gluniverse_addon.scene import body_objects
     scene = build_scene("geocentric", textures=False, fps=24)
     earth = body_objects(scene)["Earth"]
     for frame in (1, 7, 100, 1000):
@@ -59,8 +59,8 @@ def test_classic_spin_rates(bpy_mod):
 
 @pytest.mark.parametrize("scale_mode", ["compressed", "true"])
 def test_solar_system_matches_the_core_within_budget(bpy_mod, scale_mode):
-    from gluniverse_addon.build import build_scene, frame_to_jd
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import build_scene, frame_to_jd
+    from gluniverse_addon.scene import body_objects
     from gluniverse_addon.core import bodies, ephemeris, scale
     scene = build_scene("solar_system", scale=scale_mode, frame_end=400, days_per_frame=2.0, textures=False)
     objs = body_objects(scene)
@@ -85,8 +85,8 @@ def test_solar_system_matches_the_core_within_budget(bpy_mod, scale_mode):
 
 
 def test_spin_period_is_the_sidereal_period(bpy_mod):
-    from gluniverse_addon.build import build_scene
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import build_scene
+    from gluniverse_addon.scene import body_objects
     from gluniverse_addon.core import rotation
     scene = build_scene("solar_system", days_per_frame=0.01, frame_end=300, textures=False)
     mars = body_objects(scene)["Mars"]
@@ -99,7 +99,7 @@ def test_spin_period_is_the_sidereal_period(bpy_mod):
 
 
 def test_frame_to_jd_is_float64_and_linear(bpy_mod):
-    from gluniverse_addon.build import build_scene, frame_to_jd
+    from gluniverse_addon.scene import build_scene, frame_to_jd
     from gluniverse_addon.core import timescale
     scene = build_scene("solar_system", date="2024-04-08T18:17:00Z", days_per_frame=0.5, textures=False)
     jd0 = timescale.iso_to_jd_tdb("2024-04-08T18:17:00Z")
@@ -109,7 +109,7 @@ def test_frame_to_jd_is_float64_and_linear(bpy_mod):
 
 def test_rebuild_replaces_only_what_it_made(bpy_mod):
     bpy = bpy_mod
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     scene = build_scene("heliocentric", textures=False)
     coll = bpy.data.collections[scene["gl_universe_collection"]]
     mine = bpy.data.objects.new("My Probe", None)
@@ -133,7 +133,7 @@ def test_rebuild_replaces_only_what_it_made(bpy_mod):
 ])
 def test_bad_options_change_nothing(bpy_mod, options, field):
     bpy = bpy_mod
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     build_scene("solar_system", textures=False)
     before = (len(bpy.data.objects), len(bpy.data.scenes), len(bpy.data.meshes))
     with pytest.raises(ValueError, match=f"^{field}"):
@@ -142,7 +142,7 @@ def test_bad_options_change_nothing(bpy_mod, options, field):
 
 
 def test_classic_preset_refuses_real_scales(bpy_mod):
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     with pytest.raises(ValueError, match="^scale"):
         build_scene("geocentric", scale="true")
     with pytest.raises(ValueError, match="^preset"):
@@ -150,7 +150,7 @@ def test_classic_preset_refuses_real_scales(bpy_mod):
 
 
 def test_uv_sphere_mesh(bpy_mod):
-    from gluniverse_addon.build import mesh
+    from gluniverse_addon.scene import mesh
     me = mesh.uv_sphere_mesh("probe", 64, 32, 2.0, 1.5)
     co, nor, uv = mesh.mesh_arrays(me)
     assert len(me.uv_layers) == 1 and all(p.use_smooth for p in me.polygons)
@@ -164,8 +164,8 @@ def test_uv_sphere_mesh(bpy_mod):
 @pytest.mark.parametrize("body", ["Earth", "Mars", "Jupiter", "Uranus", "Moon"])
 def test_orientation_at_the_date_matches_iau(bpy_mod, body):
     """The mesh's x axis (texture longitude 0) and pole follow core.rotation.orientation."""
-    from gluniverse_addon.build import build_scene, frame_to_jd
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import build_scene, frame_to_jd
+    from gluniverse_addon.scene import body_objects
     from gluniverse_addon.core import rotation
     scene = build_scene("solar_system", days_per_frame=0.05, frame_end=100, textures=False)
     ob = body_objects(scene)[body]
@@ -181,8 +181,8 @@ def test_orientation_at_the_date_matches_iau(bpy_mod, body):
 def test_earth_texture_faces_the_sun_at_the_right_longitude(bpy_mod):
     """At 2024-04-08 18:17 UTC the Sun stands over longitude -93.8 (GHA = 15 (UT - 12) + EoT,
     EoT = -1.7 min that day), so the texture column under the Sun is u = (360 - 93.8) / 360."""
-    from gluniverse_addon.build import build_scene
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import build_scene
+    from gluniverse_addon.scene import body_objects
     scene = build_scene("solar_system", date="2024-04-08T18:17:00Z", textures=False)
     objs = body_objects(scene)
     m = np.array(evaluated(scene, objs["Earth"], 1))
@@ -195,7 +195,7 @@ def test_earth_texture_faces_the_sun_at_the_right_longitude(bpy_mod):
 
 def test_texture_longitude_zero_is_the_body_x_axis(bpy_mod):
     """u = 0 on +x (the prime meridian), u = 0.25 on +y (90 E), v = 1 at the north pole (+z)."""
-    from gluniverse_addon.build import mesh
+    from gluniverse_addon.scene import mesh
     co, _, uv = mesh.mesh_arrays(mesh.uv_sphere_mesh("probe", 64, 32))
     lon = np.degrees(np.arctan2(co[:, 1], co[:, 0])) % 360
     lat = np.degrees(np.arcsin(np.clip(co[:, 2], -1, 1)))

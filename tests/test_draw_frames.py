@@ -10,7 +10,7 @@ W, H = 480, 270
 
 def close_up(scene, body, offset, frame):
     from mathutils import Vector
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import body_objects
     scene.frame_set(frame)
     dg = scene.view_layers[0].depsgraph
     target = body_objects(scene)[body].evaluated_get(dg).matrix_world.translation
@@ -21,7 +21,7 @@ def close_up(scene, body, offset, frame):
 
 @pytest.fixture
 def helio(gpu_ready):
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     return build_scene("heliocentric", textures=False, segments=128, rings=64)
 
 
@@ -46,7 +46,7 @@ def test_gl_frame_matches_ray_traced_reference(helio, model, view):
 
 
 def test_day_side_faces_the_sun_and_sun_is_brightest(helio):
-    from gluniverse_addon.build.scene import body_objects
+    from gluniverse_addon.scene import body_objects
     close_up(helio, "Earth", (-6.0, -10.0, 3.0), 40)
     gl = gl_frame(helio, W, H)
     normals = np.zeros((H, W, 3))
@@ -89,7 +89,7 @@ def test_phong_and_blinn_differ_only_in_highlights(helio):
 def test_true_scale_far_from_origin_does_not_jitter(gpu_ready):
     """Neptune at 30 AU with the Sun at the origin renders like the same view re-centred on Neptune."""
     import bpy
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     images = []
     for focus in ("Sun", "Neptune"):
         scene = build_scene("solar_system", scale="true", focus=focus, textures=False, frame_end=10)
@@ -111,7 +111,7 @@ def test_true_scale_far_from_origin_does_not_jitter(gpu_ready):
 
 
 def test_stars_are_visible_behind_the_bodies(gpu_ready):
-    from gluniverse_addon.build import build_scene
+    from gluniverse_addon.scene import build_scene
     scene = build_scene("heliocentric", textures=True)
     scene.frame_set(1)
     gl = levels(gl_frame(scene, W, H))
@@ -123,7 +123,7 @@ def test_stars_are_visible_behind_the_bodies(gpu_ready):
 
 def test_batches_follow_mesh_edits_and_rebuilds(gpu_ready):
     import bpy
-    from gluniverse_addon.build.mesh import uv_sphere_mesh
+    from gluniverse_addon.scene.mesh import uv_sphere_mesh
     from gluniverse_addon.draw import batches
     from gluniverse_addon.draw.shaders import lit_shader
     me = uv_sphere_mesh("probe", 32, 32)

@@ -27,7 +27,7 @@ def to_ecliptic(ra, dec):
 @pytest.mark.bpy
 def test_every_body_has_a_loadable_2_to_1_texture():
     import bpy
-    from gluniverse_addon.build import materials
+    from gluniverse_addon.scene import materials
     from gluniverse_addon.core import bodies
     names = [b.texture for b in bodies.load().values()] + ["stars.png"]
     for name in names:
@@ -81,6 +81,6 @@ def test_regeneration_is_deterministic():
 
 @pytest.mark.bpy
 def test_missing_texture_falls_back_to_flat_colour_with_a_warning():
-    from gluniverse_addon.build import materials
+    from gluniverse_addon.scene import materials
     with pytest.warns(UserWarning, match="not found"):
         assert materials.load_image("no_such_map.jpg", "Vulcan") is None

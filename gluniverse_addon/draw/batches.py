@@ -26,7 +26,7 @@ def body_batch(shader, me):
     address can be, which made address-keyed caches hand out a stale sphere after a rebuild).
     """
     from gpu_extras.batch import batch_for_shader
-    from ..build.mesh import mesh_arrays
+    from ..scene.mesh import mesh_arrays
     key = (id(shader), me.session_uid)
     signature = _signature(me)
     cached = _batches.get(key)

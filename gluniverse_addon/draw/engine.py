@@ -20,7 +20,7 @@ def render_pixels(scene, depsgraph, width, height):
     proj = cam_eval.calc_matrix_camera(depsgraph, x=width, y=height,
                                        scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y)
     world = np.array([list(r) for r in cam_eval.matrix_world], dtype=np.float64)
-    from ..build.solar_scene import exact_translations
+    from ..scene.solar_scene import exact_translations
     exact = exact_translations(scene, scene.frame_current + scene.frame_subframe)
     follow = exact.get("__camera__")
     if follow is not None:                  # a camera riding a body's System empty: float64 from the core

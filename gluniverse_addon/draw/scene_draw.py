@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..build.ownership import body_objects
-from ..build.solar_scene import exact_translations
+from ..scene.ownership import body_objects
+from ..scene.solar_scene import exact_translations
 from ..core import lighting as params
 from . import batches
 from .shaders import lit_shader, unlit_shader

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import bpy
 
-from ..build.ownership import body_objects
+from ..scene.ownership import body_objects
 
 FLAG = "gl_universe_viewport"          # scene custom property: handler wanted in this scene
 SAVED = "gl_universe_saved_display"    # object custom property: display type before

@@ -4,7 +4,7 @@ import datetime
 import bpy
 from bpy.props import EnumProperty, StringProperty
 
-from ..build import scene as scene_build
+from ..scene import build as scene_build
 from ..core import timescale
 from ..core.bodies import BODY_NAMES
 from ..draw import viewport

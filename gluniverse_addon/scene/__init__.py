@@ -1,0 +1,5 @@
+"""Scene building: turns the core model into Blender data (no bpy.ops, no UI context).
+
+Public API: build_scene, frame_to_jd, jd_to_frame, body_objects, PRESETS.
+"""
+from .build import PRESETS, body_objects, build_scene, frame_to_jd  # noqa: F401
