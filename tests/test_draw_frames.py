@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from frames import gl_frame, interior, levels, reference_frame
+from support.frames import gl_frame, interior, levels, reference_frame
 
 pytestmark = pytest.mark.gpu
 W, H = 480, 270

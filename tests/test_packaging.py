@@ -27,7 +27,7 @@ def test_zip_holds_the_addon_and_nothing_else(extension_zip):
 
 def test_zip_installs_cycles_and_renders(extension_zip, tmp_path):
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(tmp_path / "user"))
-    run = subprocess.run([sys.executable, str(ROOT / "tests" / "extension_smoke.py"), str(extension_zip)],
+    run = subprocess.run([sys.executable, str(ROOT / "tests" / "support" / "extension_smoke.py"), str(extension_zip)],
                          env=env, capture_output=True, text=True, timeout=300)
     assert "EXTENSION-OK bl_ext.user_default.gl_universe" in run.stdout, run.stdout[-3000:] + run.stderr[-3000:]
 
