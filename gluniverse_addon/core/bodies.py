@@ -141,3 +141,12 @@ def get(name: str) -> Body:
     if name not in bodies:
         raise ValueError(f"body: unknown body {name!r} (known: {', '.join(BODY_NAMES)})")
     return bodies[name]
+
+
+def canonical(name: str, field: str = "body", names=BODY_NAMES) -> str:
+    """The canonical spelling of a body name given in any case ('mars' -> 'Mars')."""
+    if isinstance(name, str):
+        for known in names:
+            if known.lower() == name.strip().lower():
+                return known
+    raise ValueError(f"{field}: unknown body {name!r} (known: {', '.join(names)})")

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import classic_scene, props, solar_scene
+from . import classic_scene, lights, props, solar_scene
 from .builder import Builder
 from .options import PRESETS, validate  # noqa: F401  (PRESETS is part of the package's API)
 from .ownership import OWNED, body_objects, collection_name, find_scene, reset_material  # noqa: F401
@@ -49,12 +49,9 @@ def build_scene(preset, **options) -> "bpy.types.Scene":
     scene[EPOCH_KEY] = float(opts["jd_tdb"])
     scene[DAYS_KEY] = float(days)
     scene["gl_universe_options"] = repr({k: v for k, v in opts.items()})
-    sun = body_objects(scene).get("Sun")
+    objs = body_objects(scene)
+    sun = objs.get("Sun")
     if sun is not None:
-        light_data = bpy.data.lights.new("GL-Universe Sun light", "POINT")
-        light_data[OWNED] = True
-        light_data.energy = 1e4 if preset != "solar_system" else 1e6
-        light_data.shadow_soft_size = 0.0
-        b.obj("Sun Light", light_data, parent=sun)
+        lights.add_sun_lights(b, sun, {n: o for n, o in objs.items() if n not in ("Sun", "Stars")})
     scene.frame_set(scene.frame_start)
     return scene
