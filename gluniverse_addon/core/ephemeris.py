@@ -5,7 +5,8 @@ Models, cheapest first; `position(..., model="auto")` picks the one each body ne
 - "kepler": JPL Table 1 elements frozen at J2000;
 - "kepler_rates": JPL Table 1 with its rates (1800-2050);
 - "table2": JPL Tables 2a/2b with the extra Jupiter-Pluto terms (3000 BC - 3000 AD);
-- "meeus47": the Moon's series (moon.py); "auto" for the Moon.
+- "meeus47": the Moon's series (moon.py); "auto" for the Moon;
+- "de421": JPL DE421 through jplephem (precise.py), 1899-07-29 .. 2053-10-09, when installed.
 "auto" is kepler_rates inside 1800-2050 and table2 outside, up to 3000 BC - 3000 AD.
 The Earth is the Earth-Moon barycentre minus the Moon's share: EMB - Moon / (1 + EMRAT).
 Measured accuracy against DE421: docs/core.md.
@@ -14,14 +15,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import bodies, moon
+from . import bodies, moon, precise
 from .kepler import solve
 
 AU_KM = 149_597_870.7
 J2000 = 2451545.0
 TABLE1_RANGE = (2378496.5, 2469807.5)      # 1800-01-01 .. 2050-01-01
 TABLE2_RANGE = (625673.5, 2816787.5)       # 3000 BC .. 3000 AD
-MODELS = ("auto", "circular", "kepler", "kepler_rates", "table2", "meeus47")
+MODELS = ("auto", "circular", "kepler", "kepler_rates", "table2", "meeus47", "de421")
 CENTERS = ("sun", "earth")
 # Mean lunar orbit for the "kepler"/"circular" comparison models of the Moon (Meeus ch. 47
 # mean elements; a and e of the mean orbit; i = 5.145 deg).
@@ -141,20 +142,29 @@ def heliocentric(name, jd, model="auto"):
     return pos
 
 
-def position(body, jd_tdb, center="sun", model="auto"):
-    """Position of `body` relative to `center` ("sun" or "earth"), km, J2000 ecliptic.
-
-    A scalar date gives shape (3,), a 1-D array of n dates gives (n, 3).
-    """
-    if body not in bodies.BODY_NAMES:
-        raise ValueError(f"body: unknown body {body!r} (known: {', '.join(bodies.BODY_NAMES)})")
-    if center not in CENTERS:
-        raise ValueError(f"center: must be one of {CENTERS}, got {center!r}")
+def _model(model):
     if model not in MODELS:
         raise ValueError(f"model: must be one of {MODELS}, got {model!r}")
+    if model == "de421":
+        precise.require()
+    return model
+
+
+def position(body, jd_tdb, center="sun", model="auto"):
+    """Position of `body` relative to `center` ("sun" or "earth", any case), km, J2000 ecliptic.
+
+    A scalar date gives shape (3,), a 1-D array of n dates gives (n, 3).  Body names in any
+    case.  model="de421" raises PreciseModelNotInstalled (a ValueError naming `model`) when
+    jplephem or the kernel is missing, and ValueError naming `jd_tdb` outside 1899-2053.
+    """
+    body = bodies.canonical(body, field="body")
+    center = bodies.canonical(center, field="center", names=("Sun", "Earth")).lower()
+    model = _model(model)
     jd = _dates(jd_tdb)
     flat = np.atleast_1d(jd)
-    if body == "Moon" and center == "earth":
+    if model == "de421":
+        pos = precise.position(body, flat, center="Sun" if center == "sun" else "Earth")
+    elif body == "Moon" and center == "earth":
         pos = _moon_geocentric(flat, model)
     else:
         pos = heliocentric(body, flat, model)
@@ -164,8 +174,8 @@ def position(body, jd_tdb, center="sun", model="auto"):
 
 
 def relative_to(body, focus, jd_tdb, model="auto"):
-    """Position of `body` relative to any `focus` body, km, float64 (true-scale scenes put the
-    focus at the origin so that float32 storage near it keeps metre-level precision)."""
-    if focus not in bodies.BODY_NAMES:
-        raise ValueError(f"focus: unknown body {focus!r} (known: {', '.join(bodies.BODY_NAMES)})")
+    """Position of `body` relative to any `focus` body (names in any case), km, float64
+    (true-scale scenes put the focus at the origin so that float32 storage near it keeps
+    metre-level precision)."""
+    focus = bodies.canonical(focus, field="focus")
     return position(body, jd_tdb, model=model) - position(focus, jd_tdb, model=model)
