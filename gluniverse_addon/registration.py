@@ -6,7 +6,7 @@ _registered = False
 
 
 def _modules():
-    from .scene import props
+    from .scene import state as props
     from .draw import engine, viewport
     from .ui import keymaps, operators, panels, preferences, properties
     return (props, properties, preferences, engine, viewport, operators, panels, keymaps)
@@ -17,12 +17,12 @@ def register():
     if _registered:
         return
     import bpy
-    from .scene import props
+    from .scene import state as props
     done = []
     try:
         for module in _modules():
             if module is props and hasattr(bpy.types.Object, "gl_universe"):
-                continue          # a script registered them already (build.props.ensure_registered)
+                continue          # a script registered them already (scene.state.ensure_registered)
             module.register()
             done.append(module)
     except Exception:
@@ -37,7 +37,7 @@ def unregister():
     if not _registered:
         return
     import bpy
-    from .scene import props
+    from .scene import state as props
     from .draw import batches
     batches.invalidate()
     for module in reversed(_modules()):

@@ -57,6 +57,12 @@ def test_classic_spin_rates(bpy_mod):
         assert abs((got - expect + math.pi) % (2 * math.pi) - math.pi) < 1e-4
 
 
+# Half a pixel at the default camera (40 degree field, 720 px), worked out here from the framing and
+# not read from the scene: compressed, the camera frames 20 sqrt(49) units -> 2 * 140 / 720 * 0.5;
+# true scale, 8 solar radii (5565.6 units of 1000 km) at distance 5565.6 -> 2 * 5565.6 tan(20 deg) / 720 * 0.5.
+HALF_PIXEL = {"compressed": 0.1945, "true": 2.814}
+
+
 @pytest.mark.parametrize("scale_mode", ["compressed", "true"])
 def test_solar_system_matches_the_core_within_budget(bpy_mod, scale_mode):
     from gluniverse_addon.scene import build_scene, frame_to_jd
@@ -74,14 +80,14 @@ def test_solar_system_matches_the_core_within_budget(bpy_mod, scale_mode):
             cos = p @ helio / np.linalg.norm(p) / np.linalg.norm(helio)
             angle = math.acos(min(1.0, cos))
             # the keys may be off by the budget (in scene units) in any direction
-            assert angle <= 1.01 * scene["gl_universe_key_budget"] / np.linalg.norm(p) + 1e-6, (name, frame)
+            assert angle <= HALF_PIXEL[scale_mode] / np.linalg.norm(p) + 1e-6, (name, frame)
             if scale_mode == "compressed":
                 expect = scale.heliocentric(helio, "compressed")
-                assert np.linalg.norm(p - expect) <= scene["gl_universe_key_budget"] * 1.01 + 1e-5
+                assert np.linalg.norm(p - expect) <= HALF_PIXEL[scale_mode]
         moon = world(scene, objs["Moon"], frame) - world(scene, objs["Earth"], frame)
         geo = ephemeris.position("Moon", jd, center="earth")
         cos = moon @ geo / np.linalg.norm(moon) / np.linalg.norm(geo)
-        assert math.acos(min(1.0, cos)) <= 1.01 * scene["gl_universe_key_budget"] / np.linalg.norm(moon) + 1e-6
+        assert math.acos(min(1.0, cos)) <= HALF_PIXEL[scale_mode] / np.linalg.norm(moon) + 1e-6
 
 
 def test_spin_period_is_the_sidereal_period(bpy_mod):
@@ -111,7 +117,7 @@ def test_rebuild_replaces_only_what_it_made(bpy_mod):
     bpy = bpy_mod
     from gluniverse_addon.scene import build_scene
     scene = build_scene("heliocentric", textures=False)
-    coll = bpy.data.collections[scene["gl_universe_collection"]]
+    coll = scene.gl_universe.collection
     mine = bpy.data.objects.new("My Probe", None)
     coll.objects.link(mine)                      # a user object inside the builder's collection
     other = bpy.data.objects.new("My Cube", bpy.data.meshes.new("My Cube"))

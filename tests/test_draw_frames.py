@@ -122,15 +122,32 @@ def test_stars_are_visible_behind_the_bodies(gpu_ready):
 
 
 def test_batches_follow_mesh_edits_and_rebuilds(gpu_ready):
+    """A geometry edit reaches the batch through the depsgraph handler (no per-draw hashing), a
+    rebuilt mesh gets its own batch, and batches of deleted meshes are dropped."""
     import bpy
-    from gluniverse_addon.scene.mesh import uv_sphere_mesh
     from gluniverse_addon.draw import batches
     from gluniverse_addon.draw.shaders import lit_shader
-    me = uv_sphere_mesh("probe", 32, 32)
-    first = batches.body_batch(lit_shader(), me)
-    assert batches.body_batch(lit_shader(), me) is first            # reused while unchanged
-    me.vertices[5].co.x += 0.5
-    assert batches.body_batch(lit_shader(), me) is not first        # an edit rebuilds it
-    bpy.data.meshes.remove(me)
-    again = uv_sphere_mesh("probe", 32, 32, 2.0, 2.0)               # same name, maybe same address
-    assert batches.body_batch(lit_shader(), again) is not first
+    from gluniverse_addon.scene.mesh import uv_sphere_mesh
+    scene = bpy.context.scene
+    if batches.on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.append(batches.on_depsgraph_update)
+    try:
+        me = uv_sphere_mesh("probe", 32, 32)
+        ob = bpy.data.objects.new("probe", me)
+        scene.collection.objects.link(ob)
+        bpy.context.view_layer.update()
+        first = batches.body_batch(lit_shader(), me)
+        assert batches.body_batch(lit_shader(), me) is first            # reused while unchanged
+        me.vertices[5].co.x += 0.5
+        me.update()
+        bpy.context.view_layer.update()                                # what any edit triggers
+        edited = batches.body_batch(lit_shader(), me)
+        assert edited is not first                                      # an edit rebuilds it
+        bpy.data.objects.remove(ob)
+        bpy.data.meshes.remove(me)
+        again = uv_sphere_mesh("probe", 32, 32, 2.0, 2.0)               # same name, maybe same address
+        assert batches.body_batch(lit_shader(), again) not in (first, edited)
+        live = {m.session_uid for m in bpy.data.meshes}
+        assert all(uid in live for _, uid in batches._batches)          # the deleted mesh's batch is gone
+    finally:
+        bpy.app.handlers.depsgraph_update_post.remove(batches.on_depsgraph_update)

@@ -28,7 +28,7 @@ def test_build_operator_builds_and_switches_the_window(addon):
     bpy.context.scene.gl_universe_build.preset = "solar_system"
     bpy.context.scene.gl_universe_build.frame_end = 50
     assert bpy.ops.glu.build_scene() == {"FINISHED"}
-    assert bpy.context.window.scene.get("gl_universe_preset") == "solar_system"
+    assert bpy.context.window.scene.gl_universe.preset == "solar_system"
     assert bpy.context.window.scene.gl_universe_build.frame_end == 50
     assert "Neptune" in bpy.data.objects
 
@@ -46,11 +46,11 @@ def test_build_operator_reports_bad_settings(addon):
 def test_toggle_switches_between_the_2016_scenes(addon):
     bpy = addon
     bpy.ops.glu.build_scene(preset="heliocentric")
-    assert bpy.context.window.scene.get("gl_universe_preset") == "heliocentric"
+    assert bpy.context.window.scene.gl_universe.preset == "heliocentric"
     bpy.ops.glu.toggle_scene()
-    assert bpy.context.window.scene.get("gl_universe_preset") == "geocentric"
+    assert bpy.context.window.scene.gl_universe.preset == "geocentric"
     bpy.ops.glu.toggle_scene()
-    assert bpy.context.window.scene.get("gl_universe_preset") == "heliocentric"
+    assert bpy.context.window.scene.gl_universe.preset == "heliocentric"
 
 
 def test_focus_follows_the_body(addon):
@@ -239,4 +239,4 @@ def test_build_uses_the_preferences_default_preset(addon, monkeypatch):
         "P", (), {"default_preset": "geocentric", "texture_resolution": "2048", "viewport_on_start": False})())
     assert not bpy.context.scene.gl_universe_build.is_property_set("preset")
     bpy.ops.glu.build_scene()
-    assert bpy.context.window.scene.get("gl_universe_preset") == "geocentric"
+    assert bpy.context.window.scene.gl_universe.preset == "geocentric"

@@ -7,11 +7,12 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+from .constants import MATERIAL_COLOURS
+
 DATA_FILE = Path(__file__).with_name("bodies.toml")
 BODY_NAMES = ("Sun", "Mercury", "Venus", "Earth", "Moon", "Mars", "Jupiter", "Saturn",
               "Uranus", "Neptune", "Pluto")
 PLANETS = ("Mercury", "Venus", "Earth", "Mars", "Jupiter", "Saturn", "Uranus", "Neptune", "Pluto")
-MATERIAL_COLOURS = ("emissive", "ambient", "diffuse", "specular")
 EARTH_MOON_MASS_RATIO = 81.30056  # DE421 EMRAT (Folkner et al. 2008)
 
 

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
-OBLIQUITY_J2000 = np.radians(84381.448 / 3600.0)
+from .constants import OBLIQUITY_J2000, J2000
+
 ARCSEC = np.pi / (180.0 * 3600.0)
 
 
@@ -36,7 +37,7 @@ def precession_to_j2000(jd_tt):
     the starting epoch J2000: eta (inclination of the ecliptic of date), Pi (its node) and
     p (general precession in longitude).
     """
-    t = (np.asarray(jd_tt, dtype=np.float64) - 2451545.0) / 36525.0
+    t = (np.asarray(jd_tt, dtype=np.float64) - J2000) / 36525.0
     eta = (47.0029 * t - 0.03302 * t**2 + 0.000060 * t**3) * ARCSEC
     big_pi = np.radians(174.876384) + (-869.8089 * t + 0.03536 * t**2) * ARCSEC
     p = (5029.0966 * t + 1.11113 * t**2 - 0.000006 * t**3) * ARCSEC

@@ -1,50 +1,229 @@
-"""Keyframe planning: key times and values such that Blender's interpolation stays in budget.
+"""Keyframe planning: key times, values and handles such that what Blender shows stays in budget.
 
-Interpolation: LINEAR throughout.  Blender evaluates a LINEAR F-curve exactly as
-np.interp does, so the error a plan reports is the error Blender will show (up to the
-float32 storage of key times and values, which the plan includes by rounding like Blender).
-- Uniform rotation (spin, circular orbits): two keys and a Cycles modifier (REPEAT), exact.
-- Elliptic orbits: keys uniform in eccentric anomaly E (times from Kepler's equation in the
-  forward direction, no solver), where a uniform-in-time plan would crowd aphelion and
-  starve perihelion; the count grows until dense resampling meets the budget.
-- Any other trajectory: keys uniform in time, same refinement.
+The planner evaluates what Blender will evaluate.  `interpolate` is a NumPy model of Blender's
+F-curve evaluation (blenkernel fcurve.cc: key search with a 1e-4 frame threshold, constant
+extrapolation, the Cycles modifier's time remapping, LINEAR as `change * time / duration + begin`,
+BEZIER as findzero() on the time cubic then berekeny() on the value cubic) in the same float32 /
+float64 mix as the C code, so a plan's `max_error` is the error on screen.
+
+- Orbits (`plan_hermite`): Bezier keys with FREE handles at exactly 1/3 of the key interval and
+  handle slopes from the trajectory's velocity.  The time cubic is then linear, so Blender
+  evaluates the cubic Hermite of the key values and velocities; its error on an arc of radius r
+  and angular rate w is r (w h)^4 / 384 for key spacing h (LINEAR: r (w h)^2 / 8).
+- Range-independent keys: key times lie on the grid anchor_frame + i h, and h is chosen from
+  the trajectory on a canonical window around the anchor (one period), never from frame_start /
+  frame_end; the keys cover the requested range by whole grid steps.  So frame f evaluates to
+  the same bits whichever range was built (a farm rendering frames 3-4 alone matches a 1-4 run).
+  h / 3 is a float with at most 4 significant bits (m 2^j, 8 <= m <= 15), so with an integer
+  anchor every key and handle time is exact in float32 and Blender's time cubic has c3 = c2 = 0
+  exactly (the linear branch of its root solver, no cubic formula).
+- Spins (`linear_cycle`): two LINEAR keys one period apart from the anchor, repeated by a
+  Cycles modifier, exact.
+- `plan` (LINEAR, keys uniform in time or in eccentric anomaly) stays for comparison.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .kepler import solve
 
-SAMPLES_PER_SEGMENT = 5   # the error of a LINEAR segment on a smooth arc peaks mid-segment
-MAX_KEYS = 1_000_000
+SAMPLES_PER_SEGMENT = 5   # LINEAR planner: the error of a segment on a smooth arc peaks mid-segment
+MAX_KEYS = 1_000_000      # LINEAR planner's own limit
+
+MAX_KEYS_PER_CHANNEL = 200_000   # Hermite: refuse plans above this (issue 13); 10x the largest sane orbit plan
+MARGIN = 0.8                     # the window error must be within MARGIN x budget
+FLOOR_ULPS = 8                   # never aim below 8 half-ulps of float32 values: their rounding floor
+HOSTILE = 1e-3                   # budget below HOSTILE x that floor: refuse (nothing can show it)
+WINDOW_KEYS = 4096               # at most this many keys in the canonical window
+MIN_THIRD = 2.0 ** -12           # smallest h / 3 in frames (Blender matches keys within 1e-4)
+MAX_THIRD = 2.0 ** 20            # largest h / 3: one segment spans Blender's whole frame range
+EXACT_FRAMES = 2.0 ** 24         # float32 holds integer frames exactly below this
+KEY_THRESHOLD = np.float32(1e-4)
+FLT_EPSILON = np.float32(1.1920929e-07)
+SMALL = np.float32(-1.0e-10)
+ONE_PLUS = np.float32(1.000001)
+_VERIFY = (np.arange(1, 6) / 6.0)          # checked points per segment on the requested range
+_SEARCH = (np.arange(1, 8) / 8.0)          # checked points per segment on the canonical window
+_D1 = np.array([1 / 280, -4 / 105, 1 / 5, -4 / 5, 0.0, 4 / 5, -1 / 5, 4 / 105, -1 / 280])
 
 
 @dataclass(frozen=True)
 class KeyPlan:
-    frames: np.ndarray     # (k,) key times in frames
-    values: np.ndarray     # (k, dims) key values, rounded to float32 as Blender stores them
-    cyclic: bool           # True: a Cycles modifier (REPEAT) repeats the keys forever
-    max_error: float       # measured worst |interpolated - exact|, in the trajectory's units
+    """Keys exactly as they are written (float32-rounded) and the worst error Blender will show."""
+    frames: np.ndarray            # (k,) key times in frames
+    values: np.ndarray            # (k, dims) key values
+    cyclic: bool                  # True: a Cycles modifier (REPEAT) repeats the keys forever
+    max_error: float              # worst |shown - exact| over the checked frames, trajectory units
+    kind: str = "linear"          # "linear" | "hermite"
+    slopes: np.ndarray | None = None         # (k, dims) velocities in units per frame (hermite)
+    left: np.ndarray | None = None           # (k, 1 + dims) left handles: time, values (float32)
+    right: np.ndarray | None = None          # (k, 1 + dims) right handles
+    step: float | None = None                # grid spacing h in frames (hermite)
 
     @property
     def count(self):
         return len(self.frames)
+
+    @property
+    def dims(self):
+        return self.values.shape[1]
 
 
 def _f32(a):
     return np.asarray(a, dtype=np.float32).astype(np.float64)
 
 
-def linear_cycle(frame0, period_frames, value0, value1) -> KeyPlan:
-    """Two keys (frame0, value0) and (frame0 + period, value1), repeated by a Cycles modifier."""
-    if not np.isfinite(period_frames) or period_frames == 0:
-        raise ValueError(f"period_frames: must be finite and non-zero, got {period_frames}")
+# ----------------------------------------------------------------------------- Blender's evaluation
+
+def _solve_cubic(c0, c1, c2, c3):
+    """First root in [SMALL, 1.000001] of c0 + c1 s + c2 s^2 + c3 s^3 as Blender's solve_cubic
+    finds it (float64 maths, float32 roots); NaN where it finds none."""
+    out = np.full(c0.shape, np.nan, dtype=np.float32)
+    todo = np.ones(c0.shape, dtype=bool)
+
+    def take(mask, root):
+        nonlocal todo
+        r = np.asarray(root, dtype=np.float64).astype(np.float32)
+        ok = mask & todo & (r >= SMALL) & (r <= ONE_PLUS)
+        out[ok] = r[ok]
+        todo = todo & ~ok
+
+    with np.errstate(all="ignore"):
+        cub = c3 != 0.0
+        if cub.any():
+            c3s = np.where(cub, c3, 1.0)
+            a, b, c = c2 / c3s / 3, c1 / c3s, c0 / c3s
+            p = b / 3 - a * a
+            q = (2 * a * a * a - a * b + c) / 2
+            d = q * q + p * p * p
+
+            def cbrt(x):
+                return np.where(x == 0, 0.0, np.sign(x) * np.exp(np.log(np.abs(x)) / 3.0))
+            t = np.sqrt(np.where(d > 0, d, 0.0))
+            m1 = cub & (d > 0)
+            take(m1, cbrt(-q + t) + cbrt(-q - t) - a)
+            todo &= ~m1
+            m0 = cub & (d == 0)
+            t0 = cbrt(-q)
+            take(m0, 2 * t0 - a)
+            take(m0, -t0 - a)
+            mn = cub & (d < 0)
+            phi = np.arccos(-q / np.sqrt(-(p * p * p)))
+            tn = np.sqrt(-p)
+            pc = np.cos(phi / 3)
+            qs = np.sqrt(3 - 3 * pc * pc)
+            take(mn, 2 * tn * pc - a)
+            take(mn, -tn * (pc + qs) - a)
+            take(mn, -tn * (pc - qs) - a)
+            todo &= ~cub
+        quad = todo & (c2 != 0.0)
+        disc = c1 * c1 - 4 * c2 * c0
+        c2s = np.where(c2 != 0.0, c2, 1.0)
+        sq = np.sqrt(np.where(disc > 0, disc, 0.0))
+        take(quad & (disc > 0), (-c1 - sq) / (2 * c2s))
+        take(quad & (disc > 0), (-c1 + sq) / (2 * c2s))
+        take(quad & (disc == 0), -c1 / (2 * c2s))
+        todo &= ~quad
+        lin = todo & (c1 != 0.0)
+        take(lin, -c0 / np.where(c1 != 0.0, c1, 1.0))
+        todo &= ~lin
+        take(todo & (c0 == 0.0), np.zeros(c0.shape))
+    return out
+
+
+def _bezier(t, x1, y1, x2, y2, x3, y3, x4, y4):
+    """Blender's BEZT_IPO_BEZ segment value at float32 times t (all inputs float32)."""
+    f = np.float32
+    flat = (np.abs(y1 - y4) < FLT_EPSILON) & (np.abs(y2 - y3) < FLT_EPSILON) & (np.abs(y3 - y4) < FLT_EPSILON)
+    # BKE_fcurve_correct_bezpart: handles longer in time than the interval are shortened.
+    h1x, h1y, h2x, h2y = x1 - x2, y1 - y2, x4 - x3, y4 - y3
+    length, l1, l2 = x4 - x1, np.abs(h1x), np.abs(h2x)
+    fix = ((l1 + l2) != 0) & ((l1 + l2) > length)
+    if fix.any():
+        fac = np.where(fix, length / np.where(l1 + l2 == 0, f(1), l1 + l2), f(1))
+        x2, y2 = np.where(fix, x1 - fac * h1x, x2), np.where(fix, y1 - fac * h1y, y2)
+        x3, y3 = np.where(fix, x4 - fac * h2x, x3), np.where(fix, y4 - fac * h2y, y3)
+    c0 = (x1 - t).astype(np.float64)
+    c1 = (f(3) * (x2 - x1)).astype(np.float64)
+    c2 = (f(3) * ((x1 - f(2) * x2) + x3)).astype(np.float64)
+    c3 = ((x4 - x1) + f(3) * (x2 - x3)).astype(np.float64)
+    s = _solve_cubic(c0, c1, c2, c3)
+    b0 = y1
+    b1 = f(3) * (y2 - y1)
+    b2 = f(3) * ((y1 - f(2) * y2) + y3)
+    b3 = (y4 - y1) + f(3) * (y2 - y3)
+    s2 = s * s
+    y = ((b0 + s * b1) + s2 * b2) + (s2 * s) * b3
+    y = np.where(np.isnan(s), f(0), y)                       # findzero failed: Blender returns 0
+    return np.where(flat, y1, y)
+
+
+def _cycle_time(t, x0, xl):
+    """The Cycles modifier (REPEAT both sides) mapping of float32 times into [x0, xl]."""
+    f = np.float32
+    cycdx = f(xl - x0)
+    before, after = t < x0, t > xl
+    ofs = np.where(before, x0, xl)
+    cyct = np.fmod(t - ofs, cycdx)
+    mapped = np.where(cyct == 0, np.where(after, xl, x0), x0 + cyct)
+    mapped = np.where(mapped < x0, mapped + cycdx, mapped)
+    return np.where(before | after, mapped, t).astype(np.float32)
+
+
+def _evaluate_channel(plan, col, t):
+    f = np.float32
+    x = plan.frames.astype(np.float32)
+    y = plan.values[:, col].astype(np.float32)
+    if plan.cyclic:
+        t = _cycle_time(t, x[0], x[-1])
+    out = np.empty(t.shape, dtype=np.float32)
+    lo, hi = t <= x[0], t >= x[-1]
+    out[lo], out[hi] = y[0], y[-1]
+    mid = ~(lo | hi)
+    tm = t[mid]
+    a = np.clip(np.searchsorted(x, tm, side="left"), 1, len(x) - 1)
+    p = a - 1
+    exact_next = np.abs(tm - x[a]) <= KEY_THRESHOLD
+    exact_prev = np.abs(tm - x[p]) <= KEY_THRESHOLD
+    if plan.kind == "hermite":
+        val = _bezier(tm, x[p], y[p], plan.right[p, 0].astype(f), plan.right[p, 1 + col].astype(f),
+                      plan.left[a, 0].astype(f), plan.left[a, 1 + col].astype(f), x[a], y[a])
+    else:
+        change, duration, time = y[a] - y[p], x[a] - x[p], tm - x[p]
+        with np.errstate(all="ignore"):
+            val = np.where(duration == 0, y[p], change * time / duration + y[p])
+    val = np.where(exact_prev, y[p], val)
+    out[mid] = np.where(exact_next, y[a], val)
+    return out
+
+
+def interpolate(plan: KeyPlan, frames):
+    """What Blender shows at `frames` (float64 array (n, dims) of its float32 results)."""
+    t = np.asarray(frames, dtype=np.float64).astype(np.float32).ravel()
+    cols = [_evaluate_channel(plan, c, t) for c in range(plan.dims)]
+    return np.stack(cols, axis=-1).astype(np.float64).reshape(np.shape(frames) + (plan.dims,))
+
+
+# ----------------------------------------------------------------------------- spins
+
+def linear_cycle(anchor_frame, period_frames, value_at_anchor, value_after_period) -> KeyPlan:
+    """Two LINEAR keys (anchor, v0) and (anchor + period, v1) repeated by a Cycles modifier:
+    every frame evaluates the same whichever frame range is built."""
+    if not (np.isfinite(period_frames) and period_frames != 0):
+        raise ValueError(f"period_frames: must be finite and non-zero (days_per_frame too small or "
+                         f"too large?), got {period_frames}")
+    if not np.isfinite(anchor_frame) or abs(anchor_frame) >= EXACT_FRAMES:
+        raise ValueError(f"anchor_frame: must be finite and below {EXACT_FRAMES:.0f} in size, got {anchor_frame}")
+    frame0, value0, value1 = anchor_frame, value_at_anchor, value_after_period
     if period_frames < 0:                    # keep key times increasing; swap the values
         frame0, period_frames = frame0 + period_frames, -period_frames
         value0, value1 = value1, value0
     frames = _f32([frame0, frame0 + period_frames])
+    if not np.all(np.isfinite(frames)) or frames[1] - frames[0] <= 2 * KEY_THRESHOLD:
+        raise ValueError(f"days_per_frame: a period of {period_frames:g} frames cannot be keyed in float32 frames")
     values = _f32(np.array([[value0], [value1]], dtype=np.float64))
     exact_rate = (value1 - value0) / period_frames
     stored_rate = (values[1, 0] - values[0, 0]) / (frames[1] - frames[0])
@@ -52,15 +231,7 @@ def linear_cycle(frame0, period_frames, value0, value1) -> KeyPlan:
     return KeyPlan(frames, values, True, float(error))
 
 
-def interpolate(plan: KeyPlan, frames):
-    """What Blender shows at `frames` for a LINEAR plan (no extrapolation past the ends)."""
-    f = np.asarray(frames, dtype=np.float64)
-    if plan.cyclic:
-        f0, f1 = plan.frames[0], plan.frames[-1]
-        f = f0 + np.mod(f - f0, f1 - f0)
-    return np.stack([np.interp(f, plan.frames, plan.values[:, i]) for i in range(plan.values.shape[1])],
-                    axis=-1)
-
+# ----------------------------------------------------------------------------- LINEAR (comparison)
 
 def _times_uniform_in_e(frame0, frame1, count, e, mean_anomaly0, rate):
     """`count` + 1 key times uniform in eccentric anomaly between frame0 and frame1."""
@@ -74,10 +245,11 @@ def _times_uniform_in_e(frame0, frame1, count, e, mean_anomaly0, rate):
 
 def plan(trajectory, frame_start, frame_end, budget, *, eccentricity=None, mean_anomaly0=None,
          rate=None, initial_segments=8) -> KeyPlan:
-    """Keys for `trajectory(frames) -> (n, dims)` on [frame_start, frame_end] within `budget`.
+    """LINEAR keys for `trajectory(frames) -> (n, dims)` on [frame_start, frame_end] within `budget`.
 
     With eccentricity, mean_anomaly0 (rad at frame_start) and rate (rad per frame) the keys
-    are uniform in eccentric anomaly; otherwise uniform in time.
+    are uniform in eccentric anomaly; otherwise uniform in time.  Range-dependent: kept as the
+    baseline the Hermite planner is measured against.
     """
     if not (np.isfinite(budget) and budget > 0):
         raise ValueError(f"budget: must be a finite number > 0, got {budget}")
@@ -94,6 +266,7 @@ def plan(trajectory, frame_start, frame_end, budget, *, eccentricity=None, mean_
         candidate = KeyPlan(_f32(t), _f32(trajectory(t)), False, 0.0)
         frac = (np.arange(SAMPLES_PER_SEGMENT) + 0.5) / SAMPLES_PER_SEGMENT
         dense = (candidate.frames[:-1, None] + np.diff(candidate.frames)[:, None] * frac[None, :]).ravel()
+        dense = _f32(dense)
         err = float(np.max(np.linalg.norm(interpolate(candidate, dense) - trajectory(dense), axis=-1)))
         # Stop at the budget, or where more keys stop helping (the float32 floor of the values).
         if err <= budget or segments >= MAX_KEYS or err > 0.8 * previous:
@@ -103,3 +276,208 @@ def plan(trajectory, frame_start, frame_end, budget, *, eccentricity=None, mean_
         growth = min(8.0, max(1.25, 1.1 * np.sqrt(err / budget)))
         segments = min(MAX_KEYS, int(np.ceil(segments * growth)))
     raise RuntimeError(f"keyframes: could not reach the budget {budget} (last error {err})")
+
+
+# ----------------------------------------------------------------------------- Hermite
+
+def _third(index):
+    """h / 3 on the ladder m 2^j (8 <= m <= 15): index 8 j + m - 8."""
+    j, m = divmod(index, 8)
+    return math.ldexp(8 + m, j)
+
+
+def _index_at_most(third):
+    """Ladder index of the largest rung <= third."""
+    m, e = math.frexp(third)          # third = m 2^e, 0.5 <= m < 1
+    j = e - 4
+    k = int(math.floor(math.ldexp(third, -j) + 1e-12))
+    return 8 * j + min(15, max(8, k)) - 8
+
+
+_MIN_INDEX = _index_at_most(MIN_THIRD)
+_MAX_INDEX = _index_at_most(MAX_THIRD)
+
+
+def central_velocity(trajectory, frames, delta):
+    """d trajectory / d frame by the 8th-order central difference with spacing `delta` frames.
+
+    For an orbit of rate w the truncation is (w delta)^8 / 630 of the speed and the rounding of
+    the float64 positions adds about 2 eps |p| / delta; at w delta ~ 0.05 both are below 1e-13 of
+    the speed, so this equals the analytic velocity to ~1e-13 relative (the handles store 1e-7).
+    """
+    f = np.asarray(frames, dtype=np.float64)
+    offsets = (np.arange(9) - 4.0) * delta
+    pts = np.asarray(trajectory((f[:, None] + offsets[None, :]).ravel()), dtype=np.float64)
+    pts = pts.reshape(len(f), 9, -1)
+    return np.einsum("k,nkd->nd", _D1, pts) / delta
+
+
+def _keys(trajectory, velocity, anchor, third, i0, i1):
+    """Hermite KeyPlan (max_error unset) for grid keys i0..i1 of spacing 3 x third."""
+    h = 3.0 * third
+    i = np.arange(i0, i1 + 1, dtype=np.float64)
+    t = _f32(anchor + i * h)
+    p = np.asarray(trajectory(t), dtype=np.float64).reshape(len(t), -1)
+    v = (np.asarray(velocity(t), dtype=np.float64).reshape(p.shape) if velocity is not None
+         else central_velocity(trajectory, t, h / 32.0))
+    tl, tr = _f32(t - third), _f32(t + third)
+    left = np.column_stack([tl, _f32(p - v * third)])
+    right = np.column_stack([tr, _f32(p + v * third)])
+    return KeyPlan(t, _f32(p), False, 0.0, "hermite", v, left, right, h)
+
+
+def _error(trajectory, plan, lo, hi, fractions):
+    """Worst |Blender - exact| at the given fractions of every segment that meets [lo, hi]."""
+    t = plan.frames
+    s = (t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel()
+    s = np.concatenate([s, plan.frames, [lo, hi]])
+    s = np.unique(_f32(s[(s >= lo) & (s <= hi)]))
+    shown = interpolate(plan, s)
+    exact = np.asarray(trajectory(s), dtype=np.float64).reshape(shown.shape)
+    return float(np.max(np.linalg.norm(shown - exact, axis=-1)))
+
+
+def _floor(points):
+    """Rounding floor of float32 values: the norm of per-channel half-ulps at the largest |value|."""
+    return float(np.linalg.norm(np.max(np.abs(points), axis=0)) * 2.0 ** -24)
+
+
+def _check(frame_start, frame_end, budget, anchor_frame, period_frames):
+    for name, value in (("frame_start", frame_start), ("frame_end", frame_end), ("anchor_frame", anchor_frame)):
+        if not np.isfinite(value) or abs(value) >= EXACT_FRAMES:
+            raise ValueError(f"{name}: must be a finite frame below {EXACT_FRAMES:.0f} in size, got {value}")
+    if not frame_end > frame_start:
+        raise ValueError(f"frame_end: must be greater than frame_start ({frame_start}), got {frame_end}")
+    if not (np.isfinite(budget) and budget > 0):
+        raise ValueError(f"budget: must be a finite number > 0 (from tolerance_px), got {budget}")
+    if period_frames is not None and not (np.isfinite(period_frames) and period_frames > 0):
+        raise ValueError(f"days_per_frame: the orbital period must be a finite, positive number of frames, "
+                         f"got {period_frames} (period_frames)")
+
+
+@dataclass(frozen=True)
+class _Step:
+    third: float
+    window_error: float
+    target: float
+
+
+def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, period_frames):
+    """The grid's h / 3 from the canonical window (one period centred on the anchor), so the
+    same for every requested range; the requested range only when no period is given."""
+    if period_frames is not None:
+        lo, hi = anchor - period_frames / 2, anchor + period_frames / 2
+        probe = np.asarray(trajectory(np.array([anchor, anchor + period_frames / 4, anchor + period_frames / 2])))
+        if np.all(probe == probe[0]):
+            raise ValueError(f"days_per_frame: the clock does not advance (the position is identical a quarter "
+                             f"and a half period of {period_frames:g} frames from the anchor)")
+    else:
+        lo, hi = min(frame_start, anchor), max(frame_end, anchor)
+    width = hi - lo
+    centre = 0.5 * (lo + hi)
+    cache = {}
+
+    def window_error(index):
+        if index not in cache:
+            third = _third(index)
+            h = 3 * third
+            n = min(WINDOW_KEYS, int(math.ceil(width / h)) + 1)
+            half = max(1, (n + 1) // 2)
+            k = int(round((centre - anchor) / h))
+            a, b = lo, hi
+            if 2 * half * h < width:                     # window longer than WINDOW_KEYS keys
+                a, b = anchor + (k - half) * h, anchor + (k + half) * h
+            keys = _keys(trajectory, velocity, anchor, third, int(math.floor((a - anchor) / h)),
+                         int(math.ceil((b - anchor) / h)))
+            cache[index] = (_error(trajectory, keys, a, b, _SEARCH), _floor(keys.values))
+        return cache[index]
+
+    start = max(_MIN_INDEX, min(_MAX_INDEX, _index_at_most(max(width / 24.0, MIN_THIRD))))
+    err0, floor = window_error(start)
+    if budget < HOSTILE * floor:
+        raise ValueError(f"tolerance_px: the key budget {budget:.3g} is below {HOSTILE:g} of the float32 "
+                         f"resolution of these positions ({floor:.3g}); nothing on screen can show it")
+    target = max(MARGIN * budget, FLOOR_ULPS * floor)
+    # Error law e ~ h^4: predict the rung, refuse before building arrays when it needs too many keys.
+    pred_third = _third(start) * (target / err0) ** 0.25 if err0 > 0 else MAX_THIRD
+    _refuse_count(frame_start, frame_end, 3 * pred_third, budget)
+    if pred_third < MIN_THIRD:
+        raise ValueError(f"days_per_frame: the motion needs keys every {3 * pred_third:.3g} frames, finer than "
+                         f"float32 frames resolve (h / 3 >= {MIN_THIRD:g})")
+    index = max(_MIN_INDEX, min(_MAX_INDEX, _index_at_most(pred_third)))
+    good, bad, bad_err = None, None, math.inf
+    for _ in range(64):
+        err = window_error(index)[0]
+        if err <= target:
+            good = index if good is None else max(good, index)
+        else:
+            if good is None and bad is not None and err > 0.5 * bad_err:
+                break                                   # halving h stopped helping: the float32 floor
+            if bad is None or index < bad:
+                bad, bad_err = index, err
+        if good is not None and bad is not None:
+            if bad == good + 1:
+                break
+            index = (good + bad) // 2
+        elif good is not None:
+            if good == _MAX_INDEX:
+                break
+            index = min(_MAX_INDEX, good + 8)
+        else:
+            if bad == _MIN_INDEX:
+                break
+            index = max(_MIN_INDEX, bad - 8)
+    if good is None:            # at the floor: the coarsest rung within 25 % of the least error seen
+        least = min(e for e, _ in cache.values())
+        good = max(i for i, (e, _) in cache.items() if e <= 1.25 * least)
+    return _Step(_third(good), window_error(good)[0], target)
+
+
+def _refuse_count(frame_start, frame_end, h, budget):
+    n = (frame_end - frame_start) / h + 2 if h > 0 else math.inf
+    if not n <= MAX_KEYS_PER_CHANNEL:
+        raise ValueError(f"tolerance_px: the key budget {budget:.3g} needs about {n:,.0f} keys per channel on "
+                         f"frames {frame_start:g}-{frame_end:g}, above the limit of {MAX_KEYS_PER_CHANNEL:,}; "
+                         "raise tolerance_px, lower frame_end or days_per_frame")
+
+
+def _grid(frame_start, frame_end, anchor, h):
+    """First and last grid index: keys at or before frame_start and at or after frame_end."""
+    return int(math.floor((frame_start - anchor) / h)), int(math.ceil((frame_end - anchor) / h))
+
+
+def estimate_keys(trajectory, frame_start, frame_end, budget, *, anchor_frame, period_frames=None,
+                  velocity=None) -> int:
+    """Keys per channel that plan_hermite will write (the same step rule, no dense check);
+    raises the same ValueErrors.  Costs a few hundred trajectory samples."""
+    _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    step = _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor_frame, period_frames)
+    i0, i1 = _grid(frame_start, frame_end, anchor_frame, 3 * step.third)
+    return i1 - i0 + 1
+
+
+def plan_hermite(trajectory, frame_start, frame_end, budget, *, anchor_frame, period_frames=None,
+                 velocity=None) -> KeyPlan:
+    """Hermite keys (Bezier, FREE handles at h/3) for `trajectory(frames) -> (n, dims)`.
+
+    Keys at anchor_frame + i h cover [frame_start, frame_end]; h comes from one period_frames
+    centred on anchor_frame (give it for range-independent keys; without it the requested range
+    is the window).  velocity(frames) -> (n, dims) per frame, else an 8th-order central difference.
+    The plan is checked at 5 points per segment of the requested range with Blender's evaluation;
+    if that exceeds the budget (the window was not representative) h is halved until it does not.
+    max_error may exceed budget only at the float32 floor of the values (reported, not hidden).
+    """
+    _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    step = _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor_frame, period_frames)
+    third = step.third
+    previous = math.inf
+    while True:
+        h = 3 * third
+        i0, i1 = _grid(frame_start, frame_end, anchor_frame, h)
+        _refuse_count(frame_start, frame_end, h, budget)
+        keys = _keys(trajectory, velocity, anchor_frame, third, i0, i1)
+        err = _error(trajectory, keys, frame_start, frame_end, _VERIFY)
+        if err <= max(budget, step.target) or third / 2 < MIN_THIRD or err > 0.5 * previous:
+            break
+        previous, third = err, third / 2
+    return KeyPlan(keys.frames, keys.values, False, err, "hermite", keys.slopes, keys.left, keys.right, h)

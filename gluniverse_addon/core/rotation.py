@@ -8,9 +8,9 @@ from __future__ import annotations
 import numpy as np
 
 from . import bodies
+from .constants import J2000
 from .frames import ECLIPTIC_FROM_EQUATORIAL
 
-J2000 = 2451545.0
 
 
 def elements(body, jd_tdb):

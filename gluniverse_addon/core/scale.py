@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-MODES = ("classic", "compressed", "true")
-AU_KM = 149_597_870.7
+from .constants import AU_KM, SCALES as MODES
+
 EARTH_RADIUS_KM = 6378.1366
 TRUE_KM_PER_UNIT = 1000.0
 COMPRESSED_AU_UNITS = 20.0

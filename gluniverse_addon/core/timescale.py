@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 import re
 
-J2000 = 2451545.0
-SECONDS_PER_DAY = 86400.0
+from .constants import J2000, SECONDS_PER_DAY
+
 _ISO = re.compile(
     r"^\s*(?P<y>[+-]?\d{4,6})-(?P<mo>\d{2})-(?P<d>\d{2})"
     r"(?:[T ](?P<h>\d{2}):(?P<mi>\d{2})(?::(?P<s>\d{2}(?:\.\d+)?))?)?"

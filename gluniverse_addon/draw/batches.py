@@ -1,54 +1,85 @@
-"""GPU batches and textures, built once per mesh / image and reused across frames."""
+"""GPU batches and textures, built once per mesh / image and reused across frames.
+
+Batches are keyed by the mesh's session_uid (never reused within a session; a freed mesh's memory
+address can be) and the mesh's vertex and corner counts.  Geometry edits mark a mesh dirty through
+a depsgraph handler (mark_dirty), so a draw never hashes vertices; batches of meshes that no longer
+exist are dropped whenever a new batch is made, so the cache holds at most the live meshes.
+"""
 from __future__ import annotations
 
 import numpy as np
 
 _batches = {}
 _textures = {}
+_dirty = set()
 
 
 def invalidate():
     _batches.clear()
     _textures.clear()
+    _dirty.clear()
 
 
-def _signature(me):
-    """Changes whenever the mesh's geometry does (a user edit, a rebuild)."""
-    co = np.empty(len(me.vertices) * 3, dtype=np.float32)
-    me.vertices.foreach_get("co", co)
-    return len(me.vertices), len(me.loops), hash(co.tobytes())
+def mark_dirty(mesh_uid):
+    """The geometry of the mesh with this session_uid changed: rebuild its batches at the next draw."""
+    _dirty.add(mesh_uid)
+
+
+def cache_size():
+    return len(_batches)
+
+
+def _evict_dead():
+    import bpy
+    live = {me.session_uid for me in bpy.data.meshes}
+    for key in [k for k in _batches if k[1] not in live]:
+        del _batches[key]
 
 
 def body_batch(shader, me):
-    """The mesh's batch for `shader`, rebuilt only when the geometry changed.
-
-    Keyed by session_uid, which Blender never reuses within a session (a freed mesh's memory
-    address can be, which made address-keyed caches hand out a stale sphere after a rebuild).
-    """
+    """The mesh's batch for `shader`, rebuilt only when the geometry changed."""
     from gpu_extras.batch import batch_for_shader
     from ..scene.mesh import mesh_arrays
-    key = (id(shader), me.session_uid)
-    signature = _signature(me)
+    uid = me.session_uid
+    key = (id(shader), uid)
+    shape = (len(me.vertices), len(me.loops))
+    if uid in _dirty:
+        for stale in [k for k in _batches if k[1] == uid]:
+            del _batches[stale]
+        _dirty.discard(uid)
     cached = _batches.get(key)
-    if cached is None or cached[0] != signature:
+    if cached is None or cached[0] != shape:
+        if cached is None:
+            _evict_dead()
         co, nor, uv = mesh_arrays(me)
         wanted = {name for name, _ in shader.attrs_info_get()}   # the compiler drops unused inputs
         data = {k: v for k, v in {"pos": co, "nor": nor, "uv": uv}.items() if k in wanted}
-        cached = _batches[key] = (signature, batch_for_shader(shader, "TRIS", data))
+        cached = _batches[key] = (shape, batch_for_shader(shader, "TRIS", data))
     return cached[1]
 
 
 def albedo_texture(ob):
     """The object's texture image, or a 1 x 1 texture of its flat colour."""
-    import bpy
     import gpu
-    image = bpy.data.images.get(ob.get("gl_universe_image", "")) if ob.get("gl_universe_image") else None
+    image = ob.gl_universe.image
     if image is not None:
         return gpu.texture.from_image(image)
-    colour = tuple(float(c) for c in ob.get("gl_universe_flat_color", (1.0, 1.0, 1.0)))
+    colour = tuple(round(float(c), 6) for c in ob.gl_universe.flat_color)
     tex = _textures.get(colour)
     if tex is None:
         data = np.array([*colour, 1.0], dtype=np.float32)
         buf = gpu.types.Buffer("FLOAT", 4, data)
         tex = _textures[colour] = gpu.types.GPUTexture((1, 1), format="RGBA32F", data=buf)
     return tex
+
+
+def on_depsgraph_update(scene, depsgraph):
+    """depsgraph_update_post handler: meshes whose geometry changed get new batches."""
+    import bpy
+    for update in depsgraph.updates:
+        if update.is_updated_geometry:
+            idblock = update.id.original
+            if isinstance(idblock, bpy.types.Object) and idblock.type == "MESH":
+                idblock = idblock.data
+            if isinstance(idblock, bpy.types.Mesh):
+                mark_dirty(idblock.session_uid)

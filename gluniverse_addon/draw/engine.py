@@ -7,33 +7,28 @@ import bpy
 import numpy as np
 
 
-def render_pixels(scene, depsgraph, width, height):
-    """Linear RGBA float32 pixels (height, width, 4) of the scene's camera view."""
+def render_pixels(scene, depsgraph, width, height, *, frame=None):
+    """Linear RGBA float32 pixels (height, width, 4) of the scene's camera view (row 0 = bottom)."""
     import gpu
     from .. import gpu_context
+    from . import frame_state
     from .scene_draw import draw_scene
     gpu_context.ensure()
     cam = scene.camera
     if cam is None:
         raise RuntimeError("GL-Universe: the scene has no camera")
-    cam_eval = cam.evaluated_get(depsgraph)
-    proj = cam_eval.calc_matrix_camera(depsgraph, x=width, y=height,
-                                       scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y)
-    world = np.array([list(r) for r in cam_eval.matrix_world], dtype=np.float64)
-    from ..scene.solar_scene import exact_translations
-    exact = exact_translations(scene, scene.frame_current + scene.frame_subframe)
-    follow = exact.get("__camera__")
-    if follow is not None:                  # a camera riding a body's System empty: float64 from the core
-        anchor, local = follow
-        world = local.copy()
-        world[:3, 3] += anchor
-    view = np.linalg.inv(world)
+    if frame is None:
+        frame = scene.frame_current + scene.frame_subframe
+    proj = np.array(cam.evaluated_get(depsgraph).calc_matrix_camera(
+        depsgraph, x=width, y=height, scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y),
+        dtype=np.float64)
+    view = np.linalg.inv(frame_state.camera_world(scene, depsgraph, frame))
     offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
     try:
         with offscreen.bind():
             fb = gpu.state.active_framebuffer_get()
             fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-            draw_scene(scene, depsgraph, view, proj, encode_srgb=False, exact=exact)
+            draw_scene(scene, depsgraph, view, proj, encode_srgb=False, frame=frame)
             buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
     finally:
         offscreen.free()
@@ -63,7 +58,9 @@ class GLU_RE_engine(bpy.types.RenderEngine):
             self.report({"ERROR"}, f"GL-Universe render failed: {exc}")
             raise
         result = self.begin_result(0, 0, w, h)
-        result.layers[0].passes["Combined"].rect = px.reshape(-1, 4)
+        # foreach_set copies the buffer in C (ms); assigning an ndarray to rect converts
+        # 3.7 M floats through Python sequences (about 0.5 s at 1280 x 720).
+        result.layers[0].passes["Combined"].rect.foreach_set(px.ravel())
         self.end_result(result)
 
 

@@ -9,14 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scene.ownership import body_objects
-from ..scene.solar_scene import exact_translations
 from ..core import lighting as params
-from . import batches
+from ..scene.ownership import body_objects
+from . import batches, frame_state
 from .shaders import lit_shader, unlit_shader
-
-def _m64(matrix):
-    return np.array([list(row) for row in matrix], dtype=np.float64)
 
 
 def light_dict(scene, sun_world):
@@ -32,11 +28,14 @@ def material_dict(ob):
 
 
 def _transform_block(model_view, projection, encode_srgb):
+    block = np.empty(52, dtype=np.float32)           # column-major mat4 x 3, then a vec4
+    block[0:16] = model_view.T.ravel()
+    block[16:32] = projection.T.ravel()
     normal = np.eye(4)
     normal[:3, :3] = np.linalg.inv(model_view[:3, :3]).T
-    block = np.concatenate([model_view.T.ravel(), projection.T.ravel(), normal.T.ravel(),
-                            [1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0]])   # column-major
-    return block.astype(np.float32)
+    block[32:48] = normal.T.ravel()
+    block[48:52] = (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0)
+    return block
 
 
 class _Ubos:
@@ -63,26 +62,23 @@ def _shown(ob, for_render):
 
 
 def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True,
-               exact=None):
+               frame=None):
     """Draw the GL-Universe bodies of `scene` into the bound framebuffer.
 
     view_matrix: world -> camera (4x4, any sequence of rows); projection_matrix: camera -> clip.
     encode_srgb: True for a display framebuffer, False to write linear light (render files).
-    exact: exact_translations() of this frame when the caller already has them.
+    frame: the frame whose exact positions apply (default: the scene's current frame).
     """
     import gpu
     global _ubos
     if _ubos is None:
         _ubos = _Ubos()
-    view = _m64(view_matrix)
-    proj = _m64(projection_matrix)
+    view = np.asarray(view_matrix, dtype=np.float64)
+    proj = np.asarray(projection_matrix, dtype=np.float64)
     objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
-    worlds = {name: _m64(ob.evaluated_get(depsgraph).matrix_world) for name, ob in objs.items()}
-    if exact is None:
-        exact = exact_translations(scene, scene.frame_current + scene.frame_subframe)
-    for name, position in exact.items():
-        if name in worlds:
-            worlds[name][:3, 3] = position
+    if frame is None:
+        frame = scene.frame_current + scene.frame_subframe
+    worlds = frame_state.world_matrices(scene, depsgraph, objs, frame)
     sun_world = worlds["Sun"][:3, 3] if "Sun" in worlds else np.zeros(3)
     # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
     sun_view = view[:3, :3] @ sun_world + view[:3, 3]
@@ -100,14 +96,13 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         stars = objs.get("Stars")
         if stars is not None:
             # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
-            rot_only = np.eye(4)
-            rot_only[:3, :3] = view[:3, :3]
             model = worlds["Stars"].copy()
             model[:3, 3] = 0.0
-            mv = rot_only @ model
+            rot_only = np.eye(4)
+            rot_only[:3, :3] = view[:3, :3]
             gpu.state.depth_mask_set(False)
             gpu.state.face_culling_set("NONE")
-            _draw_body(lit, stars, mv, proj, light_ubo, encode_srgb, "stars")
+            _draw_body(lit, stars, rot_only @ model, proj, light_ubo, encode_srgb, "stars")
             gpu.state.depth_mask_set(True)
         gpu.state.face_culling_set("BACK")
         for name, ob in objs.items():
@@ -115,11 +110,10 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
                 continue
             mv = view @ worlds[name]
             if name == "Sun":
-                core = float(ob.get("gl_universe_core_radius", 1.0))
-                radius = float(ob.get("gl_universe_radii", (1.0,))[0])
-                s = np.diag([core / radius] * 3 + [1.0])
+                g_sun = ob.gl_universe
+                s = np.diag([g_sun.core_radius / g_sun.radius] * 3 + [1.0])
                 _draw_body(unlit, ob, mv @ s, proj, light_ubo, encode_srgb, name + " core")
-                if ob.get("gl_universe_unlit_only"):
+                if g_sun.unlit_only:
                     continue
             _draw_body(lit, ob, mv, proj, light_ubo, encode_srgb, name)
     finally:                                  # give Blender back the state it had

@@ -11,9 +11,8 @@ from __future__ import annotations
 import bpy
 
 from ..scene.ownership import body_objects
+from . import batches
 
-FLAG = "gl_universe_viewport"          # scene custom property: handler wanted in this scene
-SAVED = "gl_universe_saved_display"    # object custom property: display type before
 _handle = None
 _last_error = None
 
@@ -28,16 +27,16 @@ def last_error():
 
 def _hide_bodies(scene):
     for ob in body_objects(scene).values():
-        if SAVED not in ob:
-            ob[SAVED] = ob.display_type
+        if not ob.gl_universe.saved_display:
+            ob.gl_universe.saved_display = ob.display_type
             ob.display_type = "BOUNDS"
 
 
 def _restore_bodies(scene):
     for ob in body_objects(scene).values():
-        if SAVED in ob:
-            ob.display_type = ob[SAVED]
-            del ob[SAVED]
+        if ob.gl_universe.saved_display:
+            ob.display_type = ob.gl_universe.saved_display
+            ob.gl_universe.saved_display = ""
 
 
 def draw_callback():
@@ -81,13 +80,13 @@ def remove():
 
 
 def enable(scene):
-    scene[FLAG] = True
+    scene.gl_universe.viewport = True
     _hide_bodies(scene)
     add()
 
 
 def disable(scene):
-    scene[FLAG] = False
+    scene.gl_universe.viewport = False
     _restore_bodies(scene)
     remove()
 
@@ -104,16 +103,20 @@ def _redraw():
 def _on_load_post(*_args):
     remove()
     scene = bpy.context.scene
-    if scene is not None and scene.get(FLAG):
+    if scene is not None and getattr(scene, "gl_universe", None) is not None and scene.gl_universe.viewport:
         add()
 
 
 def register():
     if _on_load_post not in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.append(_on_load_post)
+    if batches.on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.append(bpy.app.handlers.persistent(batches.on_depsgraph_update))
 
 
 def unregister():
     if _on_load_post in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(_on_load_post)
+    if batches.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.remove(batches.on_depsgraph_update)
     remove()

@@ -2,4 +2,5 @@
 
 Public API: build_scene, frame_to_jd, jd_to_frame, body_objects, PRESETS.
 """
-from .build import PRESETS, body_objects, build_scene, frame_to_jd  # noqa: F401
+from .build import PRESETS, build_scene, frame_to_jd, jd_to_frame  # noqa: F401
+from .ownership import body_objects  # noqa: F401

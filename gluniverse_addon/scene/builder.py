@@ -1,67 +1,82 @@
 """The pieces every preset is built from: owned objects, UV-sphere bodies, spin and path keys,
-the camera and the sky."""
+the camera and the sky.  Every data-block made is recorded in Builder.made, so a failed build can
+be undone and a successful one owned by identity."""
 import math
 
 import bpy
 
 from ..core import keyframes, sphere
 from . import fcurves, materials, mesh
-from .ownership import OWNED
 
 REFERENCE_HEIGHT_PX = 720        # the 2016 window: 1280 x 720
 
 
 class Builder:
+    """Builds into a staging collection; build.py swaps it in when everything succeeded."""
+
     def __init__(self, scene, coll, opts):
         self.scene, self.coll, self.o = scene, coll, opts
         self.f0, self.f1 = opts["frame_start"], opts["frame_end"]
+        self.anchor = opts["epoch_frame"]
+        self.made = []              # every ID this build created, in order
+        self.camera = None
+        self.lighting = {}          # scene.gl_universe lighting values this preset sets
 
-    def obj(self, name, data=None, parent=None, location=(0, 0, 0)):
-        ob = bpy.data.objects.new(name, data)
-        ob[OWNED] = True
+    def own(self, idblock):
+        self.made.append(idblock)
+        return idblock
+
+    def obj(self, name, data=None, parent=None, location=(0, 0, 0), *, role="OTHER", body=""):
+        ob = self.own(bpy.data.objects.new(name, data))
         self.coll.objects.link(ob)
         ob.parent = parent
         ob.location = location
+        ob.gl_universe.role, ob.gl_universe.body = role, body
         if data is None:
             ob.empty_display_type = "PLAIN_AXES"
             ob.empty_display_size = 0.5
         return ob
 
     def body(self, name, radius_eq, radius_polar, segments, rings, material, *, parent=None,
-             role="BODY", texture=None, flat=(1, 1, 1), inside=False):
-        me = mesh.uv_sphere_mesh(name, segments, rings, radius_eq, radius_polar, inside=inside)
-        ob = self.obj(name, me, parent)
+             role="BODY", texture=None, flat=(1, 1, 1), inside=False, true_radii_km=None):
+        me = self.own(mesh.uv_sphere_mesh(name, segments, rings, radius_eq, radius_polar, inside=inside))
+        ob = self.obj(name, me, parent, role=role, body=name)
         image = None
         if self.o["textures"] and texture:
             image = materials.load_image(texture, name, self.o["texture_size"])
         # textures=False: flat white bodies (for comparisons); the sky keeps its dark flat colour.
         colour = tuple(flat) if self.o["textures"] or role == "STARS" else (1.0, 1.0, 1.0)
         emissive = role in ("SUN", "STARS")
-        me.materials.append(materials.body_material(f"GL-Universe {name}", image, colour, emissive=emissive))
-        ob["gl_universe_image"] = image.name if image else ""
-        ob["gl_universe_flat_color"] = colour
-        ob["gl_universe_radii"] = (float(radius_eq), float(radius_eq), float(radius_polar))
-        ob["gl_universe_default_material"] = repr({k: (tuple(v) if isinstance(v, (list, tuple)) else v)
-                                                   for k, v in material.items()})
+        me.materials.append(self.own(materials.body_material(f"GL-Universe {name}", image, colour,
+                                                             emissive=emissive)))
         g = ob.gl_universe
-        g.body, g.role = name, role
-        for key in ("emissive", "ambient", "diffuse", "specular"):
-            setattr(g, key, material[key])
-        g.shininess = material["shininess"]
+        g.image = image
+        g.flat_color = colour
+        g.radii = (float(radius_eq), float(radius_eq), float(radius_polar))
+        g.true_radii_km = true_radii_km or g.radii
+        g.set_material(material)
         return ob
 
     def spin(self, ob, deg_per_frame, phase_deg=0.0):
+        """Uniform rotation about local z: `phase_deg` at the epoch frame, repeated forever."""
         if deg_per_frame == 0:
             return
         period = 360.0 / abs(deg_per_frame)
         turn = math.copysign(2 * math.pi, deg_per_frame)
         p0 = math.radians(phase_deg)
-        fcurves.write_plan(ob, "rotation_euler", keyframes.linear_cycle(self.f0, period, p0, p0 + turn), 2)
+        fcurves.write_plan(ob, "rotation_euler", keyframes.linear_cycle(self.anchor, period, p0, p0 + turn), 2)
+        self._own_action(ob)
 
     def path(self, ob, trajectory, budget, **ellipse):
         plan = keyframes.plan(trajectory, float(self.f0), float(self.f1), budget, **ellipse)
         fcurves.write_plan(ob, "location", plan)
+        self._own_action(ob)
         return plan
+
+    def _own_action(self, ob):
+        action = ob.animation_data.action if ob.animation_data else None
+        if action is not None and action not in self.made:
+            self.own(action)
 
 
 def material_from_classic(m):
@@ -71,15 +86,14 @@ def material_from_classic(m):
 
 
 def camera(b, location, rotation, fov_deg, clip):
-    cam_data = bpy.data.cameras.new("GL-Universe camera")
-    cam_data[OWNED] = True
+    cam_data = b.own(bpy.data.cameras.new("GL-Universe camera"))
     cam_data.sensor_fit = "VERTICAL"
     cam_data.angle_y = math.radians(fov_deg)
     cam_data.clip_start, cam_data.clip_end = clip
-    cam = b.obj("GL-Universe camera", cam_data)
+    cam = b.obj("GL-Universe camera", cam_data, role="CAMERA")
     cam.location = location
     cam.rotation_euler = rotation
-    b.scene.camera = cam
+    b.camera = cam
     return cam
 
 
@@ -88,9 +102,3 @@ def stars(b, radius, segments):
              "specular": (0.0,) * 3, "shininess": 1.0}
     return b.body("Stars", radius, radius, segments, max(sphere.MIN_RINGS, segments // 2), white,
                   role="STARS", texture="stars.png", flat=(0.002, 0.002, 0.003), inside=True)
-
-
-def tessellation(opts, max_radius_px):
-    seg = opts["segments"] or sphere.segments_for(max_radius_px, opts["tolerance_px"])
-    rings = opts["rings"] or max(sphere.MIN_RINGS, seg // 2)
-    return seg, rings

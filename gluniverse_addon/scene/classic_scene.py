@@ -2,7 +2,7 @@
 import math
 
 from ..core import bodies, classic
-from .builder import REFERENCE_HEIGHT_PX, camera, material_from_classic, stars, tessellation
+from .builder import camera, material_from_classic, stars
 
 
 def build(b, preset):
@@ -11,8 +11,7 @@ def build(b, preset):
     fps = b.o["fps"]
     cam_dist = data["scene"]["camera_location_gl"][2]
     fov = data["scene"]["camera_fov_deg"]
-    px_per_unit = REFERENCE_HEIGHT_PX / 2 / (cam_dist * math.tan(math.radians(fov) / 2))
-    seg, rings = tessellation(b.o, max(c.radius for c in bodies_.values()) * px_per_unit)
+    seg, rings = b.o["segments"], b.o["rings"]
     systems = {}
     for name in ("Sun", "Earth", "Venus", "Mars", "Jupiter", "Neptune", "Moon"):
         c = bodies_.get(name)
@@ -20,20 +19,21 @@ def build(b, preset):
             continue
         parent = systems.get(c.parent)
         if c.orbit_rate:
-            pivot = b.obj(f"{name} Orbit", parent=parent)
+            pivot = b.obj(f"{name} Orbit", parent=parent, role="PIVOT", body=name)
             b.spin(pivot, c.orbit_rate / fps)
-            parent = b.obj(f"{name} System", parent=pivot, location=(c.orbit_radius, 0, 0))
+            parent = b.obj(f"{name} System", parent=pivot, location=(c.orbit_radius, 0, 0), role="SYSTEM", body=name)
         systems[name] = parent
         role = "SUN" if name == "Sun" else "BODY"
         body_data = bodies.get(name)
         ob = b.body(name, c.radius, c.radius, seg, rings, material_from_classic(c.material), parent=parent,
-                    role=role, texture=body_data.texture, flat=body_data.flat_color)
+                    role=role, texture=body_data.texture, flat=body_data.flat_color,
+                    true_radii_km=(body_data.radius_equatorial_km, body_data.radius_equatorial_km,
+                                   body_data.radius_polar_km))
         if role == "SUN":
-            ob["gl_universe_core_radius"] = float(c.core_radius or c.radius)
-            ob["gl_universe_unlit_only"] = bool(c.unlit_only)
+            ob.gl_universe.core_radius = float(c.core_radius or c.radius)
+            ob.gl_universe.unlit_only = bool(c.unlit_only)
         b.spin(ob, c.spin_rate / fps)
     stars(b, data["scene"]["stars_radius"], seg)
     # The 2016 camera: GL (0, 0, 100) looking down -Z is Blender (0, -100, 0) looking along +Y.
     camera(b, (0.0, -cam_dist, 0.0), (math.pi / 2, 0.0, 0.0), fov, data["scene"]["clip"])
-    b.scene.gl_universe.global_ambient = (data["scene"]["global_ambient"],) * 3
-    return 1.0 / (fps * 86400.0)
+    b.lighting["global_ambient"] = (data["scene"]["global_ambient"],) * 3

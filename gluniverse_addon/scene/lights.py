@@ -1,7 +1,6 @@
 """Lamps for Blender's own engines (EEVEE, Cycles): the GL_UNIVERSE engine ignores them."""
 import bpy
 
-from .ownership import OWNED
 
 
 def add_sun_lights(b, sun, bodies):
@@ -10,8 +9,7 @@ def add_sun_lights(b, sun, bodies):
     b: the Builder (b.obj makes owned objects); sun: the Sun's object; bodies: {name: object}
     of the lit bodies (no Sun, no Stars).
     """
-    light_data = bpy.data.lights.new("GL-Universe Sun light", "POINT")
-    light_data[OWNED] = True
+    light_data = b.own(bpy.data.lights.new("GL-Universe Sun light", "POINT"))
     light_data.energy = 1e4 if b.o["preset"] != "solar_system" else 1e6
     light_data.shadow_soft_size = 0.0
-    b.obj("Sun Light", light_data, parent=sun)
+    b.obj("Sun Light", light_data, parent=sun, role="LIGHT", body="Sun")

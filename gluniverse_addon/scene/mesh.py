@@ -1,5 +1,4 @@
-"""UV-sphere meshes built with bmesh from core.sphere arrays (seam duplicated, exact normals)."""
-import bmesh
+"""UV-sphere meshes from core.sphere arrays (seam duplicated, exact normals), written in bulk."""
 import bpy
 import numpy as np
 
@@ -12,21 +11,21 @@ def uv_sphere_mesh(name, segments, rings, radius_eq=1.0, radius_polar=1.0, *, in
     if inside:
         tris = tris[:, ::-1]
         nrm = -nrm
-    bm = bmesh.new()
-    verts = [bm.verts.new(p) for p in pos.tolist()]
-    bm.verts.ensure_lookup_table()
-    uv_layer = bm.loops.layers.uv.new("UVMap")
-    for tri in tris.tolist():
-        face = bm.faces.new((verts[tri[0]], verts[tri[1]], verts[tri[2]]))
-        face.smooth = True
-        for loop, vi in zip(face.loops, tri):
-            loop[uv_layer].uv = uvs[vi]
     me = bpy.data.meshes.new(name)
-    bm.to_mesh(me)
-    bm.free()
+    me.vertices.add(len(pos))
+    me.vertices.foreach_set("co", pos.astype(np.float32).ravel())
+    corners = tris.ravel().astype(np.int32)
+    me.loops.add(len(corners))
+    me.loops.foreach_set("vertex_index", corners)
+    me.polygons.add(len(tris))
+    me.polygons.foreach_set("loop_start", np.arange(0, len(corners), 3, dtype=np.int32))
+    me.polygons.foreach_set("loop_total", np.full(len(tris), 3, dtype=np.int32))
+    me.polygons.foreach_set("use_smooth", np.ones(len(tris), dtype=bool))
+    uv_layer = me.uv_layers.new(name="UVMap")
+    uv_layer.data.foreach_set("uv", uvs[corners].astype(np.float32).ravel())
+    me.update(calc_edges=True)
+    me.validate(clean_customdata=False)
     me.normals_split_custom_set_from_vertices(nrm.tolist())
-    me["gl_universe_owned"] = True
-    me["gl_universe_sphere"] = (int(segments), int(rings))
     return me
 
 

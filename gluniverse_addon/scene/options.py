@@ -1,12 +1,22 @@
-"""build_scene options: defaults and validation (every error names the option and its range)."""
+"""build_scene options: defaults, validation and everything derived from them (framing, key budget,
+tessellation), with hard caps, all before any Blender data changes.  Every error names the option
+and its allowed range.  No bpy here."""
 import math
 
-from ..core import bodies, ephemeris, scale, sphere, timescale
+from ..core import bodies, classic, ephemeris, scale, sphere, timescale
+from ..core.constants import CLASSIC_PRESETS, MAX_FRAME, PRESETS
 
-PRESETS = ("geocentric", "heliocentric", "solar_system")
 DEFAULT_DATE = "2024-04-08T18:17:00Z"     # the total solar eclipse over North America
-MAX_FRAME = 1_048_574                      # Blender's frame limit
 TEXTURE_SIZES = (1024, 2048, 4096, 8192)   # map widths; 2048 ships, others from make_textures.py
+REFERENCE_HEIGHT_PX = 720                  # the 2016 window: 1280 x 720
+SOLAR_FOV_DEG = 40.0
+MAX_SEGMENTS, MAX_RINGS = 1024, 512
+MAX_BUILD_VERTICES = 4_000_000             # about 1.4 GB of mesh and batch data
+MAX_KEYS_PER_CHANNEL = 200_000
+MIN_DAYS_PER_FRAME, MAX_DAYS_PER_FRAME = 1e-6, 3650.0
+KNOWN = ("date", "epoch_frame", "days_per_frame", "frame_start", "frame_end", "scale", "focus", "segments",
+         "rings", "tolerance_px", "textures", "texture_size", "fps")
+MOON_SIDEREAL_DAYS = 27.321661
 
 
 def _int(name, value, lo, hi):
@@ -19,46 +29,54 @@ def _int(name, value, lo, hi):
 
 
 def _float(name, value, lo, hi, *, open_low=False):
+    rng = f"{'(' if open_low else '['}{lo}, {hi}]"
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name}: must be a number in {'(' if open_low else '['}{lo}, {hi}], got {value!r}") from None
+        raise ValueError(f"{name}: must be a number in {rng}, got {value!r}") from None
     if not math.isfinite(x) or x > hi or x < lo or (open_low and x == lo):
-        raise ValueError(f"{name}: must be in {'(' if open_low else '['}{lo}, {hi}], got {value!r}")
+        raise ValueError(f"{name}: must be in {rng}, got {value!r}")
     return x
 
 
 def validate(preset, options):
-    """The complete, validated option set for a preset (raises before anything is built)."""
+    """The complete, validated option set for a preset, with its derived framing (raises before
+    anything is built)."""
     if preset not in PRESETS:
         raise ValueError(f"preset: must be one of {PRESETS}, got {preset!r}")
-    known = {"date", "days_per_frame", "frame_start", "frame_end", "scale", "focus", "segments",
-             "rings", "tolerance_px", "textures", "texture_size", "fps"}
-    unknown = sorted(set(options) - known)
+    unknown = sorted(set(options) - set(KNOWN))
     if unknown:
-        raise ValueError(f"{unknown[0]}: unknown option (known: {', '.join(sorted(known))})")
-    classic = preset != "solar_system"
+        raise ValueError(f"{unknown[0]}: unknown option (known: {', '.join(KNOWN)})")
+    is_classic = preset in CLASSIC_PRESETS
     o = dict(options)
     out = {"preset": preset}
-    out["date"] = o.get("date", DEFAULT_DATE)
-    out["jd_tdb"] = timescale.iso_to_jd_tdb(out["date"])
-    out["days_per_frame"] = _float("days_per_frame", o.get("days_per_frame", 1.0), 0.0, 3650.0, open_low=True)
     out["frame_start"] = _int("frame_start", o.get("frame_start", 1), 0, MAX_FRAME - 1)
     out["frame_end"] = _int("frame_end", o.get("frame_end", 250), out["frame_start"] + 1, MAX_FRAME)
+    out["epoch_frame"] = _int("epoch_frame", o.get("epoch_frame", out["frame_start"]), -MAX_FRAME, MAX_FRAME)
     out["fps"] = _int("fps", o.get("fps", 24), 1, 240)
-    default_scale = "classic" if classic else "compressed"
+    if is_classic and o.get("date") is not None:
+        raise ValueError(f"date: the {preset} preset is the 2016 scene and has no date")
+    if is_classic and o.get("days_per_frame") is not None:
+        raise ValueError(f"days_per_frame: the {preset} preset runs at the 2016 rates (real time per frame)")
+    out["date"] = o.get("date") if o.get("date") is not None else DEFAULT_DATE
+    out["jd_tdb"] = timescale.iso_to_jd_tdb(out["date"])
+    if is_classic:
+        out["days_per_frame"] = 1.0 / (out["fps"] * 86400.0)
+    else:
+        out["days_per_frame"] = _float("days_per_frame", o.get("days_per_frame", 1.0),
+                                       MIN_DAYS_PER_FRAME, MAX_DAYS_PER_FRAME)
+    default_scale = "classic" if is_classic else "compressed"
     out["scale"] = scale.check_mode(o.get("scale", default_scale))
-    if classic and out["scale"] != "classic":
+    if is_classic and out["scale"] != "classic":
         raise ValueError(f"scale: the {preset} preset is the 2016 scene and supports only 'classic'")
-    if not classic and out["scale"] == "classic":
+    if not is_classic and out["scale"] == "classic":
         raise ValueError("scale: solar_system supports 'compressed' or 'true'")
-    out["focus"] = o.get("focus", "Sun")
-    if out["focus"] not in bodies.BODY_NAMES:
-        raise ValueError(f"focus: must be one of {bodies.BODY_NAMES}, got {out['focus']!r}")
+    out["focus"] = bodies.canonical(o.get("focus", "Sun"), field="focus")
     if out["focus"] != "Sun" and out["scale"] != "true":
         raise ValueError("focus: a focus body other than the Sun needs scale='true'")
-    out["segments"] = None if o.get("segments") is None else _int("segments", o["segments"], sphere.MIN_SEGMENTS, 1024)
-    out["rings"] = None if o.get("rings") is None else _int("rings", o["rings"], sphere.MIN_RINGS, 512)
+    out["segments"] = None if o.get("segments") is None else _int("segments", o["segments"], sphere.MIN_SEGMENTS,
+                                                                  MAX_SEGMENTS)
+    out["rings"] = None if o.get("rings") is None else _int("rings", o["rings"], sphere.MIN_RINGS, MAX_RINGS)
     out["tolerance_px"] = _float("tolerance_px", o.get("tolerance_px", 0.5), 0.0, 100.0, open_low=True)
     textures = o.get("textures", True)
     if not isinstance(textures, bool):
@@ -68,8 +86,96 @@ def validate(preset, options):
     if size not in TEXTURE_SIZES:
         raise ValueError(f"texture_size: must be one of {TEXTURE_SIZES}, got {size!r}")
     out["texture_size"] = int(size)
-    last_jd = out["jd_tdb"] + (out["frame_end"] - out["frame_start"]) * out["days_per_frame"]
-    lo, hi = ephemeris.TABLE2_RANGE
-    if not classic and not (lo <= out["jd_tdb"] and last_jd <= hi):
-        raise ValueError("date, days_per_frame, frame_end: the animation must stay within 3000 BC - 3000 AD")
+    if not is_classic:
+        lo, hi = ephemeris.TABLE2_RANGE
+        first = min(out["frame_start"], out["epoch_frame"])
+        last = max(out["frame_end"], out["epoch_frame"])
+        jd_first = out["jd_tdb"] + (first - out["epoch_frame"]) * out["days_per_frame"]
+        jd_last = out["jd_tdb"] + (last - out["epoch_frame"]) * out["days_per_frame"]
+        if not (lo <= jd_first and jd_last <= hi):
+            raise ValueError("date, days_per_frame, frame_end: the animation must stay within 3000 BC - 3000 AD")
+    out.update(_classic_framing(out, preset) if is_classic else _solar_framing(out))
+    _check_caps(out, n_bodies=8 if is_classic else len(bodies.BODY_NAMES) + 1)
     return out
+
+
+def frame_jd(opts, frames):
+    """TDB Julian date of `frames` (float64) under validated options: one epoch, fixed rate."""
+    return opts["jd_tdb"] + (frames - opts["epoch_frame"]) * opts["days_per_frame"]
+
+
+def _tessellation(opts, max_radius_px):
+    if opts["segments"]:
+        seg = opts["segments"]
+    else:
+        needed = math.pi * math.sqrt(max(max_radius_px, 0.0) / opts["tolerance_px"])
+        if needed > MAX_SEGMENTS:
+            finest = max_radius_px * (math.pi / MAX_SEGMENTS) ** 2
+            raise ValueError(f"tolerance_px: {opts['tolerance_px']:g} px needs {math.ceil(needed)} sphere segments; "
+                             f"at most {MAX_SEGMENTS} (tolerance_px >= {finest:.3g} here, or give segments)")
+        seg = sphere.segments_for(max_radius_px, opts["tolerance_px"])
+    rings = opts["rings"] or max(sphere.MIN_RINGS, seg // 2)
+    return min(seg, MAX_SEGMENTS), min(rings, MAX_RINGS)
+
+
+def _classic_framing(o, preset):
+    data = classic.load()
+    cam_dist = data["scene"]["camera_location_gl"][2]
+    fov = data["scene"]["camera_fov_deg"]
+    px_per_unit = REFERENCE_HEIGHT_PX / 2 / (cam_dist * math.tan(math.radians(fov) / 2))
+    seg, rings = _tessellation(o, max(c.radius for c in classic.scene(preset).values()) * px_per_unit)
+    return {"segments": seg, "rings": rings, "key_budget": o["tolerance_px"] / px_per_unit, "path_keys": 2}
+
+
+def _solar_framing(o):
+    if o["scale"] != "true":
+        extent = scale.heliocentric([49.0 * scale.AU_KM, 0.0, 0.0], o["scale"])[0]
+        cam_dist = extent / math.tan(math.radians(SOLAR_FOV_DEG) / 2)
+    else:
+        extent = cam_dist = 8.0 * bodies.get(o["focus"]).radius_equatorial_km / scale.TRUE_KM_PER_UNIT
+    units_per_px = 2 * cam_dist * math.tan(math.radians(SOLAR_FOV_DEG) / 2) / REFERENCE_HEIGHT_PX
+    radii = {n: scale.radius(bodies.get(n).radius_equatorial_km, o["scale"]) for n in bodies.BODY_NAMES}
+    # The largest body on screen at the default camera: the Sun (compressed) or the focus (true).
+    on_screen = radii[o["focus"]] if o["scale"] == "true" else max(radii.values())
+    seg, rings = _tessellation(o, on_screen / units_per_px)
+    budget = o["tolerance_px"] * units_per_px
+    out = {"segments": seg, "rings": rings, "key_budget": budget, "extent": extent, "cam_dist": cam_dist,
+           "fov_deg": SOLAR_FOV_DEG}
+    out["path_keys"] = _estimate_path_keys(o, budget)
+    return out
+
+
+def _estimate_path_keys(o, budget):
+    """Upper estimate of the keys per channel the orbit paths need (closed form, no arrays)."""
+    span_days = (max(o["frame_end"], o["epoch_frame"]) - min(o["frame_start"], o["epoch_frame"])) \
+        * o["days_per_frame"]
+    worst = 0.0
+    for name in bodies.BODY_NAMES:
+        if name == "Sun":
+            continue
+        period = MOON_SIDEREAL_DAYS if name == "Moon" else _period_days(name)
+        if name == "Moon":
+            radius = scale.satellite([384_400.0, 0, 0], bodies.get("Earth").radius_equatorial_km, o["scale"])[0]
+        else:
+            a_km = bodies.get(name).orbit["t1"][0] * scale.AU_KM
+            radius = scale.heliocentric([a_km, 0.0, 0.0], o["scale"])[0]
+        if o["scale"] == "true" and o["focus"] != "Sun":
+            period = min(period, 365.25)          # paths relative to a moving focus wind with its year
+        per_orbit = math.pi / math.sqrt(2.0 * budget / radius) if radius > budget else 8.0
+        worst = max(worst, per_orbit * span_days / period)
+    return int(math.ceil(worst)) + 2
+
+
+def _period_days(name):
+    rate = bodies.get(name).orbit["t1_rates"][3]          # mean longitude, deg per century
+    return 36525.0 * 360.0 / rate
+
+
+def _check_caps(o, n_bodies):
+    if o["path_keys"] > MAX_KEYS_PER_CHANNEL:
+        raise ValueError(f"tolerance_px, frame_end: the orbit paths would need about {o['path_keys']:,} keys per "
+                         f"channel; at most {MAX_KEYS_PER_CHANNEL:,} (raise tolerance_px or shorten the frame range)")
+    vertices = (o["segments"] + 1) * (o["rings"] + 1) * n_bodies
+    if vertices > MAX_BUILD_VERTICES:
+        raise ValueError(f"segments: {o['segments']} x {o['rings']} spheres for {n_bodies} bodies make {vertices:,} "
+                         f"vertices; at most {MAX_BUILD_VERTICES:,} (lower segments/rings or raise tolerance_px)")

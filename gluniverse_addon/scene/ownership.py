@@ -1,86 +1,88 @@
-"""What GL-Universe owns in a .blend: its scenes, its collection, the objects and data in it.
+"""What GL-Universe owns in a .blend, by identity.
 
-Everything the builder makes carries the custom property gl_universe_owned; a rebuild removes
-exactly that, so objects, materials and scenes the user added are never touched.
+A build records every data-block it made as a pointer in scene.gl_universe.owned, so a user's
+duplicate of a body (which copies obj.gl_universe) is not ours, a renamed collection is still
+found, and a rebuild removes exactly what the last build made.
 """
-import ast
-
 import bpy
 
-OWNED = "gl_universe_owned"
+from .state import BODY_ROLES
 
 
 def collection_name(preset):
     return f"GL-Universe {preset}"
 
 
-def reset_material(ob):
-    """Put the object's lighting material back to the values it was built with."""
-    saved = ob.get("gl_universe_default_material")
-    if not saved:
-        raise ValueError(f"object: {ob.name!r} was not built by GL-Universe")
-    material = ast.literal_eval(saved)
-    for key in ("emissive", "ambient", "diffuse", "specular", "shininess"):
-        setattr(ob.gl_universe, key, material[key])
-
-
 def find_scene(preset):
+    """The scene built from `preset`, or None."""
+    if not hasattr(bpy.types.Scene, "gl_universe"):
+        return None
     for s in bpy.data.scenes:
-        if s.get(OWNED) and s.get("gl_universe_preset") == preset:
+        if s.gl_universe.preset == preset:
             return s
     return None
 
 
+def owned_objects(scene, roles=None):
+    """Objects the last build of `scene` made, optionally only those with a role in `roles`."""
+    g = getattr(scene, "gl_universe", None)
+    if g is None:
+        return []
+    obs = [i for i in g.owned_ids() if isinstance(i, bpy.types.Object)]
+    return obs if roles is None else [o for o in obs if o.gl_universe.role in roles]
+
+
 def body_objects(scene):
     """{body name: object} for the bodies (and 'Stars') GL-Universe built in `scene`."""
-    coll = bpy.data.collections.get(scene.get("gl_universe_collection", ""))
-    if coll is None:
-        return {}
-    return {o.gl_universe.body: o for o in coll.objects if o.get(OWNED) and o.gl_universe.role != "NONE"}
+    return {o.gl_universe.body: o for o in owned_objects(scene, BODY_ROLES)}
 
 
-# ----------------------------------------------------------------------------- cleanup
-
-def _remove_owned(scene, coll_name):
-    coll = bpy.data.collections.get(coll_name)
-    if coll is None:
-        return
-    doomed = [o for o in coll.all_objects if o.get(OWNED)]
-    datas = {o.data for o in doomed if o.data is not None}
-    actions = {o.animation_data.action for o in doomed if o.animation_data and o.animation_data.action}
-    mats = {s.material for o in doomed for s in o.material_slots if s.material is not None}
-    for o in doomed:
-        bpy.data.objects.remove(o)
-    for a in actions:
-        if a.get(OWNED) and a.users == 0:
-            bpy.data.actions.remove(a)
-    for d in datas:
-        if d.get(OWNED) and d.users == 0:
-            collection = {bpy.types.Mesh: bpy.data.meshes, bpy.types.Light: bpy.data.lights,
-                          bpy.types.Camera: bpy.data.cameras}.get(type(d))
-            if collection is not None:
-                collection.remove(d)
-    for m in mats:
-        if m.get(OWNED) and m.users == 0:
-            bpy.data.materials.remove(m)
+def anchor(scene, body, role="SYSTEM"):
+    """The owned SYSTEM (orbit) or AXIS empty of `body`, or None."""
+    for o in owned_objects(scene, (role,)):
+        if o.gl_universe.body == body:
+            return o
+    return None
 
 
-def scene_and_collection(preset):
-    scene = find_scene(preset)
-    if scene is None:
-        scene = bpy.data.scenes.new(collection_name(preset))
-        scene[OWNED] = True
-        scene["gl_universe_preset"] = preset
-    name = scene.get("gl_universe_collection") or collection_name(preset)
-    _remove_owned(scene, name)
-    coll = bpy.data.collections.get(name)
-    if coll is None or not coll.get(OWNED):
-        coll = bpy.data.collections.new(name)
-        coll[OWNED] = True
-    if coll.name not in scene.collection.children:
-        scene.collection.children.link(coll)
-    scene["gl_universe_collection"] = coll.name
-    return scene, coll
+def is_owned(scene, ob):
+    return any(o == ob for o in owned_objects(scene))
 
 
-# ----------------------------------------------------------------------------- objects
+def reset_material(ob):
+    """Put the object's lighting material back to the values it was built with."""
+    if ob.gl_universe.role not in BODY_ROLES:
+        raise ValueError(f"object: {ob.name!r} is not a GL-Universe body")
+    ob.gl_universe.reset_material()
+
+
+_COLLECTIONS = (("Object", "objects"), ("Mesh", "meshes"), ("Material", "materials"), ("Light", "lights"),
+                ("Camera", "cameras"), ("Action", "actions"), ("Curve", "curves"), ("Collection", "collections"))
+
+
+def _data_collection(idblock):
+    for type_name, attr in _COLLECTIONS:
+        if isinstance(idblock, getattr(bpy.types, type_name)):
+            return getattr(bpy.data, attr)
+    return None
+
+
+def remove_ids(ids):
+    """Remove data-blocks a build made: objects first, then the data nothing else uses any more.
+
+    A material or mesh the user has given to an object of their own keeps its users and stays.
+    """
+    ids = [i for i in ids if i is not None]
+    for ob in [i for i in ids if isinstance(i, bpy.types.Object)]:
+        bpy.data.objects.remove(ob)
+    for idblock in ids:
+        if isinstance(idblock, bpy.types.Object):
+            continue
+        try:
+            users = idblock.users
+        except ReferenceError:           # already freed with its owner
+            continue
+        collection = _data_collection(idblock)
+        if collection is not None and (users == 0 or isinstance(idblock, bpy.types.Collection)
+                                       and not idblock.objects and not idblock.children):
+            collection.remove(idblock)

@@ -4,7 +4,9 @@ import datetime
 import bpy
 from bpy.props import EnumProperty, StringProperty
 
-from ..scene import build as scene_build
+from .. import scene as scene_build
+from ..scene.ownership import anchor, find_scene, reset_material
+from ..scene.state import BODY_ROLES
 from ..core import timescale
 from ..core.bodies import BODY_NAMES
 from ..draw import viewport
@@ -63,9 +65,10 @@ class GLU_OT_toggle_scene(bpy.types.Operator):
     bl_options = {"REGISTER", "UNDO"}
 
     def execute(self, context):
-        current = context.scene.get("gl_universe_preset")
+        g = getattr(context.scene, "gl_universe", None)
+        current = g.preset if g is not None else None
         target = "geocentric" if current == "heliocentric" else "heliocentric"
-        scene = scene_build.find_scene(target)
+        scene = find_scene(target)
         if scene is None:
             try:
                 scene = scene_build.build_scene(target)
@@ -92,12 +95,12 @@ class GLU_OT_focus_body(bpy.types.Operator):
             self.report({"ERROR"}, f"body: {self.body} is not in this GL-Universe scene")
             return {"CANCELLED"}
         ob = objs[self.body]
-        radius = float(ob.get("gl_universe_radii", (1.0,))[0])
+        radius = ob.gl_universe.radius
         cam = scene.camera
         offset = Vector((0.0, -1.0, 0.35)).normalized() * radius * 6.0
-        anchor = bpy.data.objects.get(f"{self.body} System")
-        if anchor is not None and anchor.get(scene_build.OWNED) and anchor.name in scene.objects:
-            cam.parent = anchor                      # follows the body's orbit, not its spin
+        system = anchor(scene, self.body)
+        if system is not None and system.name in scene.objects:
+            cam.parent = system                      # follows the body's orbit, not its spin
             cam.matrix_parent_inverse.identity()
             cam.location = offset
         else:
@@ -120,8 +123,7 @@ class GLU_OT_jump_to_date(bpy.types.Operator):
         scene = context.scene
         try:
             jd = timescale.iso_to_jd_tdb(self.date or scene.gl_universe_build.date)
-            start = scene_build.frame_to_jd(scene, scene.frame_start)
-            frame = scene.frame_start + (jd - start) / float(scene[scene_build.DAYS_KEY])
+            frame = scene_build.jd_to_frame(scene, jd)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
@@ -154,10 +156,10 @@ class GLU_OT_reset_material(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         ob = context.object
-        return ob is not None and bool(ob.get("gl_universe_default_material"))
+        return ob is not None and ob.gl_universe.role in BODY_ROLES
 
     def execute(self, context):
-        scene_build.reset_material(context.object)
+        reset_material(context.object)
         return {"FINISHED"}
 
 

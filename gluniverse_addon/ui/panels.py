@@ -2,6 +2,7 @@
 import bpy
 
 from ..draw import viewport
+from ..scene.state import BODY_ROLES
 from . import ids
 
 
@@ -39,7 +40,8 @@ class GLU_PT_main(_Panel, bpy.types.Panel):
         row = self.layout.row(align=True)
         row.operator(ids.TOGGLE_SCENE, icon="FILE_REFRESH")
         row.operator_menu_enum(ids.FOCUS_BODY, "body", text="Focus", icon="VIEW_CAMERA")
-        if "gl_universe_days_per_frame" in context.scene and context.scene.get("gl_universe_preset") == "solar_system":
+        g = getattr(context.scene, "gl_universe", None)
+        if g is not None and g.preset == "solar_system":
             self.layout.operator(ids.JUMP_TO_DATE, icon="NEXT_KEYFRAME")
 
 
@@ -65,7 +67,7 @@ class GLU_PT_lighting(_Panel, bpy.types.Panel):
         att.prop(g, "kl")
         att.prop(g, "kq")
         ob = context.object
-        if ob is not None and ob.get("gl_universe_default_material"):
+        if ob is not None and ob.gl_universe.role in BODY_ROLES:
             box = self.layout.box()
             box.label(text=f"Material: {ob.gl_universe.body}")
             for key in ("emissive", "ambient", "diffuse", "specular", "shininess"):
@@ -82,6 +84,16 @@ class GLU_PT_viewport(_Panel, bpy.types.Panel):
         on = viewport.is_enabled()
         self.layout.operator(ids.TOGGLE_VIEWPORT, text="Stop Drawing" if on else "Draw with GL-Universe",
                              icon="HIDE_OFF" if on else "HIDE_ON", depress=on)
+        g = getattr(context.scene, "gl_universe", None)
+        if g is not None:
+            col = self.layout.column(heading="Show")
+            col.prop(g, "show_orbits")
+            col.prop(g, "show_labels")
+            col.prop(g, "show_markers")
+            col = self.layout.column()
+            col.prop(g, "star_brightness")
+            col.prop(g, "limiting_magnitude")
+            col.prop(g, "aa_samples")
         if viewport.last_error():
             self.layout.label(text=viewport.last_error(), icon="ERROR")
         self.layout.label(text="Fly: Shift+` (WASD, Q/E, Shift faster)", icon="INFO")

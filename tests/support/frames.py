@@ -31,17 +31,18 @@ def reference_frame(scene, width, height, normals_out=None):
         if name == "Stars":
             continue
         world = m64(ob.evaluated_get(dg).matrix_world)
-        radii = tuple(ob["gl_universe_radii"])
-        unlit = bool(ob.get("gl_universe_unlit_only"))
+        g = ob.gl_universe
+        radii = tuple(g.radii)
+        unlit = bool(g.unlit_only)
         if unlit:
-            k = float(ob["gl_universe_core_radius"]) / radii[0]
+            k = g.core_radius / radii[0]
             radii = tuple(r * k for r in radii)
         bodies.append(dict(world=world, radii=radii, material=material_dict(ob), unlit=unlit,
-                           albedo=tuple(ob["gl_universe_flat_color"])))
+                           albedo=tuple(g.flat_color)))
     sun = m64(objs["Sun"].evaluated_get(dg).matrix_world)[:3, 3]
     g = scene.gl_universe
     stars = objs["Stars"]
-    background = np.asarray(stars["gl_universe_flat_color"]) * np.asarray(stars.gl_universe.emissive)
+    background = np.asarray(stars.gl_universe.flat_color) * np.asarray(stars.gl_universe.emissive)
     return raytrace.render(width, height, view, proj, bodies, light=light_dict(scene, sun),
                            global_ambient=tuple(g.global_ambient), model=g.shading_model,
                            background=background, normals_out=normals_out)

@@ -1,0 +1,193 @@
+"""The typed GL-Universe state every room reads: scene.gl_universe and obj.gl_universe.
+
+scene.gl_universe holds what a build was made from (preset, one epoch, days per frame, scale, focus,
+budget), what it owns (the data-blocks it made, by pointer), the lighting of the report's model and
+the drawing settings.  obj.gl_universe holds a body's role, radii and material.  Nothing here is a
+string-keyed custom property; `version` lets later releases migrate saved files.
+
+Blender stores float properties in float32; the epoch Julian date and the days per frame need
+float64, so each is kept as an exact pair of float32 (hi + lo, about 48 bits) behind a property.
+"""
+import bpy
+import numpy as np
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty,
+                       FloatVectorProperty, IntProperty, PointerProperty, StringProperty)
+
+from ..core import constants
+
+STATE_VERSION = 2
+SHADING_MODELS = [("blinn", "Blinn-Phong", "Half-vector highlight (2016 default)"),
+                  ("phong", "Phong", "Reflection-vector highlight")]
+ROLES = [("NONE", "None", "Not a GL-Universe object"), ("BODY", "Body", "A lit body"),
+         ("SUN", "Sun", "The light source"), ("STARS", "Stars", "The sky sphere, seen from inside"),
+         ("SYSTEM", "System", "A body's orbit anchor (moves along the path)"),
+         ("AXIS", "Axis", "A body's pole and node at the epoch"),
+         ("PIVOT", "Pivot", "A 2016 orbit pivot (turns about +Z)"),
+         ("CAMERA", "Camera", "The GL-Universe camera"), ("LIGHT", "Light", "A lamp for EEVEE and Cycles"),
+         ("OTHER", "Other", "Made by GL-Universe")]
+BODY_ROLES = ("BODY", "SUN", "STARS")
+PRESET_ITEMS = [("NONE", "None", "Not built by GL-Universe")] + [(p, p, "") for p in constants.PRESETS]
+SCALE_ITEMS = [(m, m, "") for m in constants.SCALES]
+
+
+def _redraw_areas(self, context):
+    screen = getattr(context, "screen", None)
+    for area in (screen.areas if screen else []):
+        if area.type == "VIEW_3D":
+            area.tag_redraw()
+
+
+# Blender 4.2's bpy module crashes at interpreter exit when a registered property holds a Python
+# update callback; headless there is no viewport to redraw, so the callback is left out.
+_redraw = None if (bpy.app.version < (4, 3, 0) and not bpy.app.binary_path) else _redraw_areas
+
+
+def _colour(name, default, description):
+    return FloatVectorProperty(name=name, description=description, subtype="COLOR",
+                               size=3, default=default, min=0.0, soft_max=1.0, max=100.0, update=_redraw)
+
+
+def split_double(x):
+    """(hi, lo) float32 pair whose sum is x to about 48 bits."""
+    hi = float(np.float32(x))
+    return hi, float(np.float32(float(x) - hi))
+
+
+def join_double(pair):
+    return float(pair[0]) + float(pair[1])
+
+
+class GLU_PG_owned(bpy.types.PropertyGroup):
+    """One data-block a build made (a pointer: a user's copy of it is not it)."""
+    id: PointerProperty(type=bpy.types.ID)
+
+
+class GLU_PG_body(bpy.types.PropertyGroup):
+    version: IntProperty(name="Version", default=STATE_VERSION)
+    body: StringProperty(name="Body", description="The body this object shows")
+    role: EnumProperty(name="Role", items=ROLES, default="NONE")
+    radii: FloatVectorProperty(name="Radii", size=3, default=(1.0, 1.0, 1.0),
+                               description="Ellipsoid semi-axes in scene units (x, y, z = pole)")
+    true_radii_km: FloatVectorProperty(name="True Radii (km)", size=3, default=(1.0, 1.0, 1.0))
+    core_radius: FloatProperty(name="Core Radius", default=0.0, description="The Sun's unlit core (scene units)")
+    unlit_only: BoolProperty(name="Unlit Only", default=False, description="Draw only the unlit core (2016 Sun)")
+    image: PointerProperty(name="Image", type=bpy.types.Image)
+    flat_color: FloatVectorProperty(name="Flat Colour", subtype="COLOR", size=3, default=(1.0, 1.0, 1.0),
+                                    min=0.0, max=1.0)
+    emissive: _colour("Emissive", (0.0, 0.0, 0.0), "Me: light the surface gives off, times the texture")
+    ambient: _colour("Ambient", (1.0, 1.0, 1.0), "Ma: response to global and light ambient, times the texture")
+    diffuse: _colour("Diffuse", (1.0, 1.0, 1.0), "Md: Lambert response, times the texture")
+    specular: _colour("Specular", (0.0, 0.0, 0.0), "Ms: highlight colour (not textured)")
+    shininess: FloatProperty(name="Shininess", description="Specular exponent alpha",
+                             default=50.0, min=0.0, max=4096.0, soft_max=256.0, update=_redraw)
+    default_emissive: FloatVectorProperty(size=3, default=(0.0, 0.0, 0.0))
+    default_ambient: FloatVectorProperty(size=3, default=(1.0, 1.0, 1.0))
+    default_diffuse: FloatVectorProperty(size=3, default=(1.0, 1.0, 1.0))
+    default_specular: FloatVectorProperty(size=3, default=(0.0, 0.0, 0.0))
+    default_shininess: FloatProperty(default=50.0)
+    saved_display: StringProperty(name="Saved Display", description="display_type before viewport drawing")
+
+    @property
+    def radius(self):
+        """Equatorial radius in scene units."""
+        return float(self.radii[0])
+
+    def set_material(self, material, *, as_default=True):
+        for key in constants.MATERIAL_COLOURS:
+            setattr(self, key, material[key])
+            if as_default:
+                setattr(self, "default_" + key, material[key])
+        self.shininess = material["shininess"]
+        if as_default:
+            self.default_shininess = material["shininess"]
+
+    def reset_material(self):
+        for key in constants.MATERIAL_COLOURS:
+            setattr(self, key, getattr(self, "default_" + key))
+        self.shininess = self.default_shininess
+
+
+class GLU_PG_scene(bpy.types.PropertyGroup):
+    version: IntProperty(name="Version", default=STATE_VERSION)
+    # What the scene was built from (written once per build, read by every room).
+    preset: EnumProperty(name="Preset", items=PRESET_ITEMS, default="NONE")
+    build_id: StringProperty(name="Build", description="Identity of the last build")
+    date: StringProperty(name="Date (UTC)", description="The date at the epoch frame, as given")
+    epoch_jd_parts: FloatVectorProperty(size=2, default=(0.0, 0.0), description="TDB JD at the epoch frame")
+    days_per_frame_parts: FloatVectorProperty(size=2, default=(1.0, 0.0))
+    epoch_frame: IntProperty(name="Epoch Frame", default=1, description="The frame that shows the date")
+    scale: EnumProperty(name="Scale", items=SCALE_ITEMS, default="compressed")
+    focus: StringProperty(name="Focus", default="Sun")
+    tolerance_px: FloatProperty(name="Tolerance", default=0.5, subtype="PIXEL")
+    key_budget: FloatProperty(name="Key Budget", description="Keyframe error budget in scene units")
+    build_fps: IntProperty(name="Build FPS", default=24, description="Frames per second the rates were keyed for")
+    textures: BoolProperty(default=True)
+    texture_size: IntProperty(default=2048)
+    collection: PointerProperty(type=bpy.types.Collection, description="The collection the build made")
+    owned: CollectionProperty(type=GLU_PG_owned)
+    viewport: BoolProperty(name="Viewport Drawing", default=False, description="Draw with GL-Universe here")
+    # The report's lighting.
+    global_ambient: _colour("Global Ambient", (0.1, 0.1, 0.1), "Ga: ambient light everywhere")
+    light_ambient: _colour("Light Ambient", (0.0, 0.0, 0.0), "La: ambient part of the Sun's light, attenuated")
+    light_color: _colour("Light Colour", (1.0, 1.0, 1.0), "Lc: diffuse and specular colour of the Sun's light")
+    kc: FloatProperty(name="Constant", description="kc in att = 1 / (kc + kl d + kq d^2)",
+                      default=1.0, min=0.0, max=1e6, update=_redraw)
+    kl: FloatProperty(name="Linear", description="kl, per scene unit", default=0.0, min=0.0, max=1e6,
+                      precision=6, update=_redraw)
+    kq: FloatProperty(name="Quadratic", description="kq, per scene unit squared", default=0.0, min=0.0,
+                      max=1e6, precision=8, update=_redraw)
+    shading_model: EnumProperty(name="Shading", items=SHADING_MODELS, default="blinn", update=_redraw)
+    # Drawing settings (sky, system view, antialiasing).
+    show_orbits: BoolProperty(name="Orbits", default=False, update=_redraw)
+    show_labels: BoolProperty(name="Labels", default=False, update=_redraw)
+    show_markers: BoolProperty(name="Markers", default=True, update=_redraw)
+    aa_samples: IntProperty(name="Samples", description="Antialiasing samples per pixel (GL_UNIVERSE frames)",
+                            default=4, min=1, max=64)
+    star_brightness: FloatProperty(name="Star Brightness", default=1.0, min=1e-3, max=1e3, update=_redraw)
+    limiting_magnitude: FloatProperty(name="Limiting Magnitude", default=7.0, min=-2.0, max=12.0, update=_redraw)
+
+    @property
+    def built(self):
+        return self.preset != "NONE"
+
+    @property
+    def epoch_jd(self):
+        return join_double(self.epoch_jd_parts)
+
+    @epoch_jd.setter
+    def epoch_jd(self, value):
+        self.epoch_jd_parts = split_double(value)
+
+    @property
+    def days_per_frame(self):
+        return join_double(self.days_per_frame_parts)
+
+    @days_per_frame.setter
+    def days_per_frame(self, value):
+        self.days_per_frame_parts = split_double(value)
+
+    def owned_ids(self):
+        return [item.id for item in self.owned if item.id is not None]
+
+
+CLASSES = (GLU_PG_owned, GLU_PG_body, GLU_PG_scene)
+
+
+def register():
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.Object.gl_universe = PointerProperty(type=GLU_PG_body)
+    bpy.types.Scene.gl_universe = PointerProperty(type=GLU_PG_scene)
+
+
+def unregister():
+    del bpy.types.Scene.gl_universe
+    del bpy.types.Object.gl_universe
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)
+
+
+def ensure_registered():
+    """Register the PropertyGroups if the add-on is not enabled (scripts, pytest)."""
+    if not hasattr(bpy.types.Object, "gl_universe"):
+        register()
