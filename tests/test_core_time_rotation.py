@@ -28,11 +28,20 @@ def test_round_trip_and_no_float32():
         assert timescale.jd_tdb_to_iso(jd) == text
 
 
-@pytest.mark.parametrize("year, dt, tol", [(1900, -2.7, 1.0), (1950, 29.1, 0.5), (2000, 63.8, 0.5),
-                                           (2020, 69.36, 0.3), (2010, 66.07, 0.3), (1990, 56.86, 0.5), (1700, 8.8, 2.0), (0, 10580, 10.0)])
-def test_delta_t_against_published_values(year, dt, tol):
-    """Published Delta-T (Espenak & Meeus 2006 table 1; IERS observed values for 1990-2020)."""
+@pytest.mark.parametrize("year, dt, tol", [(1900, -2.79, 1.0), (1950, 29.07, 0.5), (1700, 8.8, 2.0),
+                                           (0, 10583.6, 10.0), (-500, 17190, 50.0)])
+def test_delta_t_against_espenak_meeus(year, dt, tol):
+    """Espenak & Meeus (2006), NASA/TP-2006-214141, table 1 and the polynomials' stated values."""
     assert timescale.delta_t(year) == pytest.approx(dt, abs=tol)
+
+
+@pytest.mark.parametrize("year, dt", [(1998.0, 62.966), (2003.0, 64.473), (2012.0, 66.603), (2017.0, 68.593),
+                                      (2019.0, 69.220)])
+def test_delta_t_between_the_tables_nodes(year, dt):
+    """USNO's annual Delta-T (Jan 1 values from the IERS Rapid Service, maia.usno.navy.mil deltat.data),
+    at dates between the code's 5-year nodes: the linear interpolation stays within 0.4 s (measured worst
+    0.36 s at 1998.0), which turns the Earth by 0.17 km at the equator and moves the Moon by 0.2"."""
+    assert timescale.delta_t(year) == pytest.approx(dt, abs=0.4)
 
 
 def test_tdb_offset_at_j2000():
