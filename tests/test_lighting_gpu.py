@@ -101,7 +101,6 @@ def test_thirty_au_shades_like_the_origin(gpu_ready, model):
     T = rng.random((5000, 3))
     far = np.array([30 * AU_KM, 0.3 * AU_KM, -0.01 * AU_KM])
     eye_local = np.array([0.0, 0.0, 5000.0])
-    sun_dir = -far / np.linalg.norm(far)
     lgt_far = light(position=(0, 0, 0), kc=1.0, kl=0.0, kq=0.0)
     lgt_local = light(position=tuple(-far), kc=1.0, kl=0.0, kq=0.0)
     kw = dict(material=material(50.0), global_ambient=GLOBAL_AMBIENT, model=model)
@@ -114,7 +113,6 @@ def test_thirty_au_shades_like_the_origin(gpu_ready, model):
     extra, _ = border_allowance(local, N, T, eye_local, lgt_local, kw["material"], model)
     assert np.all(np.abs(g_far - r) <= tol + extra)
     assert np.all(np.abs(g_near - r) <= tol + extra)
-    assert sun_dir.shape == (3,)
 
 
 def test_srgb_8bit_images_match(gpu_ready):

@@ -177,19 +177,39 @@ def test_viewport_handler_lifecycle(addon, gpu_ready):
     first = viewport._handle
     viewport.add()
     assert viewport._handle is first and earth.display_type == "BOUNDS"
-    # What the handler draws, into an offscreen with a given view (the region's matrices).
+    # What the handler draws (display sRGB, viewport visibility) against the render path's drawing of
+    # the same view (linear light, encoded here with the independent sRGB reference).
     import gpu
+    from glsl_reference import colour
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    w, h = 96, 54
+
+    def offscreen_draw(draw):
+        off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
+        try:
+            with off.bind():
+                fb = gpu.state.active_framebuffer_get()
+                fb.clear(color=(0, 0, 0, 0), depth=1.0)
+                draw()
+                buf = fb.read_color(0, 0, w, h, 4, 0, "FLOAT")
+        finally:
+            off.free()
+        buf.dimensions = w * h * 4
+        return np.asarray(buf, dtype=np.float32).reshape(h, w, 4)[..., :3]
     with _view3d_override(bpy):
-        assert bpy.context.region_data is not None
-        off = gpu.types.GPUOffScreen(64, 36, format="RGBA32F")
-        with off.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0, 0, 0, 0), depth=1.0)
-            viewport.draw_callback()
-            px = np.asarray(fb.read_color(0, 0, 64, 36, 4, 0, "FLOAT").to_list(), dtype=np.float32)
-        off.free()
+        rv3d = bpy.context.region_data
+        assert rv3d is not None
+        rv3d.view_location = (0.0, 0.0, 0.0)
+        rv3d.view_distance = 60.0                             # the Sun (r = 13) and inner planets in view
+        rv3d.update()
+        shown = offscreen_draw(viewport.draw_callback)
+        rendered = offscreen_draw(lambda: draw_scene(scene, scene.view_layers[0].depsgraph, rv3d.view_matrix,
+                                                     rv3d.window_matrix, encode_srgb=False))
     assert viewport.last_error() is None
-    assert px.size == 64 * 36 * 4
+    shown_8bit = np.floor(np.clip(shown, 0, 1) * 255 + 0.5).astype(int)
+    diff = np.abs(shown_8bit - colour.to_8bit(rendered).astype(int))
+    assert diff.max() <= 1
+    assert np.mean(shown_8bit.max(axis=-1) > 40) > 0.05     # bodies, not just the dark sky
     # A file saved with the handler on gets it back on load; one without does not.
     with tempfile.TemporaryDirectory() as tmp:
         path = str(Path(tmp) / "on.blend")

@@ -31,8 +31,12 @@ scene.render.engine = "GL_UNIVERSE"
 scene.render.resolution_x, scene.render.resolution_y = 64, 36
 bpy.context.window.scene = scene
 bpy.ops.render.render(scene=scene.name)
-img = bpy.data.images["Render Result"]
-assert img is not None
+import os, tempfile  # noqa: E401
+frame = os.path.join(tempfile.mkdtemp(), "frame.png")
+bpy.data.images["Render Result"].save_render(frame, scene=scene)
+img = bpy.data.images.load(frame)
+px = [img.pixels[i] for i in range(0, len(img.pixels), 4)]
+assert img.size[:] == (64, 36) and max(px) > 0.5, (img.size[:], max(px))     # the lit Earth is in the frame
 addon_utils.disable(module, default_set=True)
 repo_index = next(i for i, r in enumerate(bpy.context.preferences.extensions.repos) if r.module == "user_default")
 res = bpy.ops.extensions.package_uninstall(repo_index=repo_index, pkg_id="gl_universe")
