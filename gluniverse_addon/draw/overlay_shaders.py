@@ -1,0 +1,70 @@
+"""Shaders of the sky and the overlays (create_from_info, once per process).
+
+Vulkan/Metal-safe: no geometry stage, no #version, no uniforms in the GLSL; sizes are quads
+built from triangles, never line_width_set / point_size_set.
+"""
+from __future__ import annotations
+
+from functools import cache
+
+from .shader_source import source
+
+
+def _sky_info():
+    import gpu
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(source("star_types.glsl"))
+    info.uniform_buf(0, "GluSky", "sky")
+    info.fragment_out(0, "VEC4", "fragColor")
+    return info
+
+
+@cache
+def star_shader():
+    """Catalogue stars: one quad per star (dir, corner, flux = linear RGB x 10^(-0.4 V))."""
+    import gpu
+    info = _sky_info()
+    info.vertex_in(0, "VEC3", "dir")
+    info.vertex_in(1, "VEC2", "corner")
+    info.vertex_in(2, "VEC3", "flux")
+    iface = gpu.types.GPUStageInterfaceInfo("glu_star_iface")
+    iface.smooth("VEC2", "v_offset")
+    iface.flat("VEC3", "v_flux")
+    info.vertex_out(iface)
+    info.vertex_source(source("star_vert.glsl"))
+    info.fragment_source(source("star_frag.glsl"))
+    return gpu.shader.create_from_info(info)
+
+
+@cache
+def sky_background_shader():
+    """The diffuse unresolved sky: a full-screen triangle sampling an ecliptic map."""
+    import gpu
+    info = _sky_info()
+    info.sampler(0, "FLOAT_2D", "diffuse_map")
+    info.vertex_in(0, "VEC2", "pos")
+    iface = gpu.types.GPUStageInterfaceInfo("glu_skybg_iface")
+    iface.smooth("VEC2", "v_ndc")
+    info.vertex_out(iface)
+    info.vertex_source(source("skybg_vert.glsl"))
+    info.fragment_source(source("skybg_frag.glsl"))
+    return gpu.shader.create_from_info(info)
+
+
+@cache
+def line_shader():
+    """Orbit lines and marker discs: NDC positions, RGBA, and shape = (offset px, half width px)."""
+    import gpu
+    info = gpu.types.GPUShaderCreateInfo()
+    info.push_constant("VEC4", "target")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_in(1, "VEC4", "color")
+    info.vertex_in(2, "VEC3", "shape")
+    iface = gpu.types.GPUStageInterfaceInfo("glu_line_iface")
+    iface.smooth("VEC4", "v_color")
+    iface.smooth("VEC3", "v_shape")
+    info.vertex_out(iface)
+    info.fragment_out(0, "VEC4", "fragColor")
+    info.vertex_source(source("line_vert.glsl"))
+    info.fragment_source(source("line_frag.glsl"))
+    return gpu.shader.create_from_info(info)

@@ -1,0 +1,176 @@
+"""The sky in GL_UNIVERSE frames and the viewport: catalogue stars as GPU points at infinity over
+a low-resolution diffuse map of the unresolved faint sky (rotation only, like the sky sphere).
+
+Photometry: a star of V magnitude m carries the energy  E = brightness * K * 10^(-0.4 m)  spread
+by a two-Gaussian point-spread function (core sigma 0.6 px, 4 % of the light in a 4 px halo),
+so the frame's summed light of each star is proportional to its flux.  K puts the core peak of
+a V = 2 star at 1.0 (linear) at brightness 1: stars brighter than that saturate and look larger,
+a V = 8 star peaks at 0.004 (13 sRGB levels).  Colour: B-V -> temperature (Ballesteros 2012) ->
+blackbody RGB at luminance 1 (starfield.blackbody_rgb).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..core import starfield
+
+CORE_SIGMA_PX = 0.6          # FWHM 1.4 px: the minimum footprint, still sampled without aliasing
+HALO_SIGMA_PX = 4.0
+HALO_FRACTION = 0.04
+SATURATION_MAG = 2.0         # core peak 1.0 at brightness 1
+FOOTPRINT_THRESHOLD = 2e-4   # linear; the quad ends where the PSF falls below this
+MAX_RADIUS_PX = 48.0
+# The catalogue stops at G = 10, so most of the Milky Way's real surface brightness (fainter stars)
+# is missing; the faint stars it holds trace where that light is, with less contrast than the
+# unresolved light has (the fainter the stars, the more they crowd to the galactic plane).  So the
+# map is normalised to its 99th percentile, squared, and put at 0.008 linear (about 24 sRGB levels)
+# at brightness 1: the Milky Way is there, the galactic poles stay dark.
+BACKGROUND_LEVEL = 0.008
+BACKGROUND_PERCENTILE = 99.0
+BACKGROUND_CONTRAST = 2.0
+BACKGROUND_BV = 0.8          # integrated old-disc starlight is yellowish
+
+_state = {}
+
+
+def settings(scene):
+    """(star_brightness, limiting_magnitude) from scene.gl_universe, checked."""
+    g = getattr(scene, "gl_universe", None)
+    brightness = float(getattr(g, "star_brightness", 1.0))
+    limit = float(getattr(g, "limiting_magnitude", starfield.DEFAULT_LIMITING_MAG))
+    if not (math.isfinite(brightness) and brightness > 0):
+        raise ValueError(f"star_brightness: must be > 0, got {brightness!r}")
+    if not (math.isfinite(limit) and limit >= -2.0):
+        raise ValueError(f"limiting_magnitude: must be >= -2, got {limit!r}")
+    return brightness, min(limit, starfield.MAX_POINT_MAG)
+
+
+def energy_scale(brightness):
+    """K * brightness: the energy of a V = 0 star (summed linear luminance over its pixels)."""
+    return brightness * 2 * math.pi * CORE_SIGMA_PX ** 2 / ((1 - HALO_FRACTION) * 10 ** (-0.4 * SATURATION_MAG))
+
+
+def _epoch(scene):
+    try:
+        from ..scene import frame_to_jd
+        return frame_to_jd(scene, scene.frame_current + scene.frame_subframe)
+    except (ValueError, KeyError, AttributeError):
+        return starfield.JD_J2000
+
+
+def _sky_rotation(scene):
+    """The Stars object's world rotation (the textured sphere's frame), identity without one."""
+    from ..scene import body_objects
+    ob = body_objects(scene).get("Stars")
+    if ob is None:
+        return np.eye(3)
+    m = np.array([list(r) for r in ob.matrix_world], dtype=np.float64)[:3, :3]
+    u, _, vt = np.linalg.svd(m)
+    return u @ vt
+
+
+def _star_batch(shader, epoch_year):
+    from gpu_extras.batch import batch_for_shader
+    key = ("stars", epoch_year)
+    if key not in _state:
+        data = starfield.load()
+        u = starfield.directions(data, starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
+        rgb = starfield.blackbody_rgb(starfield.bv_temperature(data["bv"].astype(np.float64)))
+        flux = rgb * 10 ** (-0.4 * data["vmag"].astype(np.float64))[:, None]
+        n = len(u)
+        corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)
+        idx = (np.arange(n, dtype=np.int32)[:, None] * 4 + np.array([0, 1, 2, 0, 2, 3], dtype=np.int32))
+        batch = batch_for_shader(shader, "TRIS", {
+            "dir": np.repeat(u.astype(np.float32), 4, axis=0),
+            "corner": np.tile(corners, (n, 1)),
+            "flux": np.repeat(flux.astype(np.float32), 4, axis=0),
+        }, indices=idx.reshape(-1, 3))
+        for k in [k for k in _state if k[0] == "stars"]:
+            del _state[k]
+        _state[key] = batch
+    return _state[key]
+
+
+def _background_texture():
+    import gpu
+    key = ("background",)
+    if key not in _state:
+        img = starfield.blur(starfield.diffuse_map(starfield.load()), 4)
+        ref = np.percentile(img, BACKGROUND_PERCENTILE)
+        tint = starfield.blackbody_rgb(starfield.bv_temperature(BACKGROUND_BV))
+        level = ((img / ref) ** BACKGROUND_CONTRAST * BACKGROUND_LEVEL)[::-1]                      # row 0 = south for the GPU
+        level = np.roll(level, level.shape[1] // 2, axis=1)              # column 0 = longitude 180
+        rgba = np.concatenate([level[..., None] * tint, np.zeros(level.shape + (1,))], axis=-1)
+        h, w = level.shape
+        buf = gpu.types.Buffer("FLOAT", w * h * 4, rgba.astype(np.float32).ravel())
+        tex = gpu.types.GPUTexture((w, h), format="RGBA32F", data=buf)
+        _state[key] = tex
+    return _state[key]
+
+
+def _fullscreen_batch(shader):
+    from gpu_extras.batch import batch_for_shader
+    key = ("fullscreen", id(shader))
+    if key not in _state:
+        _state[key] = batch_for_shader(shader, "TRIS", {"pos": np.array([[-1, -1], [3, -1], [-1, 3]], np.float32)})
+    return _state[key]
+
+
+def sky_block(rotation, projection, size, brightness, encode_srgb):
+    """The GluSky uniform block (float32, column-major) for a world->camera rotation (3x3)."""
+    rot = np.eye(4)
+    rot[:3, :3] = rotation
+    proj = np.asarray(projection, dtype=np.float64)
+    inv_clip = np.linalg.inv(proj @ rot)
+    w, h = size
+    block = np.concatenate([rot.T.ravel(), proj.T.ravel(), inv_clip.T.ravel(),
+                            [w, h, 1.0 / w, 1.0 / h],
+                            [energy_scale(brightness), CORE_SIGMA_PX, HALO_SIGMA_PX, HALO_FRACTION],
+                            [1.0 if encode_srgb else 0.0, FOOTPRINT_THRESHOLD, MAX_RADIUS_PX, brightness]])
+    return block.astype(np.float32)
+
+
+def draw_sky(scene, view, projection, size, *, encode_srgb):
+    """Draw the diffuse background and the stars into the bound framebuffer.
+
+    view, projection: float64 4x4 (world -> camera, camera -> clip); size: (width, height) px.
+    Additive blending, no depth test or writes; Blender's GPU state is restored.
+    """
+    import gpu
+    from .overlay_shaders import sky_background_shader, star_shader
+    w, h = int(size[0]), int(size[1])
+    if w < 1 or h < 1:
+        raise ValueError(f"size: width and height must be >= 1, got {size!r}")
+    brightness, limit = settings(scene)
+    view = np.asarray(view, dtype=np.float64)
+    rotation = view[:3, :3] @ _sky_rotation(scene)
+    epoch_year = round(2000.0 + (_epoch(scene) - starfield.JD_J2000) / 365.25)
+    stars = star_shader()
+    batch = _star_batch(stars, epoch_year)
+    n = starfield.count_brighter(starfield.load(), limit)
+    block = sky_block(rotation, projection, (w, h), brightness, encode_srgb)
+    ubo = _state.get("ubo")
+    if ubo is None:
+        ubo = _state["ubo"] = gpu.types.GPUUniformBuf(block.tobytes())
+    else:
+        ubo.update(block.tobytes())
+    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
+    try:
+        gpu.state.depth_test_set("NONE")
+        gpu.state.depth_mask_set(False)
+        gpu.state.blend_set("ADDITIVE_PREMULT")
+        bg = sky_background_shader()
+        bg.bind()
+        bg.uniform_block("sky", ubo)
+        bg.uniform_sampler("diffuse_map", _background_texture())
+        _fullscreen_batch(bg).draw(bg)
+        if n:
+            stars.bind()
+            stars.uniform_block("sky", ubo)
+            batch.draw_range(stars, elem_start=0, elem_count=6 * n)
+    finally:
+        gpu.state.depth_test_set(saved[0])
+        gpu.state.depth_mask_set(saved[1])
+        gpu.state.blend_set(saved[2])
