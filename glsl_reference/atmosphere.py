@@ -1,0 +1,154 @@
+"""The single-scattering atmosphere in float64, written from docs/phenomena.md.
+
+I/F = pi * int [bR exp(-h/HR) PR + bMs exp(-h/HM) PM] exp(-tau_eye - tau_sun) dt along the view ray
+inside the shell (stopping at the ground), tau_sun infinite where the planet hides the Sun.
+
+- march(): the shader's scheme (midpoint samples, Schueler's Chapman approximation for tau_sun),
+  for checking the GPU in float32.
+- exact(): the same integral by fine quadrature (a fine Simpson grid along the view ray, Gauss-
+  Legendre panels along each ray to the Sun), for measuring the cheap scheme's discretisation error.
+The atmosphere is a dict with radius, top, rayleigh (3,), rayleigh_height, mie_scattering,
+mie_extinction, mie_height, mie_g (km, 1/km).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _phases(cos_theta, g):
+    pr = 3.0 / (16.0 * np.pi) * (1.0 + cos_theta ** 2)
+    pm = 3.0 / (8.0 * np.pi) * (1 - g * g) * (1 + cos_theta ** 2) / (
+        (2 + g * g) * (1 + g * g - 2 * g * cos_theta) ** 1.5)
+    return pr, pm
+
+
+def _segment(o, d, atm):
+    """[t0, t1] of the ray inside the shell and above the ground, or None."""
+    def roots(R):
+        b = o @ d
+        disc = b * b - (o @ o - R * R)
+        if disc < 0:
+            return None
+        s = np.sqrt(disc)
+        return -b - s, -b + s
+    shell = roots(atm["top"])
+    if shell is None or shell[1] <= 0:
+        return None
+    t0, t1 = max(shell[0], 0.0), shell[1]
+    ground = roots(atm["radius"])
+    if ground is not None and ground[0] > 0:
+        t1 = min(t1, ground[0])
+    return (t0, t1) if t1 > t0 else None
+
+
+def _chapman_up(X, mu):
+    c = np.sqrt(np.pi * X / 2.0)
+    return c / ((c - 1.0) * mu + 1.0)
+
+
+def chapman_column(r, mu, R, H):
+    """Column density (km x ground density) toward cos(zenith) mu, Schueler's approximation."""
+    r, mu = np.asarray(r, dtype=np.float64), np.asarray(mu, dtype=np.float64)
+    up = H * np.exp(-(r - R) / H) * _chapman_up(r / H, np.maximum(mu, 0.0))
+    rt = r * np.sqrt(np.maximum(0.0, 1.0 - mu * mu))
+    with np.errstate(over="ignore", invalid="ignore"):     # the branch not taken may overflow
+        down = H * (2.0 * np.exp(-(rt - R) / H) * _chapman_up(rt / H, 0.0)
+                    - np.exp(-(r - R) / H) * _chapman_up(r / H, np.maximum(-mu, 0.0)))
+    return np.where(mu >= 0, up, down)
+
+
+def _lit(x, sun, R):
+    """True where the ray from x toward the Sun misses the planet."""
+    r = np.linalg.norm(x, axis=-1)
+    mu = (x @ sun) / r
+    return ~((mu < 0) & (r * np.sqrt(np.maximum(0.0, 1 - mu * mu)) < R))
+
+
+def march(o, d, sun, atm, samples):
+    """The shader's estimate, (n, 3), for rows of o, d (sun: (3,) or (n, 3))."""
+    o, d = np.atleast_2d(o).astype(float), np.atleast_2d(d).astype(float)
+    sun = np.broadcast_to(np.atleast_2d(sun).astype(float), o.shape)
+    bR = np.asarray(atm["rayleigh"], dtype=np.float64)
+    out = np.zeros((o.shape[0], 3))
+    for k in range(o.shape[0]):
+        seg = _segment(o[k], d[k], atm)
+        if seg is None:
+            continue
+        h = (seg[1] - seg[0]) / samples
+        t = seg[0] + (np.arange(samples) + 0.5) * h
+        x = o[k] + t[:, None] * d[k]
+        r = np.linalg.norm(x, axis=1)
+        rhoR = np.exp(-(r - atm["radius"]) / atm["rayleigh_height"])
+        rhoM = np.exp(-(r - atm["radius"]) / atm["mie_height"])
+        dtau = (bR[None] * rhoR[:, None] + atm["mie_extinction"] * rhoM[:, None]) * h
+        tau_eye = np.cumsum(dtau, axis=0) - 0.5 * dtau
+        mu = (x @ sun[k]) / r
+        tau_sun = (bR[None] * chapman_column(r, mu, atm["radius"], atm["rayleigh_height"])[:, None]
+                   + atm["mie_extinction"] * chapman_column(r, mu, atm["radius"], atm["mie_height"])[:, None])
+        pr, pm = _phases(d[k] @ sun[k], atm["mie_g"])
+        lit = _lit(x, sun[k], atm["radius"])
+        f = (bR[None] * rhoR[:, None] * pr + atm["mie_scattering"] * rhoM[:, None] * pm) * \
+            np.exp(-(tau_eye + np.where(lit[:, None], tau_sun, 0.0)))
+        out[k] = np.pi * np.sum(f[lit], axis=0) * h
+    return out
+
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+
+
+def _exact_column(x, sun, atm):
+    """Exact optical depth (m, 3) from points x (m, 3) toward the Sun to the top of the shell
+    (Gauss-Legendre on geometric panels, 16 nodes each)."""
+    bR = np.asarray(atm["rayleigh"], dtype=np.float64)
+    b = x @ sun
+    c = np.einsum("ij,ij->i", x, x) - atm["top"] ** 2
+    s_max = -b + np.sqrt(np.maximum(0.0, b * b - c))
+    edges = np.concatenate([[0.0], np.geomspace(1e-4, 1.0, 30)])
+    tau = np.zeros((x.shape[0], 3))
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        s = (lo + (hi - lo) * (_GL_X + 1) / 2)[None, :] * s_max[:, None]   # (m, 16)
+        w = (hi - lo) / 2 * _GL_W[None, :] * s_max[:, None]
+        p = x[:, None, :] + s[..., None] * sun
+        h = np.linalg.norm(p, axis=-1) - atm["radius"]
+        tau += (np.sum(w * np.exp(-h / atm["rayleigh_height"]), axis=1)[:, None] * bR[None]
+                + atm["mie_extinction"] * np.sum(w * np.exp(-h / atm["mie_height"]), axis=1)[:, None])
+    return tau
+
+
+def exact(o, d, sun, atm, steps=8000):
+    """The integral by fine quadrature, (n, 3): composite Simpson with `steps` (even) intervals."""
+    o, d = np.atleast_2d(o).astype(float), np.atleast_2d(d).astype(float)
+    sun = np.broadcast_to(np.atleast_2d(sun).astype(float), o.shape)
+    bR = np.asarray(atm["rayleigh"], dtype=np.float64)
+    steps += steps % 2
+    out = np.zeros((o.shape[0], 3))
+    weights = np.ones(steps + 1)
+    weights[1:-1:2], weights[2:-1:2] = 4.0, 2.0
+    for k in range(o.shape[0]):
+        seg = _segment(o[k], d[k], atm)
+        if seg is None:
+            continue
+        t = np.linspace(seg[0], seg[1], steps + 1)
+        h = (seg[1] - seg[0]) / steps
+        x = o[k] + t[:, None] * d[k]
+        r = np.linalg.norm(x, axis=1)
+        rhoR = np.exp(-(r - atm["radius"]) / atm["rayleigh_height"])
+        rhoM = np.exp(-(r - atm["radius"]) / atm["mie_height"])
+        ext = bR[None] * rhoR[:, None] + atm["mie_extinction"] * rhoM[:, None]
+        # optical depth from the eye: cumulative Simpson on pairs of intervals, trapezoid-corrected
+        # at odd nodes (smooth on a grid of ~0.25 km, error O(h^4))
+        tau_eye = np.zeros_like(ext)
+        pair = h / 3.0 * (ext[0:-2:2] + 4 * ext[1:-1:2] + ext[2::2])
+        tau_eye[2::2] = np.cumsum(pair, axis=0)
+        half = h / 12.0 * (5 * ext[0:-2:2] + 8 * ext[1:-1:2] - ext[2::2])
+        tau_eye[1::2] = tau_eye[0:-2:2] + half
+        lit = _lit(x, sun[k], atm["radius"])
+        tau_sun = np.zeros_like(ext)
+        if np.any(lit):
+            tau_sun[lit] = _exact_column(x[lit], sun[k], atm)
+        pr, pm = _phases(d[k] @ sun[k], atm["mie_g"])
+        f = (bR[None] * rhoR[:, None] * pr + atm["mie_scattering"] * rhoM[:, None] * pm) * \
+            np.exp(-(tau_eye + tau_sun))
+        f[~lit] = 0.0
+        out[k] = np.pi * h / 3.0 * np.sum(weights[:, None] * f, axis=0)
+    return out

@@ -1,0 +1,136 @@
+"""Runs the GLSL lighting terms (rings, atmosphere, limb darkening) on arbitrary samples.
+
+Each function has the meaning of its float64 twin in glsl_reference (rings, atmosphere, limb)
+and returns what the GPU computed: one sample per pixel of an RGBA32F offscreen, inputs from
+RGBA32F textures, the term's parameters in a uniform buffer (the blocks core.*.pack() make).
+Positions must already be relative (to the eye or the body's centre), subtracted in float64.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+MAX_WIDTH = 2048
+MAX_SAMPLES = MAX_WIDTH * 1024
+
+
+def _rows(name, a, n=None, cols=3):
+    a = np.asarray(a, dtype=np.float64)
+    if a.ndim == 1:
+        a = a[:, None] if cols == 1 else a[None, :]
+    if a.ndim != 2 or a.shape[1] != cols:
+        raise ValueError(f"{name}: expected shape (n, {cols}), got {a.shape}")
+    if n is not None and a.shape[0] != n:
+        a = np.broadcast_to(a, (n, cols)) if a.shape[0] == 1 else None
+        if a is None:
+            raise ValueError(f"{name}: row count does not match the first input")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: every value must be finite")
+    return a
+
+
+def _texture(rows, width, height):
+    import gpu
+    data = np.zeros((width * height, 4), dtype=np.float32)
+    data[: rows.shape[0], : rows.shape[1]] = rows
+    buf = gpu.types.Buffer("FLOAT", data.size, data.ravel())
+    return gpu.types.GPUTexture((width, height), format="RGBA32F", data=buf)
+
+
+def table_texture(table):
+    """The ring profile (n, 4) as an n x 1 RGBA32F texture (read with texelFetch)."""
+    import gpu
+    t = np.ascontiguousarray(np.asarray(table, dtype=np.float32))
+    buf = gpu.types.Buffer("FLOAT", t.size, t.ravel())
+    return gpu.types.GPUTexture((t.shape[0], 1), format="RGBA32F", data=buf)
+
+
+def _evaluate(term, inputs, block, table=None):
+    """(n, 4) float64 results of one term for inputs [(n, k) arrays] (at most three)."""
+    n = inputs[0].shape[0]
+    if n == 0:
+        return np.zeros((0, 4))
+    from . import gpu_context
+    gpu_context.ensure()
+    out = np.empty((n, 4))
+    table_tex = table_texture(table) if table is not None else None
+    for start in range(0, n, MAX_SAMPLES):
+        stop = min(n, start + MAX_SAMPLES)
+        out[start:stop] = _run(term, [a[start:stop] for a in inputs], block, table_tex)
+    return out
+
+
+def _run(term, inputs, block, table_tex):
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+    from .draw.term_shaders import TERMS, eval_shader
+
+    n = inputs[0].shape[0]
+    width = min(MAX_WIDTH, n)
+    height = -(-n // width)
+    padded = list(inputs) + [np.zeros((n, 1))] * (3 - len(inputs))
+    textures = [_texture(a, width, height) for a in padded]
+    ubo = gpu.types.GPUUniformBuf(np.ascontiguousarray(block, dtype=np.float32).tobytes())
+    shader = eval_shader(term)
+    batch = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
+    offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    try:
+        with offscreen.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
+            with gpu.matrix.push_pop():
+                gpu.state.blend_set("NONE")
+                gpu.state.depth_test_set("NONE")
+                shader.bind()
+                shader.uniform_block(TERMS[term][2], ubo)
+                for name, tex in zip(("in0", "in1", "in2"), textures):
+                    shader.uniform_sampler(name, tex)
+                if table_tex is not None:
+                    shader.uniform_sampler("ring_table", table_tex)
+                batch.draw(shader)
+            pixels = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+    finally:
+        offscreen.free()
+    pixels.dimensions = width * height * 4
+    return np.asarray(pixels, dtype=np.float32).reshape(-1, 4)[:n].astype(np.float64)
+
+
+def ring_shade(P, V, L, block, table):
+    """(n, 4): rgb I/F times the planet's shadow, a opacity (glu_ring_shade)."""
+    P = _rows("P", P)
+    n = P.shape[0]
+    return _evaluate("rings_shade", [P, _rows("V", V, n), _rows("L", L, n)], block, table)
+
+
+def ring_shadow_on_planet(P, L, block, table):
+    """(n,) sunlight fraction through the rings (glu_ring_shadow_on_planet)."""
+    P = _rows("P", P)
+    return _evaluate("ring_shadow", [P, _rows("L", L, P.shape[0])], block, table)[:, 0]
+
+
+def planet_shadow_on_ring(P, L, block, table):
+    """(n,) visible fraction of the Sun past the planet (glu_planet_shadow_on_ring)."""
+    P = _rows("P", P)
+    return _evaluate("planet_shadow", [P, _rows("L", L, P.shape[0])], block, table)[:, 0]
+
+
+def atmosphere(origin, direction, sun, block):
+    """(n, 3) in-scattered I/F (glu_atmosphere); km, relative to the planet's centre."""
+    o = _rows("origin", origin)
+    n = o.shape[0]
+    return _evaluate("atmosphere", [o, _rows("direction", direction, n), _rows("sun", sun, n)], block)[:, :3]
+
+
+def atmosphere_transmittance(origin, direction, block):
+    """(n, 3) transmittance of the view ray through the shell (glu_atmosphere_transmittance)."""
+    o = _rows("origin", origin)
+    return _evaluate("atmosphere_transmittance", [o, _rows("direction", direction, o.shape[0])], block)[:, :3]
+
+
+def limb(mu, block):
+    """(n, 3) limb-darkening factor (glu_limb_darkening)."""
+    return _evaluate("limb", [_rows("mu", mu, cols=1)], block)[:, :3]
+
+
+def glare(theta, block):
+    """(n,) glare (glu_sun_glare)."""
+    return _evaluate("glare", [_rows("theta", theta, cols=1)], block)[:, 0]

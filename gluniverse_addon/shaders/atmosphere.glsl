@@ -1,0 +1,127 @@
+/* Single-scattering atmosphere (docs/phenomena.md; float64 reference glsl_reference/atmosphere.py).
+ * Filled by gluniverse_addon/core/atmosphere.py: pack().  Lengths in km, relative to the planet's
+ * centre; the result is I/F per unit solar irradiance (multiply by the light colour, add). */
+struct GluAtmosphere {
+  vec4 radii;    /* x: planet radius, y: top of the shell, z: Rayleigh scale height, w: Mie scale height */
+  vec4 rayleigh; /* rgb: Rayleigh scattering (1/km); w: march samples */
+  vec4 mie;      /* x: Mie scattering, y: Mie extinction (1/km), z: asymmetry g */
+  vec4 scale;    /* x: km per shading-space unit (for callers converting positions) */
+};
+/* glu: functions */
+
+/* Schueler's Chapman approximation for a ray going up (mu >= 0). */
+float glu_atm_chapman_up(float X, float mu)
+{
+  float c = sqrt(1.5707963 * X);
+  return c / ((c - 1.0) * mu + 1.0);
+}
+
+/* Column density (km times the ground density) of an exponential layer of scale height H above
+ * radius R, from radius r toward cos(zenith) = mu, to infinity.  The caller excludes rays that
+ * hit the planet.  The density factors are folded into the exponentials so nothing overflows. */
+float glu_atm_column(float r, float mu, float R, float H)
+{
+  if (mu >= 0.0) {
+    return H * exp((R - r) / H) * glu_atm_chapman_up(r / H, mu);
+  }
+  float rt = r * sqrt(max(0.0, 1.0 - mu * mu));    /* radius of the ray's lowest point */
+  return H * (2.0 * exp((R - rt) / H) * glu_atm_chapman_up(rt / H, 0.0) -
+              exp((R - r) / H) * glu_atm_chapman_up(r / H, -mu));
+}
+
+/* Both roots of |o + t d| = R for unit d (stable forms); false when the line misses. */
+bool glu_atm_sphere(vec3 o, vec3 d, float R, out float t0, out float t1)
+{
+  float b = dot(o, d);
+  vec3 f = o - b * d;
+  float disc = R * R - dot(f, f);
+  if (disc < 0.0) {
+    return false;
+  }
+  float lo = length(o);
+  float c = (lo - R) * (lo + R);
+  float q = -(b + ((b >= 0.0) ? sqrt(disc) : -sqrt(disc)));
+  float ta = (q != 0.0) ? c / q : 0.0;
+  float tb = q;
+  t0 = min(ta, tb);
+  t1 = max(ta, tb);
+  return true;
+}
+
+/* In-scattered I/F (rgb) along the ray o + t d, t > 0 (o: eye relative to the planet's centre, km;
+ * d, sun: unit).  The ray stops at the ground.  Midpoint march, Chapman optical depth to the Sun. */
+vec3 glu_atmosphere(vec3 o, vec3 d, vec3 sun, GluAtmosphere atm)
+{
+  float R = atm.radii.x;
+  float top = atm.radii.y;
+  float t0, t1;
+  if (!glu_atm_sphere(o, d, top, t0, t1) || !(t1 > 0.0)) {
+    return vec3(0.0);
+  }
+  float g0, g1;
+  if (glu_atm_sphere(o, d, R, g0, g1) && g0 > 0.0) {
+    t1 = min(t1, g0);
+  }
+  t0 = max(t0, 0.0);
+  /* march in u = distance from the ray's closest point to the centre: r^2 = |f|^2 + u^2 */
+  float b = dot(o, d);
+  vec3 f = o - b * d;
+  float f2 = dot(f, f);
+  float fs = dot(f, sun);
+  float ds_ = dot(d, sun);
+  int n = int(atm.rayleigh.w);
+  float step = (t1 - t0) / float(n);
+  float HR = atm.radii.z, HM = atm.radii.w;
+  vec3 bR = atm.rayleigh.rgb;
+  float bMs = atm.mie.x, bMe = atm.mie.y, g = atm.mie.z;
+  float cth = ds_;
+  float pR = 0.0596831 * (1.0 + cth * cth);                       /* 3/(16 pi) */
+  float denom = 1.0 + g * g - 2.0 * g * cth;
+  float pM = 0.1193662 * (1.0 - g * g) * (1.0 + cth * cth) /      /* 3/(8 pi), Cornette-Shanks */
+             ((2.0 + g * g) * denom * sqrt(denom));
+  vec3 tau_cam = vec3(0.0);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < n; i++) {
+    float u = b + t0 + (float(i) + 0.5) * step;
+    float r = sqrt(f2 + u * u);
+    float rhoR = exp((R - r) / HR);
+    float rhoM = exp((R - r) / HM);
+    vec3 dtau = (bR * rhoR + bMe * rhoM) * step;
+    vec3 tau_here = tau_cam + 0.5 * dtau;
+    tau_cam += dtau;
+    float mu = (fs + u * ds_) / r;
+    if (mu < 0.0 && r * r * (1.0 - mu * mu) < R * R) {
+      continue;                                                     /* the planet hides the Sun */
+    }
+    vec3 tau_sun = bR * glu_atm_column(r, mu, R, HR) + bMe * glu_atm_column(r, mu, R, HM);
+    sum += (bR * rhoR * pR + bMs * rhoM * pM) * exp(-(tau_here + tau_sun)) * step;
+  }
+  return 3.14159265 * sum;
+}
+
+/* Transmittance (rgb) of the same ray to where it leaves the shell or meets the ground. */
+vec3 glu_atmosphere_transmittance(vec3 o, vec3 d, GluAtmosphere atm)
+{
+  float R = atm.radii.x;
+  float t0, t1;
+  if (!glu_atm_sphere(o, d, atm.radii.y, t0, t1) || !(t1 > 0.0)) {
+    return vec3(1.0);
+  }
+  float g0, g1;
+  if (glu_atm_sphere(o, d, R, g0, g1) && g0 > 0.0) {
+    t1 = min(t1, g0);
+  }
+  t0 = max(t0, 0.0);
+  float b = dot(o, d);
+  vec3 f = o - b * d;
+  float f2 = dot(f, f);
+  int n = int(atm.rayleigh.w);
+  float step = (t1 - t0) / float(n);
+  vec3 tau = vec3(0.0);
+  for (int i = 0; i < n; i++) {
+    float u = b + t0 + (float(i) + 0.5) * step;
+    float r = sqrt(f2 + u * u);
+    tau += (atm.rayleigh.rgb * exp((R - r) / atm.radii.z) + atm.mie.y * exp((R - r) / atm.radii.w)) * step;
+  }
+  return exp(-tau);
+}

@@ -1,0 +1,26 @@
+/* Term evaluator: sample i lives at texel (i % width, i / width); one term per GLU_TERM_* define.
+ * The term's functions are prepended by gluniverse_addon/draw/term_shaders.py. */
+void main()
+{
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  vec4 a = texelFetch(in0, texel, 0);
+  vec4 b = texelFetch(in1, texel, 0);
+  vec4 c = texelFetch(in2, texel, 0);
+  vec4 result = vec4(0.0);
+#if defined(GLU_TERM_RINGS_SHADE)
+  result = glu_ring_shade(ring_table, a.xyz, b.xyz, c.xyz, u_rings);
+#elif defined(GLU_TERM_RING_SHADOW)
+  result = vec4(glu_ring_shadow_on_planet(ring_table, a.xyz, b.xyz, u_rings), 0.0, 0.0, 0.0);
+#elif defined(GLU_TERM_PLANET_SHADOW)
+  result = vec4(glu_planet_shadow_on_ring(a.xyz, b.xyz, u_rings), 0.0, 0.0, 0.0);
+#elif defined(GLU_TERM_ATMOSPHERE)
+  result = vec4(glu_atmosphere(a.xyz, b.xyz, c.xyz, u_atmosphere), 0.0);
+#elif defined(GLU_TERM_ATMOSPHERE_TRANSMITTANCE)
+  result = vec4(glu_atmosphere_transmittance(a.xyz, b.xyz, u_atmosphere), 0.0);
+#elif defined(GLU_TERM_LIMB)
+  result = vec4(glu_limb_darkening(a.x, u_limb), 0.0);
+#elif defined(GLU_TERM_GLARE)
+  result = vec4(glu_sun_glare(a.x, u_limb), 0.0, 0.0, 0.0);
+#endif
+  fragColor = result;
+}
