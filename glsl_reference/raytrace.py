@@ -3,12 +3,16 @@ reference for shading.  No tessellation, so silhouettes and normals are exact.
 
 Bodies are given as dicts: world (4x4 object -> world), radii (a, b, c) in object space,
 material (lighting dict), albedo (flat linear RGB) and unlit (True: the light's colour, no shading).
+Eclipse shadows (render(..., sun_radius=R)): the point light is a sphere of radius R and every
+body with a `shadow_radius` is a sphere of that radius at its world origin that hides part of
+it from the others (glsl_reference.shadows); the visible fraction multiplies the diffuse and
+specular terms only, exactly, since they are the only terms linear in the light's colour.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from . import lighting
+from . import lighting, shadows
 
 
 def camera_rays(width, height, view, projection):
@@ -53,11 +57,15 @@ def intersect(origin, dirs, world, radii):
 
 
 def render(width, height, view, projection, bodies, *, light, global_ambient, model="blinn",
-           background=(0.0, 0.0, 0.0), normals_out=None):
+           background=(0.0, 0.0, 0.0), normals_out=None, sun_radius=None, sunlight_out=None):
     """(colour (h, w, 3) linear float64, index (h, w) of the body hit or -1).
 
     normals_out: optional (h, w, 3) array that receives the unit surface normals.
+    sun_radius: the point light's radius (world units): turns on eclipse shadows.
+    sunlight_out: optional (h, w) array that receives each pixel's visible fraction of the light.
     """
+    if sun_radius is not None and light.get("directional"):
+        raise ValueError("sun_radius: eclipse shadows need a point light, not a directional one")
     origin, dirs = camera_rays(width, height, view, projection)
     best = np.full((height, width), np.inf)
     index = np.full((height, width), -1)
@@ -82,6 +90,17 @@ def render(width, height, view, projection, bodies, *, light, global_ambient, mo
             continue
         P = origin + dirs[sel] * best[sel][:, None]
         T = np.broadcast_to(np.asarray(body["albedo"], dtype=np.float64), P.shape)
-        colour[sel] = lighting.shade(P, normals[sel], T, eye=origin, light=light,
-                                     material=body["material"], global_ambient=global_ambient, model=model)
+        kw = dict(eye=origin, material=body["material"], global_ambient=global_ambient, model=model)
+        lit = lighting.shade(P, normals[sel], T, light=light, **kw)
+        if sun_radius is None:
+            colour[sel] = lit
+            continue
+        others = [b for j, b in enumerate(bodies) if j != i and b.get("shadow_radius")]
+        f = shadows.sunlight(P, light["position"], sun_radius,
+                             [np.asarray(b["world"], dtype=np.float64)[:3, 3] for b in others],
+                             [b["shadow_radius"] for b in others]) if others else np.ones(len(P))
+        dark = lighting.shade(P, normals[sel], T, light={**light, "color": [0.0, 0.0, 0.0]}, **kw)
+        colour[sel] = dark + f[:, None] * (lit - dark)
+        if sunlight_out is not None:
+            sunlight_out[sel] = f
     return colour, index

@@ -1,0 +1,116 @@
+"""Runs shaders/shadows.glsl on arbitrary samples and returns what the GPU computed (float32).
+
+covered_by() and disc_covered() have the meaning of glsl_reference.shadows.hidden_by() and
+covered(); sunlight() evaluates glu_sunlight() on points with one GluShadows block (the
+(6, 4) array of core.shadows.shadow_block()).  One sample per pixel of an RGBA32F offscreen
+buffer, inputs from RGBA32F textures, as gpu_eval.py does for the lighting model.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+MAX_WIDTH = 2048
+MAX_SAMPLES = MAX_WIDTH * 2048
+BLOCK_SHAPE = (6, 4)
+
+
+def _rows(name, value, n=None, width=4):
+    a = np.asarray(value, dtype=np.float64)
+    if a.ndim == 1:
+        a = a[:, None]
+    if a.ndim != 2 or a.shape[1] > width or (n is not None and a.shape[0] != n):
+        raise ValueError(f"{name}: expected {n if n is not None else 'n'} rows of at most {width} numbers, "
+                         f"got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: every value must be finite")
+    return a
+
+
+def _block(block):
+    b = np.zeros(BLOCK_SHAPE, dtype=np.float32) if block is None else np.asarray(block, dtype=np.float32)
+    if b.shape != BLOCK_SHAPE or not np.all(np.isfinite(b)):
+        raise ValueError(f"block: expected a finite {BLOCK_SHAPE} array (core.shadows.shadow_block)")
+    return b
+
+
+def covered_by(to_sun, sun_radius, to_occ, occ_radius):
+    """GPU glu_covered_by() per sample: vectors (n, 3) point -> centres, radii (n,)."""
+    to_sun = _rows("to_sun", to_sun, width=3)
+    n = to_sun.shape[0]
+    to_occ = _rows("to_occ", to_occ, n, width=3)
+    a = np.zeros((n, 4)); a[:, :3] = to_sun
+    b = np.zeros((n, 4)); b[:, 3] = np.broadcast_to(np.asarray(sun_radius, dtype=np.float64), (n,))
+    c = np.zeros((n, 4)); c[:, :3] = to_occ
+    c[:, 3] = np.broadcast_to(np.asarray(occ_radius, dtype=np.float64), (n,))
+    return _evaluate(0, a, b, c, None)
+
+
+def disc_covered(R, r, d):
+    """GPU glu_disc_covered() per sample (radians, arrays that broadcast to (n,))."""
+    R, r, d = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=np.float64)) for v in (R, r, d)))
+    a = np.zeros((R.size, 4)); a[:, 0], a[:, 1], a[:, 2] = R.ravel(), r.ravel(), d.ravel()
+    _rows("R, r, d", a)
+    return _evaluate(1, a, np.zeros_like(a), np.zeros_like(a), None)
+
+
+def sunlight(points_km, block):
+    """GPU glu_sunlight() at points (n, 3) km in the block's frame."""
+    p = _rows("points_km", points_km, width=3)
+    a = np.zeros((p.shape[0], 4)); a[:, :3] = p
+    return _evaluate(2, a, np.zeros_like(a), np.zeros_like(a), _block(block))
+
+
+def _evaluate(mode, a, b, c, block):
+    n = a.shape[0]
+    if n == 0:
+        return np.zeros(0)
+    from . import gpu_context
+    gpu_context.ensure()
+    block = _block(block)
+    out = np.empty(n)
+    for start in range(0, n, MAX_SAMPLES):
+        stop = min(n, start + MAX_SAMPLES)
+        out[start:stop] = _run(mode, a[start:stop], b[start:stop], c[start:stop], block)
+    return out
+
+
+def _texture(rows, width, height):
+    import gpu
+    data = np.zeros((width * height, 4), dtype=np.float32)
+    data[: rows.shape[0]] = rows
+    buf = gpu.types.Buffer("FLOAT", data.size, data.ravel())
+    return gpu.types.GPUTexture((width, height), format="RGBA32F", data=buf)
+
+
+def _run(mode, a, b, c, block):
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+    from .draw.shadow_shaders import shadow_eval_shader
+
+    n = a.shape[0]
+    width = min(MAX_WIDTH, n)
+    height = -(-n // width)
+    textures = [_texture(x, width, height) for x in (a, b, c)]
+    ubo = gpu.types.GPUUniformBuf(block.tobytes())
+    shader = shadow_eval_shader()
+    batch = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
+    offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    try:
+        with offscreen.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
+            with gpu.matrix.push_pop():
+                gpu.state.blend_set("NONE")
+                gpu.state.depth_test_set("NONE")
+                shader.bind()
+                shader.uniform_block("shadows", ubo)
+                shader.uniform_int("mode", mode)
+                for name, tex in zip(("a_tex", "b_tex", "c_tex"), textures):
+                    shader.uniform_sampler(name, tex)
+                batch.draw(shader)
+            pixels = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+    finally:
+        offscreen.free()
+    pixels.dimensions = width * height * 4
+    rgba = np.asarray(pixels, dtype=np.float32).reshape(-1, 4)
+    return rgba[:n, 0].astype(np.float64)
