@@ -1,15 +1,164 @@
-"""Lamps for Blender's own engines (EEVEE, Cycles): the GL_UNIVERSE engine ignores them."""
+"""Lamps for Blender's own engines (EEVEE, Cycles): the GL_UNIVERSE engine ignores them.
+
+The report lights a body with a point light at the Sun attenuated by att = 1/(kc + kl d + kq d^2).
+Blender's point light falls off as 1/d^2 instead, so by default every lit body gets its own Sun lamp
+(directional, no falloff) aimed from the Sun at the body by a Damped Track constraint and linked
+to that body alone; a Simple-Expression driver sets its strength to pi * att(d) from the live
+Sun-body distance and the scene's kc, kl, kq, so keyframed orbits stay right without Python
+drivers. With strength pi * att, Principled's diffuse (albedo / pi * irradiance) gives Md*T*Lc*att
+at normal incidence, the report's Lambert term.
+
+EEVEE before Blender 4.3 ignores light linking, so there the fallback is one point light at the
+Sun whose power gives irradiance pi at a reference body's live distance D, and a driven
+per-material factor att(d) * d^2 / D^2 that cancels the inverse-square falloff at the body's
+centre. See docs/engines.md.
+"""
+import math
+
 import bpy
 
+from . import materials
+
+LINKING_VERSION = (4, 3, 0)      # light linking in EEVEE (Cycles has it from 4.0)
+SUN_LAMPS, POINT_LIGHT = "SUN_LAMPS", "POINT_LIGHT"
+_DRIVEN = ("kc", "kl", "kq")
+
+
+def design(version=None):
+    """SUN_LAMPS where every engine honours light linking (Blender >= 4.3), else POINT_LIGHT."""
+    version = tuple(bpy.app.version if version is None else version)
+    return SUN_LAMPS if version >= LINKING_VERSION else POINT_LIGHT
+
+
+def attenuation(kc, kl, kq, d):
+    """The report's att = 1 / (kc + kl d + kq d^2); ValueError for negative or all-zero coefficients."""
+    for name, value in (("kc", kc), ("kl", kl), ("kq", kq)):
+        if not (math.isfinite(value) and value >= 0.0):
+            raise ValueError(f"scene.gl_universe.{name}: must be a finite number >= 0, got {value!r}")
+    if kc == 0 and kl == 0 and kq == 0:
+        raise ValueError("scene.gl_universe.kc, kl, kq: must not all be 0")
+    if not (math.isfinite(d) and d >= 0.0):
+        raise ValueError(f"d: must be a finite distance >= 0, got {d!r}")
+    return 1.0 / (kc + kl * d + kq * d * d)
+
+
+def _lighting(b):
+    """The lighting values this build ends with: the preset's (b.lighting) over the scene's."""
+    g = b.scene.gl_universe
+    keys = ("global_ambient", "light_ambient", "light_color") + _DRIVEN
+    return {k: b.lighting.get(k, tuple(getattr(g, k)) if k not in _DRIVEN else getattr(g, k)) for k in keys}
+
+
+def _add_driver(idblock, path, expression, variables, index=-1):
+    """A Simple-Expression driver on idblock.path; variables: {name: ("LOC_DIFF", a, b) | ("PROP", id, path)}."""
+    fcurve = idblock.driver_add(path, index) if index >= 0 else idblock.driver_add(path)
+    drv = fcurve.driver
+    drv.type = "SCRIPTED"
+    drv.expression = expression
+    for name, spec in variables.items():
+        var = drv.variables.new()
+        var.name = name
+        if spec[0] == "LOC_DIFF":
+            var.type = "LOC_DIFF"
+            var.targets[0].id, var.targets[1].id = spec[1], spec[2]
+        else:
+            var.type = "SINGLE_PROP"
+            var.targets[0].id_type = "SCENE"
+            var.targets[0].id = spec[1]
+            var.targets[0].data_path = spec[2]
+    return fcurve
+
+
+def _att_expression(prefix):
+    return f"{prefix}/(kc + kl*d + kq*d*d)"
+
+
+def _att_variables(scene, sun, body):
+    out = {"d": ("LOC_DIFF", sun, body)}
+    out.update({k: ("PROP", scene, f"gl_universe.{k}") for k in _DRIVEN})
+    return out
+
+
+def _drive_colour(light_data, scene):
+    for i in range(3):
+        _add_driver(light_data, "color", "c", {"c": ("PROP", scene, f"gl_universe.light_color[{i}]")}, index=i)
+
+
+def _camera_only(ob):
+    """Seen by the camera, casting no shadow and lighting nothing (the Sun's and sky's spheres)."""
+    ob.visible_shadow = False
+    ob.visible_diffuse = ob.visible_glossy = ob.visible_transmission = False
+    ob.visible_volume_scatter = False
+
+
+def _receivers(b, name, body):
+    coll = b.own(bpy.data.collections.new(f"GL-Universe {name} light link"))
+    coll.objects.link(body)
+    for child in body.children_recursive:     # rings, atmosphere shells: lit like their body
+        if child.type == "MESH":
+            coll.objects.link(child)
+    return coll
+
+
+def _sun_lamps(b, sun, bodies):
+    for name, body in bodies.items():
+        data = b.own(bpy.data.lights.new(f"GL-Universe {name} lamp", "SUN"))
+        data.angle = 0.0                   # a point source, as in the report: hard terminator
+        data.use_shadow = True
+        _drive_colour(data, b.scene)
+        _add_driver(data, "energy", _att_expression(repr(math.pi)), _att_variables(b.scene, sun, body))
+        lamp = b.obj(f"{name} Sun lamp", data, parent=sun, role="LIGHT", body=name)
+        track = lamp.constraints.new("DAMPED_TRACK")
+        track.target = body
+        track.track_axis = "TRACK_NEGATIVE_Z"
+        lamp.light_linking.receiver_collection = _receivers(b, name, body)
+
+
+def _reference(bodies):
+    """The body whose distance sets the point light's power (the Earth where there is one)."""
+    return bodies.get("Earth") or next(iter(bodies.values()))
+
+
+def _point_light(b, sun, bodies):
+    ref = _reference(bodies)
+    data = b.own(bpy.data.lights.new("GL-Universe Sun light", "POINT"))
+    data.shadow_soft_size = 0.0
+    if hasattr(data, "use_custom_distance"):       # EEVEE would cut the light off by its threshold
+        data.use_custom_distance = True
+        data.cutoff_distance = 1e30
+    _drive_colour(data, b.scene)
+    # power 4 pi^2 D^2: Blender's point light then gives irradiance pi at distance D
+    _add_driver(data, "energy", f"{4.0 * math.pi ** 2!r}*D*D", {"D": ("LOC_DIFF", sun, ref)})
+    b.obj("Sun Light", data, parent=sun, role="LIGHT", body="Sun")
+    for body in bodies.values():
+        variables = _att_variables(b.scene, sun, body)
+        variables["D"] = ("LOC_DIFF", sun, ref)
+        _add_driver(body.data.materials[0].node_tree, _node_value(materials.NODE_FACTOR),
+                    _att_expression("d*d/(D*D)"), variables)
+
+
+def _node_value(name):
+    return f'nodes["{name}"].outputs[0].default_value'
 
 
 def add_sun_lights(b, sun, bodies):
-    """Light the built bodies for EEVEE and Cycles.
+    """Light the built bodies for EEVEE and Cycles and fill in their node materials.
 
-    b: the Builder (b.obj makes owned objects); sun: the Sun's object; bodies: {name: object}
-    of the lit bodies (no Sun, no Stars).
+    b: the Builder (b.obj makes owned objects, b.lighting the preset's lighting values); sun: the
+    Sun's object; bodies: {name: object} of the lit bodies (no Sun, no Stars).
     """
-    light_data = b.own(bpy.data.lights.new("GL-Universe Sun light", "POINT"))
-    light_data.energy = 1e4 if b.o["preset"] != "solar_system" else 1e6
-    light_data.shadow_soft_size = 0.0
-    b.obj("Sun Light", light_data, parent=sun, role="LIGHT", body="Sun")
+    lit = _lighting(b)
+    attenuation(lit["kc"], lit["kl"], lit["kq"], 0.0)           # ValueError before anything is made
+    emissive = [o for o in b.made if isinstance(o, bpy.types.Object) and o.gl_universe.role in ("SUN", "STARS")]
+    for ob in emissive:
+        _camera_only(ob)
+        unlit = tuple(lit["light_color"]) if ob.gl_universe.role == "SUN" and ob.gl_universe.unlit_only else None
+        materials.sync_material(ob, lit, unlit_colour=unlit)
+    for body in bodies.values():
+        materials.sync_material(body, lit)
+        _add_driver(body.data.materials[0].node_tree, _node_value(materials.NODE_ATT), _att_expression("1"),
+                    _att_variables(b.scene, sun, body))
+    if design() == SUN_LAMPS:
+        _sun_lamps(b, sun, bodies)
+    else:
+        _point_light(b, sun, bodies)

@@ -54,7 +54,9 @@ def load_image(file_name, body, size=SHIPPED_SIZE):
 
 NODE_T = "GLU texture"            # Image Texture or RGB node: T
 NODE_MD = "GLU diffuse"           # RGB: Md
-NODE_EMIT = "GLU emission"        # RGB: Me + Ga*Ma (+ att*La*Ma)
+NODE_EMIT = "GLU emission"        # RGB: Me + Ga*Ma
+NODE_LA = "GLU light ambient"     # RGB: La*Ma, scaled by the attenuation
+NODE_ATT = "GLU attenuation"      # Value: att(d) (driven by lights.py for lit bodies)
 NODE_FACTOR = "GLU light factor"  # Value: per-body irradiance correction (1 with sun lamps)
 NODE_BSDF = "GLU bsdf"
 PRINCIPLED_F0 = 0.04              # Fresnel reflectance at normal incidence for IOR 1.5
@@ -83,11 +85,19 @@ def body_material(name, image, flat_color, *, emissive=False):
     else:
         tex = _node(nodes, "ShaderNodeRGB", NODE_T, (-600, 0))
         tex.outputs[0].default_value = (*flat_color, 1.0)
-    emit_rgb = _node(nodes, "ShaderNodeRGB", NODE_EMIT, (-600, -300))
+    emit_rgb = _node(nodes, "ShaderNodeRGB", NODE_EMIT, (-900, -300))
+    la_rgb = _node(nodes, "ShaderNodeRGB", NODE_LA, (-900, -500))
+    att = _node(nodes, "ShaderNodeValue", NODE_ATT, (-900, -700))
+    att.outputs[0].default_value = 1.0
+    emit_sum = _node(nodes, "ShaderNodeVectorMath", "GLU emission + att*La*Ma", (-600, -400))
+    emit_sum.operation = "MULTIPLY_ADD"
+    links.new(la_rgb.outputs[0], emit_sum.inputs[0])
+    links.new(att.outputs[0], emit_sum.inputs[1])
+    links.new(emit_rgb.outputs[0], emit_sum.inputs[2])
     emit_mul = _node(nodes, "ShaderNodeVectorMath", "GLU T*emission", (-300, -300))
     emit_mul.operation = "MULTIPLY"
     links.new(tex.outputs["Color"], emit_mul.inputs[0])
-    links.new(emit_rgb.outputs[0], emit_mul.inputs[1])
+    links.new(emit_sum.outputs[0], emit_mul.inputs[1])
     if emissive:
         shader = _node(nodes, "ShaderNodeEmission", NODE_BSDF, (300, 0))
         path = _node(nodes, "ShaderNodeLightPath", "GLU light path", (0, 200))
@@ -138,18 +148,18 @@ def highlight(specular, shininess):
     return roughness, f0 / (2.0 * PRINCIPLED_F0), tint
 
 
-def emission_colour(material, global_ambient, light_ambient=(0.0, 0.0, 0.0), att=1.0):
-    """Me + Ga*Ma + att*La*Ma per channel: the report's terms that do not depend on N.L."""
-    return tuple(float(e) + float(ga) * float(a) + att * float(la) * float(a)
-                 for e, ga, la, a in zip(material["emissive"], global_ambient, light_ambient, material["ambient"]))
+def emission_colour(material, global_ambient):
+    """Me + Ga*Ma per channel: the report's terms that depend neither on N.L nor on the distance."""
+    return tuple(float(e) + float(ga) * float(a)
+                 for e, ga, a in zip(material["emissive"], global_ambient, material["ambient"]))
 
 
-def sync_material(ob, lighting, *, att=1.0, unlit_colour=None):
+def sync_material(ob, lighting, *, unlit_colour=None):
     """Copy ob.gl_universe's material and the scene lighting into ob's node material.
 
-    lighting: {"global_ambient", "light_ambient"} (3-tuples). att: attenuation used for the light
-    ambient term. unlit_colour: for the 2016 geocentric Sun (unlit core only), the flat colour
-    shown instead of T*(Me + Ga*Ma).
+    lighting: {"global_ambient", "light_ambient"} (3-tuples); the light ambient term is La*Ma
+    times the "GLU attenuation" value, which lights.py drives. unlit_colour: for the 2016
+    geocentric Sun (unlit core only), the flat colour shown instead of T*(Me + Ga*Ma).
     """
     g = ob.gl_universe
     mat = ob.data.materials[0] if ob.data.materials else None
@@ -157,7 +167,8 @@ def sync_material(ob, lighting, *, att=1.0, unlit_colour=None):
         raise ValueError(f"object: {ob.name!r} has no GL-Universe node material")
     nodes = mat.node_tree.nodes
     material = {k: tuple(getattr(g, k)) for k in ("emissive", "ambient", "diffuse", "specular")}
-    emit = emission_colour(material, lighting["global_ambient"], lighting["light_ambient"], att)
+    emit = emission_colour(material, lighting["global_ambient"])
+    la = tuple(float(x) * float(a) for x, a in zip(lighting["light_ambient"], material["ambient"]))
     if unlit_colour is not None:
         tex = nodes[NODE_T]
         if tex.bl_idname != "ShaderNodeRGB":
@@ -165,8 +176,9 @@ def sync_material(ob, lighting, *, att=1.0, unlit_colour=None):
             tex = _node(nodes, "ShaderNodeRGB", NODE_T, (-600, 0))
             mat.node_tree.links.new(tex.outputs[0], nodes["GLU T*emission"].inputs[0])
         tex.outputs[0].default_value = (1.0, 1.0, 1.0, 1.0)
-        emit = tuple(unlit_colour)
+        emit, la = tuple(unlit_colour), (0.0, 0.0, 0.0)
     nodes[NODE_EMIT].outputs[0].default_value = (*emit, 1.0)
+    nodes[NODE_LA].outputs[0].default_value = (*la, 1.0)
     bsdf = nodes[NODE_BSDF]
     if bsdf.bl_idname == "ShaderNodeBsdfPrincipled":
         nodes[NODE_MD].outputs[0].default_value = (*material["diffuse"], 1.0)

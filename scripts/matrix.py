@@ -1,0 +1,128 @@
+"""Run the test suite on several Blender releases (their bpy modules) and print one table.
+
+    scripts/run matrix [--versions 4.2.23,4.5.15,5.0.1] [--install-only] [pytest args...]
+
+Each version gets its own virtual environment under .venv-matrix/<major.minor>, made with
+Python 3.11 and requirements.txt with only the bpy pin changed (so the other pins match the
+main .venv). An environment whose stamp matches is reused. Without pytest arguments the run is
+`-m "not slow"` (the subprocess suites take minutes per version). The table has one row per
+version: passed, failed, errors, skipped and wall seconds; the exit status is non-zero when a
+version failed to install or had failures.
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_VERSIONS = ("4.2.23", "4.5.15", "5.0.1")
+SUMMARY_KEYS = ("passed", "failed", "errors", "skipped")
+
+
+def requirements_for(version):
+    """requirements.txt text with the bpy pin replaced by `version`."""
+    if not re.fullmatch(r"\d+\.\d+\.\d+", version):
+        raise ValueError(f"version must look like 4.2.23, got {version!r}")
+    text = (ROOT / "requirements.txt").read_text()
+    out, seen = [], False
+    for line in text.splitlines():
+        if re.match(r"\s*bpy\s*==", line):
+            line, seen = f"bpy=={version}", True
+        out.append(line)
+    if not seen:
+        raise ValueError("requirements.txt has no bpy== pin to replace")
+    return "\n".join(out) + "\n"
+
+
+def ensure_env(version, log):
+    """Create or reuse .venv-matrix/<major.minor>; return its python path."""
+    env = ROOT / ".venv-matrix" / ".".join(version.split(".")[:2])
+    py = env / "bin" / "python"
+    reqs = requirements_for(version)
+    stamp = env / ".requirements.stamp"
+    if py.exists() and stamp.exists() and stamp.read_text() == reqs:
+        return py
+    base = os.environ.get("PYTHON", "python3.11")
+    subprocess.run([base, "-m", "venv", str(env)], check=True, stdout=log, stderr=log)
+    req_file = env / "requirements.txt"
+    req_file.write_text(reqs)
+    subprocess.run([str(py), "-m", "pip", "install", "-q", "--upgrade", "pip"], stdout=log, stderr=log)
+    subprocess.run([str(py), "-m", "pip", "install", "-q", "-r", str(req_file)], check=True,
+                   stdout=log, stderr=log)
+    stamp.write_text(reqs)
+    return py
+
+
+def parse_summary(text):
+    """Counts from pytest's last summary line ('3 passed, 1 skipped in 2.0s')."""
+    counts = dict.fromkeys(SUMMARY_KEYS, 0)
+    lines = [ln for ln in text.splitlines() if re.search(r"\b(passed|failed|error|errors|skipped)\b", ln)]
+    if not lines:
+        return counts
+    for n, key in re.findall(r"(\d+) (passed|failed|errors?|skipped)", lines[-1]):
+        counts["errors" if key.startswith("error") else key] = int(n)
+    return counts
+
+
+def run_suite(py, pytest_args):
+    """Run pytest with interpreter `py` from the repository root; return (counts, seconds, output)."""
+    start = time.monotonic()
+    proc = subprocess.run([str(py), "-m", "pytest", "-q", *pytest_args], cwd=ROOT,
+                          capture_output=True, text=True)
+    seconds = time.monotonic() - start
+    output = proc.stdout + proc.stderr
+    return parse_summary(output), seconds, output
+
+
+def format_table(rows):
+    """Markdown table: version | passed | failed | errors | skipped | seconds."""
+    head = "| Blender (bpy) | passed | failed | errors | skipped | seconds |"
+    lines = [head, "|---|---:|---:|---:|---:|---:|"]
+    for version, counts, seconds in rows:
+        if counts is None:
+            lines.append(f"| {version} | install failed | | | | |")
+        else:
+            cells = " | ".join(str(counts[k]) for k in SUMMARY_KEYS)
+            lines.append(f"| {version} | {cells} | {seconds:.0f} |")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--versions", default=",".join(DEFAULT_VERSIONS),
+                        help="comma-separated bpy versions (default: %(default)s)")
+    parser.add_argument("--install-only", action="store_true", help="create the environments and stop")
+    args, pytest_args = parser.parse_known_args(argv)
+    if not pytest_args:
+        pytest_args = ["-m", "not slow"]
+    versions = [v.strip() for v in args.versions.split(",") if v.strip()]
+    logs = ROOT / ".venv-matrix" / "logs"
+    logs.mkdir(parents=True, exist_ok=True)
+    rows, ok = [], True
+    for version in versions:
+        with open(logs / f"install-{version}.log", "w") as log:
+            try:
+                py = ensure_env(version, log)
+            except (subprocess.CalledProcessError, OSError) as exc:
+                print(f"matrix: bpy {version} did not install ({exc}); see {log.name}", file=sys.stderr)
+                rows.append((version, None, 0.0))
+                ok = False
+                continue
+        if args.install_only:
+            print(f"matrix: bpy {version} ready at {py}")
+            continue
+        print(f"matrix: running pytest {' '.join(pytest_args)} on bpy {version} ...", file=sys.stderr, flush=True)
+        counts, seconds, output = run_suite(py, pytest_args)
+        (logs / f"pytest-{version}.log").write_text(output)
+        ok = ok and counts["failed"] == 0 and counts["errors"] == 0 and counts["passed"] > 0
+        rows.append((version, counts, seconds))
+    if not args.install_only:
+        print(format_table(rows))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
