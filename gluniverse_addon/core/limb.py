@@ -42,12 +42,12 @@ def factor(mu):
 def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0):
     """The GluLimb uniform block (shaders/limb.glsl), float32 (7, 4): a_k / disc mean per channel,
     then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0)."""
-    checks = (("sun_radius_rad", sun_radius_rad, 0.0, 0.5), ("glare_strength", glare_strength, 0.0, 1.0),
-              ("glare_extent", glare_extent, 1.0, 1000.0))
-    for name, value, lo, hi in checks:
-        if not (np.isfinite(value) and lo <= value <= hi) or (name == "sun_radius_rad" and value <= 0):
-            raise ValueError(f"{name}: must be in ({lo}, {hi}], got {value!r}" if name == "sun_radius_rad"
-                             else f"{name}: must be in [{lo}, {hi}], got {value!r}")
+    if not (np.isfinite(sun_radius_rad) and 0.0 < sun_radius_rad <= 0.5):
+        raise ValueError(f"sun_radius_rad: must be in (0, 0.5], got {sun_radius_rad!r}")
+    if not (np.isfinite(glare_strength) and 0.0 <= glare_strength <= 1.0):
+        raise ValueError(f"glare_strength: must be in [0, 1], got {glare_strength!r}")
+    if not (np.isfinite(glare_extent) and 1.0 <= glare_extent <= 1000.0):
+        raise ValueError(f"glare_extent: must be in [1, 1000], got {glare_extent!r}")
     if glare_strength > 0 and glare_extent <= 1.0:
         raise ValueError("glare_extent: must be > 1 when glare_strength > 0")
     block = np.zeros((7, 4), dtype=np.float32)
