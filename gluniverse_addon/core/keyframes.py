@@ -34,7 +34,7 @@ SAMPLES_PER_SEGMENT = 5   # LINEAR planner: the error of a segment on a smooth a
 MAX_KEYS = 1_000_000      # LINEAR planner's own limit
 
 MAX_KEYS_PER_CHANNEL = 200_000   # Hermite: refuse plans above this (issue 13); 10x the largest sane orbit plan
-MARGIN = 0.8                     # the window error must be within MARGIN x budget
+MARGIN = 0.9                     # the window error must be within MARGIN x budget
 FLOOR_ULPS = 8                   # never aim below 8 half-ulps of float32 values: their rounding floor
 HOSTILE = 1e-3                   # budget below HOSTILE x that floor: refuse (nothing can show it)
 WINDOW_KEYS = 4096               # at most this many keys in the canonical window
@@ -47,7 +47,7 @@ SMALL = np.float32(-1.0e-10)
 ONE_PLUS = np.float32(1.000001)
 _VERIFY = (np.arange(1, 6) / 6.0)          # checked points per segment on the requested range
 _SEARCH = (np.arange(1, 8) / 8.0)          # checked points per segment on the canonical window
-_D1 = np.array([1 / 280, -4 / 105, 1 / 5, -4 / 5, 0.0, 4 / 5, -1 / 5, 4 / 105, -1 / 280])
+_D1 = np.array([1.0, -8.0, 8.0, -1.0]) / 12.0       # 4th-order central difference at -2, -1, 1, 2
 
 
 @dataclass(frozen=True)
@@ -200,8 +200,11 @@ def _evaluate_channel(plan, col, t):
     return out
 
 
-def interpolate(plan: KeyPlan, frames):
-    """What Blender shows at `frames` (float64 array (n, dims) of its float32 results)."""
+def interpolate(plan, frames):
+    """What Blender shows at `frames` (float64 array (n, dims) of its float32 results) for a
+    KeyPlan or ChannelPlans."""
+    if hasattr(plan, "parts"):
+        return np.concatenate([interpolate(p, frames) for _, p in plan.parts], axis=-1)
     t = np.asarray(frames, dtype=np.float64).astype(np.float32).ravel()
     cols = [_evaluate_channel(plan, c, t) for c in range(plan.dims)]
     return np.stack(cols, axis=-1).astype(np.float64).reshape(np.shape(frames) + (plan.dims,))
@@ -280,61 +283,100 @@ def plan(trajectory, frame_start, frame_end, budget, *, eccentricity=None, mean_
 
 # ----------------------------------------------------------------------------- Hermite
 
+LADDER = 16        # h / 3 = m 2^j with LADDER <= m < 2 LADDER: steps 1/16 apart, exact in float32
+
+
 def _third(index):
-    """h / 3 on the ladder m 2^j (8 <= m <= 15): index 8 j + m - 8."""
-    j, m = divmod(index, 8)
-    return math.ldexp(8 + m, j)
+    """h / 3 on the ladder m 2^j (LADDER <= m < 2 LADDER): index LADDER j + m - LADDER."""
+    j, m = divmod(index, LADDER)
+    return math.ldexp(LADDER + m, j)
 
 
 def _index_at_most(third):
     """Ladder index of the largest rung <= third."""
-    m, e = math.frexp(third)          # third = m 2^e, 0.5 <= m < 1
-    j = e - 4
-    k = int(math.floor(math.ldexp(third, -j) + 1e-12))
-    return 8 * j + min(15, max(8, k)) - 8
+    _, e = math.frexp(third)          # third = f 2^e, 0.5 <= f < 1
+    j = e - LADDER.bit_length()
+    k = int(math.floor(math.ldexp(third, -j) * (1 + 1e-12)))
+    return LADDER * j + min(2 * LADDER - 1, max(LADDER, k)) - LADDER
 
 
 _MIN_INDEX = _index_at_most(MIN_THIRD)
 _MAX_INDEX = _index_at_most(MAX_THIRD)
 
 
-def central_velocity(trajectory, frames, delta):
-    """d trajectory / d frame by the 8th-order central difference with spacing `delta` frames.
+_STENCIL = np.array([-2.0, -1.0, 1.0, 2.0])
+_D1 = np.array([1.0, -8.0, 8.0, -1.0]) / 12.0       # 4th-order central difference at -2, -1, 1, 2
 
-    For an orbit of rate w the truncation is (w delta)^8 / 630 of the speed and the rounding of
-    the float64 positions adds about 2 eps |p| / delta; at w delta ~ 0.05 both are below 1e-13 of
-    the speed, so this equals the analytic velocity to ~1e-13 relative (the handles store 1e-7).
+
+def central_velocity(trajectory, frames, delta):
+    """d trajectory / d frame by the 4th-order central difference with spacing `delta` frames.
+
+    Relative error for an orbit of rate w: (w delta)^4 / 30 from truncation plus the time
+    rounding of the trajectory itself over 2 delta (float64 positions: 1e-16 / (w delta); a
+    Julian date stores 4.7e-10 days, so 2.3e-10 / (delta in days)).  With delta = h / 128 and
+    w h <= 1.5 that is below 1e-9 for every body at one day per frame, where the position error
+    it causes (about 0.15 |dv| h) is 100x below the float32 storage of the handles.
     """
     f = np.asarray(frames, dtype=np.float64)
-    offsets = (np.arange(9) - 4.0) * delta
-    pts = np.asarray(trajectory((f[:, None] + offsets[None, :]).ravel()), dtype=np.float64)
-    pts = pts.reshape(len(f), 9, -1)
-    return np.einsum("k,nkd->nd", _D1, pts) / delta
+    pts = np.asarray(trajectory((f[:, None] + _STENCIL[None, :] * delta).ravel()), dtype=np.float64)
+    return np.einsum("k,nkd->nd", _D1, pts.reshape(len(f), 4, -1)) / delta
+
+
+def _keys_batch(trajectory, velocity, grids):
+    """Hermite KeyPlans (max_error unset) for grids (anchor, h / 3, i0, i1): keys anchor + i h,
+    i0 <= i <= i1, with one trajectory call for all positions and difference stencils."""
+    times, deltas = [], []
+    for anchor, third, i0, i1 in grids:
+        times.append(_f32(anchor + np.arange(i0, i1 + 1, dtype=np.float64) * (3.0 * third)))
+        deltas.append(3.0 * third / 128.0)
+    t_all = np.concatenate(times)
+    if velocity is None:
+        sten = np.concatenate([(t[:, None] + _STENCIL[None, :] * d).ravel() for t, d in zip(times, deltas)])
+        pts = np.asarray(trajectory(np.concatenate([t_all, sten])), dtype=np.float64).reshape(
+            len(t_all) + len(sten), -1)
+        p_all, s_all = pts[:len(t_all)], pts[len(t_all):]
+    else:
+        p_all = np.asarray(trajectory(t_all), dtype=np.float64).reshape(len(t_all), -1)
+        v_all = np.asarray(velocity(t_all), dtype=np.float64).reshape(p_all.shape)
+    out, k = [], 0
+    for (anchor, third, _, _), t, d in zip(grids, times, deltas):
+        n = len(t)
+        p = p_all[k:k + n]
+        if velocity is None:
+            v = np.einsum("k,nkd->nd", _D1, s_all[4 * k:4 * (k + n)].reshape(n, 4, -1)) / d
+        else:
+            v = v_all[k:k + n]
+        k += n
+        left = np.column_stack([_f32(t - third), _f32(p - v * third)])
+        right = np.column_stack([_f32(t + third), _f32(p + v * third)])
+        out.append(KeyPlan(t, _f32(p), False, 0.0, "hermite", v, left, right, 3.0 * third))
+    return out
 
 
 def _keys(trajectory, velocity, anchor, third, i0, i1):
-    """Hermite KeyPlan (max_error unset) for grid keys i0..i1 of spacing 3 x third."""
-    h = 3.0 * third
-    i = np.arange(i0, i1 + 1, dtype=np.float64)
-    t = _f32(anchor + i * h)
-    p = np.asarray(trajectory(t), dtype=np.float64).reshape(len(t), -1)
-    v = (np.asarray(velocity(t), dtype=np.float64).reshape(p.shape) if velocity is not None
-         else central_velocity(trajectory, t, h / 32.0))
-    tl, tr = _f32(t - third), _f32(t + third)
-    left = np.column_stack([tl, _f32(p - v * third)])
-    right = np.column_stack([tr, _f32(p + v * third)])
-    return KeyPlan(t, _f32(p), False, 0.0, "hermite", v, left, right, h)
+    return _keys_batch(trajectory, velocity, [(anchor, third, i0, i1)])[0]
+
+
+def _error_batch(trajectory, items):
+    """Worst |Blender - exact| for each (plan, lo, hi, fractions): at those fractions of every
+    segment meeting [lo, hi], the keys and the ends; one trajectory call for all."""
+    samples = []
+    for plan, lo, hi, fractions in items:
+        t = plan.frames
+        s = (t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel()
+        s = np.concatenate([s, t, [lo, hi]])
+        samples.append(np.unique(_f32(s[(s >= lo) & (s <= hi)])))
+    exact = np.asarray(trajectory(np.concatenate(samples)), dtype=np.float64)
+    out, k = [], 0
+    for (plan, _, _, _), s in zip(items, samples):
+        shown = interpolate(plan, s)
+        out.append(float(np.max(np.linalg.norm(shown - exact[k:k + len(s)].reshape(shown.shape), axis=-1))))
+        k += len(s)
+    return out
 
 
 def _error(trajectory, plan, lo, hi, fractions):
-    """Worst |Blender - exact| at the given fractions of every segment that meets [lo, hi]."""
-    t = plan.frames
-    s = (t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel()
-    s = np.concatenate([s, plan.frames, [lo, hi]])
-    s = np.unique(_f32(s[(s >= lo) & (s <= hi)]))
-    shown = interpolate(plan, s)
-    exact = np.asarray(trajectory(s), dtype=np.float64).reshape(shown.shape)
-    return float(np.max(np.linalg.norm(shown - exact, axis=-1)))
+    return _error_batch(trajectory, [(plan, lo, hi, fractions)])[0]
 
 
 def _floor(points):
@@ -378,21 +420,33 @@ def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, p
     cache = {}
 
     def window_error(index):
+        """Worst error on the window over 4 alignments of the grid with the orbit when a period
+        holds fewer than 16 keys (the requested range sees every alignment)."""
         if index not in cache:
             third = _third(index)
             h = 3 * third
-            n = min(WINDOW_KEYS, int(math.ceil(width / h)) + 1)
-            half = max(1, (n + 1) // 2)
-            k = int(round((centre - anchor) / h))
-            a, b = lo, hi
-            if 2 * half * h < width:                     # window longer than WINDOW_KEYS keys
-                a, b = anchor + (k - half) * h, anchor + (k + half) * h
-            keys = _keys(trajectory, velocity, anchor, third, int(math.floor((a - anchor) / h)),
-                         int(math.ceil((b - anchor) / h)))
-            cache[index] = (_error(trajectory, keys, a, b, _SEARCH), _floor(keys.values))
+            shifts = (0.0, 0.25, 0.5, 0.75) if width < 16 * h else (0.0,)
+            grids, spans = [], []
+            for shift in shifts:
+                base = anchor + shift * h
+                n = min(WINDOW_KEYS, int(math.ceil(width / h)) + 1)
+                half = max(1, (n + 1) // 2)
+                a, b = lo, hi
+                if 2 * half * h < width:                     # window longer than WINDOW_KEYS keys
+                    k = int(round((centre - base) / h))
+                    a, b = base + (k - half) * h, base + (k + half) * h
+                grids.append((base, third, int(math.floor((a - base) / h)), int(math.ceil((b - base) / h))))
+                spans.append((a, b))
+            plans = _keys_batch(trajectory, velocity, grids)
+            errs = _error_batch(trajectory, [(p, a, b, _SEARCH) for p, (a, b) in zip(plans, spans)])
+            worst, floor = max(errs), max(_floor(p.values) for p in plans)
+            cache[index] = (worst, floor)
         return cache[index]
 
-    start = max(_MIN_INDEX, min(_MAX_INDEX, _index_at_most(max(width / 24.0, MIN_THIRD))))
+    # At least two segments per window (per period): the keys never reach further than half a
+    # period beyond the requested range, where the trajectory must still be defined.
+    top = max(_MIN_INDEX, min(_MAX_INDEX, _index_at_most(max(width / 6.0, MIN_THIRD))))
+    start = max(_MIN_INDEX, min(top, _index_at_most(max(width / 24.0, MIN_THIRD))))
     err0, floor = window_error(start)
     if budget < HOSTILE * floor:
         raise ValueError(f"tolerance_px: the key budget {budget:.3g} is below {HOSTILE:g} of the float32 "
@@ -404,7 +458,7 @@ def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, p
     if pred_third < MIN_THIRD:
         raise ValueError(f"days_per_frame: the motion needs keys every {3 * pred_third:.3g} frames, finer than "
                          f"float32 frames resolve (h / 3 >= {MIN_THIRD:g})")
-    index = max(_MIN_INDEX, min(_MAX_INDEX, _index_at_most(pred_third)))
+    index = max(_MIN_INDEX, min(top, _index_at_most(pred_third)))
     good, bad, bad_err = None, None, math.inf
     for _ in range(64):
         err = window_error(index)[0]
@@ -416,17 +470,17 @@ def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, p
             if bad is None or index < bad:
                 bad, bad_err = index, err
         if good is not None and bad is not None:
-            if bad == good + 1:
+            if bad <= good + 1:
                 break
             index = (good + bad) // 2
         elif good is not None:
-            if good == _MAX_INDEX:
+            if good == top:
                 break
-            index = min(_MAX_INDEX, good + 8)
+            index = min(top, good + LADDER)
         else:
             if bad == _MIN_INDEX:
                 break
-            index = max(_MIN_INDEX, bad - 8)
+            index = max(_MIN_INDEX, bad - LADDER)
     if good is None:            # at the floor: the coarsest rung within 25 % of the least error seen
         least = min(e for e, _ in cache.values())
         good = max(i for i, (e, _) in cache.items() if e <= 1.25 * least)
@@ -464,20 +518,94 @@ def plan_hermite(trajectory, frame_start, frame_end, budget, *, anchor_frame, pe
     centred on anchor_frame (give it for range-independent keys; without it the requested range
     is the window).  velocity(frames) -> (n, dims) per frame, else an 8th-order central difference.
     The plan is checked at 5 points per segment of the requested range with Blender's evaluation;
-    if that exceeds the budget (the window was not representative) h is halved until it does not.
+    if that exceeds the budget (the window was not representative) h goes down the ladder until it does not.
     max_error may exceed budget only at the float32 floor of the values (reported, not hidden).
     """
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
     step = _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor_frame, period_frames)
     third = step.third
-    previous = math.inf
-    while True:
+    first = None
+    for _ in range(64):
         h = 3 * third
         i0, i1 = _grid(frame_start, frame_end, anchor_frame, h)
         _refuse_count(frame_start, frame_end, h, budget)
         keys = _keys(trajectory, velocity, anchor_frame, third, i0, i1)
         err = _error(trajectory, keys, frame_start, frame_end, _VERIFY)
-        if err <= max(budget, step.target) or third / 2 < MIN_THIRD or err > 0.5 * previous:
+        index = _index_at_most(third)
+        if err <= max(budget, step.target) or index <= _MIN_INDEX:
             break
-        previous, third = err, third / 2
+        if first is None:
+            first = (third, err)
+        elif third <= first[0] / 2 and err > first[1] / 2:
+            break                                  # halving h stopped helping: the float32 floor
+        # e ~ h^4: the rung the law asks for, at least one rung down.
+        want = third * (max(budget, step.target) / err) ** 0.25
+        third = _third(max(_MIN_INDEX, min(index - 1, _index_at_most(want))))
     return KeyPlan(keys.frames, keys.values, False, err, "hermite", keys.slopes, keys.left, keys.right, h)
+
+
+# ----------------------------------------------------------------------------- channel groups
+
+@dataclass(frozen=True)
+class ChannelPlans:
+    """Hermite plans for groups of channels on their own grids (x, y together; z apart)."""
+    parts: tuple                  # ((first column, KeyPlan), ...) in column order
+    max_error: float              # sqrt(sum of the parts' squared errors): bounds the 3D error shown
+
+    @property
+    def dims(self):
+        return sum(p.dims for _, p in self.parts)
+
+    @property
+    def values_count(self):
+        return sum(p.values.size for _, p in self.parts)
+
+
+GROUPS = ((0, 1), (2,))
+
+
+def _group_budgets(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, groups):
+    """Budget per group minimising the total key count: keys ~ dims (A / b)^(1/4) for amplitude A,
+    so b ~ (dims A^(1/4))^(4/9) with sum b^2 = budget^2 (the 3D error then stays in budget)."""
+    if period_frames is not None:
+        t = anchor_frame + np.linspace(-0.5, 0.5, 65) * period_frames
+    else:
+        t = np.linspace(min(frame_start, anchor_frame), max(frame_end, anchor_frame), 65)
+    p = np.asarray(trajectory(t), dtype=np.float64).reshape(len(t), -1)
+    amp = np.array([np.max(np.linalg.norm(p[:, list(g)] - p[:, list(g)].mean(axis=0), axis=1)) for g in groups])
+    amp = np.maximum(amp, 1e-9 * max(float(amp.max()), 1e-300))
+    w = (np.array([len(g) for g in groups]) * amp ** 0.25) ** (4 / 9)
+    return budget * w / np.linalg.norm(w)
+
+
+def plan_hermite_channels(trajectory, frame_start, frame_end, budget, *, anchor_frame, period_frames=None,
+                          velocity=None, groups=GROUPS) -> ChannelPlans:
+    """plan_hermite for each group of contiguous columns on its own grid, within a shared 3D budget.
+
+    A nearly flat orbit's z needs far fewer keys than its x and y; the budget is split so the
+    sum of squared group errors stays within budget^2 (see _group_budgets)."""
+    _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    budgets = _group_budgets(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, groups)
+    parts = []
+    for g, b in zip(groups, budgets):
+        cols = list(g)
+        sub = (lambda f, c=cols: np.asarray(trajectory(f))[:, c])
+        vel = None if velocity is None else (lambda f, c=cols: np.asarray(velocity(f))[:, c])
+        parts.append((cols[0], plan_hermite(sub, frame_start, frame_end, float(b), anchor_frame=anchor_frame,
+                                            period_frames=period_frames, velocity=vel)))
+    return ChannelPlans(tuple(parts), float(np.sqrt(sum(p.max_error ** 2 for _, p in parts))))
+
+
+def estimate_channels(trajectory, frame_start, frame_end, budget, *, anchor_frame, period_frames=None,
+                      velocity=None, groups=GROUPS) -> int:
+    """Key values (keys x channels) plan_hermite_channels will write; the same ValueErrors, no dense check."""
+    _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    budgets = _group_budgets(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, groups)
+    total = 0
+    for g, b in zip(groups, budgets):
+        cols = list(g)
+        sub = (lambda f, c=cols: np.asarray(trajectory(f))[:, c])
+        vel = None if velocity is None else (lambda f, c=cols: np.asarray(velocity(f))[:, c])
+        total += len(cols) * estimate_keys(sub, frame_start, frame_end, float(b), anchor_frame=anchor_frame,
+                                           period_frames=period_frames, velocity=vel)
+    return total
