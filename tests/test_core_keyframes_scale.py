@@ -59,6 +59,128 @@ def test_planner_stops_at_the_float32_floor():
     assert plan.count < 100_000 and plan.max_error > 1e-3   # honest: reports the floor it hit
 
 
+def circle(r=1.0, period=100.0):
+    w = 2 * np.pi / period
+    return lambda t: np.stack([r * np.cos(w * np.asarray(t)), r * np.sin(w * np.asarray(t)), 0 * np.asarray(t)],
+                              axis=-1)
+
+
+@pytest.mark.parametrize("e", [0.0, 0.2056, 0.6])
+@pytest.mark.parametrize("budget", [1e-2, 1e-4])
+def test_hermite_plan_meets_budget_on_dense_resampling(e, budget):
+    f, n = ellipse(e)
+    plan = keyframes.plan_hermite(f, 0.0, 300.0, budget, anchor_frame=0.0, period_frames=100.0)
+    t = np.linspace(0, 300, 200_001)
+    err = np.linalg.norm(keyframes.interpolate(plan, t) - f(np.float32(t).astype(np.float64)), axis=1).max()
+    assert err <= budget, (err, plan.max_error, plan.count)
+    assert plan.kind == "hermite" and plan.max_error <= budget
+
+
+def test_hermite_keys_per_orbit_follow_the_error_law_and_beat_linear():
+    """Circle: the Hermite error is r (w h)^4 / 384, so no plan within budget can have fewer keys per
+    orbit than 2 pi (r / (384 B))^(1/4); the planner stays within 25 % of that (margin + step ladder).
+    phenomena_anchors 6: about 24 Hermite keys per orbit against 635 LINEAR at 1.2e-5 r."""
+    budget = 1.2e-5
+    plan = keyframes.plan_hermite(circle(), 0.0, 100.0, budget, anchor_frame=0.0, period_frames=100.0)
+    per_orbit = 100.0 / plan.step
+    law = 2 * np.pi * (1.0 / (384 * budget)) ** 0.25
+    assert law <= per_orbit <= 1.25 * law, (per_orbit, law)
+    linear = keyframes.plan(circle(), 0.0, 100.0, budget)
+    assert linear.count > 20 * per_orbit
+
+
+def test_velocity_by_central_difference_matches_the_analytic_velocity():
+    e, a, period = 0.6, 1.0, 100.0
+    f, n = ellipse(e, a, period)
+    t = np.linspace(0, 100, 37)
+    E = solve(n * t + 0.3, e)
+    dE = n / (1 - e * np.cos(E))
+    analytic = np.stack([-a * np.sin(E) * dE, a * np.sqrt(1 - e * e) * np.cos(E) * dE, 0 * E], axis=-1)
+    got = keyframes.central_velocity(f, t, 3.0 / 128)
+    rel = np.linalg.norm(got - analytic, axis=1) / np.linalg.norm(analytic, axis=1)
+    assert rel.max() < 1e-9
+
+
+def test_keys_lie_on_the_anchor_grid_whatever_the_range():
+    f, _ = ellipse(0.2)
+    long = keyframes.plan_hermite(f, 1.0, 10_000.0, 1e-3, anchor_frame=7.0, period_frames=100.0)
+    short = keyframes.plan_hermite(f, 3.0, 4.0, 1e-3, anchor_frame=7.0, period_frames=100.0)
+    assert short.step == long.step
+    for p, lo, hi in ((long, 1.0, 10_000.0), (short, 3.0, 4.0)):
+        assert p.frames[0] <= lo < p.frames[1] and p.frames[-2] < hi <= p.frames[-1]
+        i = (p.frames - 7.0) / p.step
+        np.testing.assert_array_equal(i, np.round(i))
+    common = np.isin(long.frames, short.frames)
+    assert common.sum() == short.count
+    np.testing.assert_array_equal(long.values[common], short.values)
+    np.testing.assert_array_equal(long.left[common], short.left)
+    np.testing.assert_array_equal(long.right[common], short.right)
+
+
+def test_estimate_is_the_count_the_plan_writes():
+    f, _ = ellipse(0.3)
+    for lo, hi, b in ((1.0, 250.0, 1e-2), (1.0, 5000.0, 1e-4)):
+        plan = keyframes.plan_hermite(f, lo, hi, b, anchor_frame=1.0, period_frames=100.0)
+        assert keyframes.estimate_keys(f, lo, hi, b, anchor_frame=1.0, period_frames=100.0) == plan.count
+    parts = keyframes.plan_hermite_channels(f, 1.0, 900.0, 1e-3, anchor_frame=1.0, period_frames=100.0)
+    assert keyframes.estimate_channels(f, 1.0, 900.0, 1e-3, anchor_frame=1.0,
+                                       period_frames=100.0) == parts.values_count
+
+
+class Recorder:
+    """A circle that records the largest array it was asked for."""
+    def __init__(self, period=27.3):
+        self.f, self.largest = circle(10.0, period), 0
+
+    def __call__(self, t):
+        self.largest = max(self.largest, np.size(t))
+        return self.f(t)
+
+
+def test_hostile_budgets_and_ranges_are_refused_before_building_arrays():
+    traj = Recorder()
+    with pytest.raises(ValueError, match="tolerance_px"):                    # far below float32
+        keyframes.plan_hermite(traj, 1.0, 250.0, 1e-12, anchor_frame=1.0, period_frames=27.3)
+    with pytest.raises(ValueError, match=r"tolerance_px.*200,000.*frame_end"):
+        keyframes.plan_hermite(traj, 1.0, 1.6e7, 1e-3, anchor_frame=1.0, period_frames=27.3)
+    with pytest.raises(ValueError, match="frame_end"):
+        keyframes.estimate_keys(traj, 1.0, 1.6e7, 1e-3, anchor_frame=1.0, period_frames=27.3)
+    assert traj.largest < 5_000
+
+
+def test_time_scales_that_cannot_be_keyed_name_days_per_frame():
+    traj = Recorder()
+    for period in (np.inf, np.nan, -1.0, 0.0):                               # days_per_frame 1e-310 -> inf
+        with pytest.raises(ValueError, match="days_per_frame"):
+            keyframes.plan_hermite(traj, 1.0, 250.0, 1e-3, anchor_frame=1.0, period_frames=period)
+    with pytest.raises(ValueError, match="days_per_frame"):                  # 1e-4 frames per orbit
+        keyframes.plan_hermite(Recorder(1e-4), 1.0, 2.0, 1e-3, anchor_frame=1.0, period_frames=1e-4)
+    frozen = lambda t: np.tile([1.0, 2.0, 3.0], (np.size(t), 1))   # noqa: E731  jd + 1e-300 f == jd
+    with pytest.raises(ValueError, match="days_per_frame"):
+        keyframes.plan_hermite(frozen, 1.0, 250.0, 1e-3, anchor_frame=1.0, period_frames=1e302)
+    with pytest.raises(ValueError, match="days_per_frame"):
+        keyframes.linear_cycle(1.0, np.inf, 0.0, 1.0)
+    slow = keyframes.plan_hermite(circle(1.0, 1e302), 1.0, 250.0, 1e-3, anchor_frame=1.0, period_frames=1e302)
+    assert np.all(np.isfinite(slow.frames)) and np.all(np.isfinite(slow.left)) and slow.count <= 3
+
+
+def test_linear_cycle_is_anchored_at_the_anchor_frame():
+    plan = keyframes.linear_cycle(100.0, 24.0, 0.25, 0.25 + 2 * np.pi)
+    got = keyframes.interpolate(plan, [100.0, 112.0, 4.0, 1.0])[:, 0]
+    expect = 0.25 + np.mod(2 * np.pi * (np.array([100.0, 112.0, 4.0, 1.0]) - 100.0) / 24.0, 2 * np.pi)
+    np.testing.assert_allclose(got, expect, atol=2e-6)
+
+
+def test_linear_model_agrees_with_np_interp_to_float32():
+    f, _ = ellipse(0.5)
+    plan = keyframes.plan(f, 0.0, 300.0, 1e-3)
+    t = np.linspace(0.5, 299.5, 5001)
+    # Blender snaps to a key's value within 1e-4 frames of it (its key search threshold).
+    t = t[np.abs(t[:, None] - plan.frames[None, :]).min(axis=1) > 1e-4]
+    ref = np.stack([np.interp(np.float32(t), plan.frames, plan.values[:, i]) for i in range(3)], axis=-1)
+    np.testing.assert_allclose(keyframes.interpolate(plan, t), ref, rtol=0, atol=4 * 2.0 ** -23)
+
+
 def test_compressed_scale_keeps_directions_and_order():
     jd = 2460000.5
     names = ["Mercury", "Venus", "Earth", "Mars", "Jupiter", "Saturn", "Uranus", "Neptune"]

@@ -404,15 +404,20 @@ class _Step:
     target: float
 
 
+def _check_clock(trajectory, anchor, period_frames):
+    if period_frames is None:
+        return
+    probe = np.asarray(trajectory(np.array([anchor, anchor + period_frames / 4, anchor + period_frames / 2])))
+    if np.all(probe == probe[0]):
+        raise ValueError(f"days_per_frame: the clock does not advance (the position is identical a quarter "
+                         f"and a half period of {period_frames:g} frames from the anchor)")
+
+
 def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, period_frames):
     """The grid's h / 3 from the canonical window (one period centred on the anchor), so the
     same for every requested range; the requested range only when no period is given."""
     if period_frames is not None:
         lo, hi = anchor - period_frames / 2, anchor + period_frames / 2
-        probe = np.asarray(trajectory(np.array([anchor, anchor + period_frames / 4, anchor + period_frames / 2])))
-        if np.all(probe == probe[0]):
-            raise ValueError(f"days_per_frame: the clock does not advance (the position is identical a quarter "
-                             f"and a half period of {period_frames:g} frames from the anchor)")
     else:
         lo, hi = min(frame_start, anchor), max(frame_end, anchor)
     width = hi - lo
@@ -505,6 +510,11 @@ def estimate_keys(trajectory, frame_start, frame_end, budget, *, anchor_frame, p
     """Keys per channel that plan_hermite will write (the same step rule, no dense check);
     raises the same ValueErrors.  Costs a few hundred trajectory samples."""
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    _check_clock(trajectory, anchor_frame, period_frames)
+    return _estimate(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity)
+
+
+def _estimate(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity):
     step = _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor_frame, period_frames)
     i0, i1 = _grid(frame_start, frame_end, anchor_frame, 3 * step.third)
     return i1 - i0 + 1
@@ -522,6 +532,11 @@ def plan_hermite(trajectory, frame_start, frame_end, budget, *, anchor_frame, pe
     max_error may exceed budget only at the float32 floor of the values (reported, not hidden).
     """
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    _check_clock(trajectory, anchor_frame, period_frames)
+    return _plan_hermite(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity)
+
+
+def _plan_hermite(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity):
     step = _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor_frame, period_frames)
     third = step.third
     first = None
@@ -585,14 +600,15 @@ def plan_hermite_channels(trajectory, frame_start, frame_end, budget, *, anchor_
     A nearly flat orbit's z needs far fewer keys than its x and y; the budget is split so the
     sum of squared group errors stays within budget^2 (see _group_budgets)."""
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    _check_clock(trajectory, anchor_frame, period_frames)
     budgets = _group_budgets(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, groups)
     parts = []
     for g, b in zip(groups, budgets):
         cols = list(g)
         sub = (lambda f, c=cols: np.asarray(trajectory(f))[:, c])
         vel = None if velocity is None else (lambda f, c=cols: np.asarray(velocity(f))[:, c])
-        parts.append((cols[0], plan_hermite(sub, frame_start, frame_end, float(b), anchor_frame=anchor_frame,
-                                            period_frames=period_frames, velocity=vel)))
+        parts.append((cols[0], _plan_hermite(sub, frame_start, frame_end, float(b), anchor_frame,
+                                             period_frames, vel)))
     return ChannelPlans(tuple(parts), float(np.sqrt(sum(p.max_error ** 2 for _, p in parts))))
 
 
@@ -600,12 +616,12 @@ def estimate_channels(trajectory, frame_start, frame_end, budget, *, anchor_fram
                       velocity=None, groups=GROUPS) -> int:
     """Key values (keys x channels) plan_hermite_channels will write; the same ValueErrors, no dense check."""
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
+    _check_clock(trajectory, anchor_frame, period_frames)
     budgets = _group_budgets(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, groups)
     total = 0
     for g, b in zip(groups, budgets):
         cols = list(g)
         sub = (lambda f, c=cols: np.asarray(trajectory(f))[:, c])
         vel = None if velocity is None else (lambda f, c=cols: np.asarray(velocity(f))[:, c])
-        total += len(cols) * estimate_keys(sub, frame_start, frame_end, float(b), anchor_frame=anchor_frame,
-                                           period_frames=period_frames, velocity=vel)
+        total += len(cols) * _estimate(sub, frame_start, frame_end, float(b), anchor_frame, period_frames, vel)
     return total
