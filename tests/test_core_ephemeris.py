@@ -65,16 +65,45 @@ def test_a_kepler_moon_would_miss_eclipses():
     assert np.degrees(np.arccos(np.clip(cos, -1, 1))).max() > 1.0     # degrees: twice the Moon's disc
 
 
-def test_earth_is_not_the_barycentre():
-    earth = ephemeris.position("Earth", DATES[:200])
-    ref = de421.position("Earth", DATES[:200])
-    emb = de421.position("EMB", DATES[:200])
-    assert np.linalg.norm(earth - ref, axis=1).max() < np.linalg.norm(emb - ref, axis=1).max() + 20000
-    # The Earth wobbles about the barycentre by ~4670 km; our Earth follows DE421's wobble.
-    wobble = emb - ref
-    ours = ephemeris.position("Earth", DATES[:200]) - ephemeris.heliocentric("Earth", DATES[:200], "kepler")
-    assert np.abs(np.linalg.norm(wobble, axis=1).mean() - 4670) < 200
-    assert ours.shape == wobble.shape
+def test_earth_wobbles_about_the_barycentre_like_de421():
+    """Our Earth minus our Earth-Moon barycentre (the Table 1 orbit) against DE421's Earth minus
+    EMB: the same direction (within the Moon series' 30") and size (within 1 km of ~4670 km)."""
+    from gluniverse_addon.core import bodies
+    jd = DATES[:400]
+    ours = ephemeris.position("Earth", jd, model="kepler_rates") - ephemeris._kepler_planet(
+        bodies.get("Earth").orbit, jd, "kepler_rates")
+    theirs = de421.position("Earth", jd) - de421.position("EMB", jd)
+    cos = np.sum(ours * theirs, axis=1) / np.linalg.norm(ours, axis=1) / np.linalg.norm(theirs, axis=1)
+    assert np.degrees(np.arccos(np.clip(cos, -1, 1))).max() * 3600 < 30.0
+    assert np.abs(np.linalg.norm(ours, axis=1) - np.linalg.norm(theirs, axis=1)).max() < 1.0
+    assert 4500 < np.linalg.norm(theirs, axis=1).mean() < 4800
+
+
+@pytest.mark.parametrize("body", ["Mercury", "Earth", "Moon", "Mars", "Jupiter", "Pluto"])
+def test_de421_model_is_the_kernel(body):
+    jd = DATES[::50]
+    np.testing.assert_allclose(ephemeris.position(body, jd, model="de421"), de421.position(body, jd), atol=1e-6)
+    geo = ephemeris.position(body, jd, center="earth", model="de421") if body != "Earth" else None
+    if geo is not None:
+        np.testing.assert_allclose(geo, de421.position(body, jd, center="earth"), atol=1e-6)
+
+
+def test_names_in_any_case():
+    jd = 2451545.0
+    np.testing.assert_array_equal(ephemeris.position("mars", jd, center="SUN"), ephemeris.position("Mars", jd))
+    np.testing.assert_array_equal(ephemeris.position("MOON", jd, center="Earth"),
+                                  ephemeris.position("Moon", jd, center="earth"))
+    np.testing.assert_array_equal(ephemeris.relative_to("venus", "jupiter", jd),
+                                  ephemeris.relative_to("Venus", "Jupiter", jd))
+    with pytest.raises(ValueError, match="^focus"):
+        ephemeris.relative_to("Mars", "Vulcan", jd)
+
+
+def test_de421_range_and_model_name():
+    with pytest.raises(ValueError, match="^jd_tdb"):
+        ephemeris.position("Mars", 2400000.5, model="de421")      # 1858: before DE421
+    with pytest.raises(ValueError, match="^model"):
+        ephemeris.position("Mars", 2451545.0, model="DE999")
 
 
 def test_shapes_centres_and_sun():

@@ -4,7 +4,8 @@
  * apart, in the atan2 form (docs/lighting.md, "Eclipses"):
  *   A = R^2 atan(h, d1) + r^2 atan(h, d2) - d h,  covered = A / (pi R^2).
  * float32: d = 2 asin(|u - v| / 2) from unit vectors, never acos(dot(u, v)), which is 2 % wrong
- * at 1e-3 rad; R^2 - r^2 as (R - r)(R + r).  Conventions shared with core/shadows.py and
+ * at 1e-3 rad; R^2 - r^2 as (R - r)(R + r); small arcsines from their series (GPU asin() has an
+ * absolute, not relative, error: on llvmpipe 0.05 % wrong at 2e-4 rad, the Sun seen from Uranus).  Conventions shared with core/shadows.py and
  * glsl_reference/shadows.py: a point inside the Sun sees all of it, inside an occluder none;
  * an occluder whose centre is farther than the Sun's hides nothing; radius 0 = unused slot;
  * covered parts add, visible >= 0.  The fraction multiplies the light's diffuse and specular
@@ -28,6 +29,16 @@ struct GluShadows {
 
 #ifndef GLU_SHADOWS_FUNCTIONS
 #define GLU_SHADOWS_FUNCTIONS
+/* asin(x) for 0 <= x <= 1, to a few ulp relative also for tiny x. */
+float glu_asin(float x)
+{
+  if (x < 0.125) {
+    float x2 = x * x;
+    return x + x * x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * (5.0 / 112.0 + x2 * (35.0 / 1152.0))));
+  }
+  return asin(x);
+}
+
 float glu_disc_covered(float R, float r, float d)
 {
   if (R <= 0.0) {
@@ -60,9 +71,9 @@ float glu_covered_by(vec3 to_sun, float sun_radius, vec3 to_occ, float occ_radiu
   if (lo > ls) {
     return 0.0;
   }
-  float R = asin(sun_radius / ls);
-  float r = asin(occ_radius / lo);
-  float d = 2.0 * asin(min(0.5 * length(to_sun / ls - to_occ / lo), 1.0));
+  float R = glu_asin(sun_radius / ls);
+  float r = glu_asin(occ_radius / lo);
+  float d = 2.0 * glu_asin(min(0.5 * length(to_sun / ls - to_occ / lo), 1.0));
   return glu_disc_covered(R, r, d);
 }
 
