@@ -11,6 +11,7 @@ import numpy as np
 from ..core import positions
 from ..scene.build import frame_to_jd
 from ..scene.ownership import is_owned
+from .matrices import ops as M
 
 _cache = {}
 _CACHE_FRAMES = 64
@@ -31,14 +32,14 @@ def exact_positions(scene, frame):
 
 
 def world_matrices(scene, depsgraph, objs, frame):
-    """{name: 4x4 float64 world matrix} of `objs` at `frame` (exact translations where known)."""
-    worlds = {name: np.array(ob.evaluated_get(depsgraph).matrix_world, dtype=np.float64)
-              for name, ob in objs.items()}
+    """{name: float64 world matrix (draw.matrices backend)} of `objs` at `frame`, with exact
+    translations where known."""
+    worlds = {name: M.from_blender(ob.evaluated_get(depsgraph).matrix_world) for name, ob in objs.items()}
     exact = exact_positions(scene, frame)
     if exact:
-        for name, world in worlds.items():
+        for name in worlds:
             if name in exact:
-                world[:3, 3] = exact[name]
+                worlds[name] = M.with_translation(worlds[name], exact[name])
     return worlds
 
 

@@ -12,6 +12,8 @@ import numpy as np
 from ..core import lighting as params
 from ..scene.ownership import body_objects
 from . import batches, frame_state
+from .matrices import ops as M
+from .matrices import target_block
 from .shaders import lit_shader, unlit_shader
 
 
@@ -27,15 +29,15 @@ def material_dict(ob):
             "specular": tuple(g.specular), "shininess": g.shininess}
 
 
-def _transform_block(model_view, projection, encode_srgb):
-    block = np.empty(52, dtype=np.float32)           # column-major mat4 x 3, then a vec4
-    block[0:16] = model_view.T.ravel()
-    block[16:32] = projection.T.ravel()
-    normal = np.eye(4)
-    normal[:3, :3] = np.linalg.inv(model_view[:3, :3]).T
-    block[32:48] = normal.T.ravel()
-    block[48:52] = (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0)
-    return block
+def _transform_block(model_view, projection_bytes, encode_srgb):
+    """GluTransform: model-view, projection, normal matrix (inverse-transpose of the 3x3), target."""
+    return M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target_block(encode_srgb)
+
+
+def _material_block(ob):
+    g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
+    values = (*g.emissive, 0.0, *g.ambient, 0.0, *g.diffuse, 0.0, *g.specular, g.shininess)
+    return np.array(values, dtype=np.float32).tobytes()
 
 
 class _Ubos:
@@ -47,10 +49,11 @@ class _Ubos:
 
     def get(self, key, data):
         ubo = self.cache.get(key)
+        data = data if isinstance(data, bytes) else data.tobytes()
         if ubo is None:
-            ubo = self.cache[key] = self.gpu.types.GPUUniformBuf(data.tobytes())
+            ubo = self.cache[key] = self.gpu.types.GPUUniformBuf(data)
         else:
-            ubo.update(data.tobytes())
+            ubo.update(data)
         return ubo
 
 
@@ -73,15 +76,15 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     global _ubos
     if _ubos is None:
         _ubos = _Ubos()
-    view = np.asarray(view_matrix, dtype=np.float64)
-    proj = np.asarray(projection_matrix, dtype=np.float64)
-    objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
+    view = M.from_rows(view_matrix)
+    proj_bytes = M.col_major(M.from_rows(projection_matrix))
+    objs = {n: o for n, o in _bodies(scene).items() if _shown(o, for_render)}
     if frame is None:
         frame = scene.frame_current + scene.frame_subframe
     worlds = frame_state.world_matrices(scene, depsgraph, objs, frame)
-    sun_world = worlds["Sun"][:3, 3] if "Sun" in worlds else np.zeros(3)
+    sun_world = M.translation(worlds["Sun"]) if "Sun" in worlds else np.zeros(3)
     # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
-    sun_view = view[:3, :3] @ sun_world + view[:3, 3]
+    sun_view = M.transform_point(view, sun_world)
     g = scene.gl_universe
     light_block = params.pack_light(light_dict(scene, sun_view), tuple(g.global_ambient), g.shading_model,
                                     np.zeros(3))
@@ -96,26 +99,23 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         stars = objs.get("Stars")
         if stars is not None:
             # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
-            model = worlds["Stars"].copy()
-            model[:3, 3] = 0.0
-            rot_only = np.eye(4)
-            rot_only[:3, :3] = view[:3, :3]
+            model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
             gpu.state.depth_mask_set(False)
             gpu.state.face_culling_set("NONE")
-            _draw_body(lit, stars, rot_only @ model, proj, light_ubo, encode_srgb, "stars")
+            _draw_body(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb, "stars")
             gpu.state.depth_mask_set(True)
         gpu.state.face_culling_set("BACK")
         for name, ob in objs.items():
             if name == "Stars":
                 continue
-            mv = view @ worlds[name]
+            mv = M.mul(view, worlds[name])
             if name == "Sun":
                 g_sun = ob.gl_universe
-                s = np.diag([g_sun.core_radius / g_sun.radius] * 3 + [1.0])
-                _draw_body(unlit, ob, mv @ s, proj, light_ubo, encode_srgb, name + " core")
+                core = M.scaled(mv, g_sun.core_radius / g_sun.radius)
+                _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core")
                 if g_sun.unlit_only:
                     continue
-            _draw_body(lit, ob, mv, proj, light_ubo, encode_srgb, name)
+            _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name)
     finally:                                  # give Blender back the state it had
         gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(saved[0])
@@ -123,14 +123,34 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         gpu.state.blend_set(saved[2])
 
 
-def _draw_body(shader, ob, model_view, projection, light_ubo, encode_srgb, key):
+def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key):
     batch = batches.body_batch(shader, ob.data)
     tex = batches.albedo_texture(ob)
-    material_ubo = _ubos.get(("material", key), params.pack_material(material_dict(ob)))
-    xf_ubo = _ubos.get(("xf", key), _transform_block(model_view, projection, encode_srgb))
+    material_ubo = _ubos.get(("material", key), _material_block(ob))
+    xf_ubo = _ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb))
     shader.bind()
     shader.uniform_block("light", light_ubo)
     shader.uniform_block("material", material_ubo)
     shader.uniform_block("xf", xf_ubo)
     shader.uniform_sampler("albedo", tex)
     batch.draw(shader)
+
+
+_body_cache = {}
+
+
+def _bodies(scene):
+    """body_objects(scene), remembered per build while every object in it still exists."""
+    build = scene.gl_universe.build_id
+    cached = _body_cache.get(build)
+    if cached is not None:
+        try:
+            for ob in cached.values():
+                ob.name                       # raises ReferenceError once the object is deleted
+            return cached
+        except ReferenceError:
+            pass
+    if len(_body_cache) > 8:
+        _body_cache.clear()
+    cached = _body_cache[build] = body_objects(scene)
+    return cached

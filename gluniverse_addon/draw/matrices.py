@@ -1,0 +1,121 @@
+"""The draw routine's float64 4x4 work: pyglm's dmat4 where it is installed, NumPy otherwise.
+
+pyglm (the design card's library, GLM's Python binding) forms a product and an inverse-transpose
+about 20x faster than NumPy's per-call overhead allows (docs/benchmarks.md), which is most of the
+draw routine's CPU time per body.  Blender's own Python has no pyglm unless it is installed into it,
+so the same operations fall back to NumPy with identical results (tests/test_matrices.py).
+Matrices are opaque values of the chosen backend; every function takes and returns them.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+try:
+    from pyglm import glm
+except ImportError:            # plain Blender: no pyglm in its Python
+    glm = None
+
+BACKEND = "pyglm" if glm is not None else "numpy"
+_TARGETS = {True: np.array([1, 0, 0, 0], np.float32).tobytes(), False: np.zeros(4, np.float32).tobytes()}
+
+
+class _Glm:
+    name = "pyglm"
+
+    @staticmethod
+    def from_rows(m):
+        """A 4x4 given as rows (NumPy array, mathutils Matrix, nested sequences)."""
+        return glm.transpose(glm.dmat4(*np.asarray(m, dtype=np.float64).ravel()))
+
+    @staticmethod
+    def from_blender(matrix):
+        return glm.dmat4(matrix)
+
+    @staticmethod
+    def mul(a, b):
+        return a * b
+
+    @staticmethod
+    def with_translation(m, xyz):
+        out = glm.dmat4(m)
+        out[3] = glm.dvec4(float(xyz[0]), float(xyz[1]), float(xyz[2]), 1.0)
+        return out
+
+    @staticmethod
+    def translation(m):
+        return np.array(m[3].xyz, dtype=np.float64)
+
+    @staticmethod
+    def rotation_only(m):
+        return glm.dmat4(glm.dmat3(m))
+
+    @staticmethod
+    def scaled(m, s):
+        return glm.scale(m, glm.dvec3(s))
+
+    @staticmethod
+    def transform_point(m, p):
+        return np.array((m * glm.dvec4(float(p[0]), float(p[1]), float(p[2]), 1.0)).xyz)
+
+    @staticmethod
+    def col_major(m):
+        return bytes(glm.transpose(glm.mat4(m)))       # pyglm's buffer is row-major
+
+    @staticmethod
+    def normal_block(m):
+        return bytes(glm.transpose(glm.mat4(glm.dmat4(glm.transpose(glm.inverse(glm.dmat3(m)))))))
+
+
+class _Numpy:
+    name = "numpy"
+
+    @staticmethod
+    def from_rows(m):
+        return np.array(m, dtype=np.float64).reshape(4, 4)
+
+    from_blender = from_rows
+
+    @staticmethod
+    def mul(a, b):
+        return a @ b
+
+    @staticmethod
+    def with_translation(m, xyz):
+        out = m.copy()
+        out[:3, 3] = xyz
+        return out
+
+    @staticmethod
+    def translation(m):
+        return m[:3, 3].copy()
+
+    @staticmethod
+    def rotation_only(m):
+        out = np.eye(4)
+        out[:3, :3] = m[:3, :3]
+        return out
+
+    @staticmethod
+    def scaled(m, s):
+        return m @ np.diag([s, s, s, 1.0])
+
+    @staticmethod
+    def transform_point(m, p):
+        return m[:3, :3] @ np.asarray(p, dtype=np.float64) + m[:3, 3]
+
+    @staticmethod
+    def col_major(m):
+        return m.T.astype(np.float32).tobytes()
+
+    @staticmethod
+    def normal_block(m):
+        normal = np.eye(4)
+        normal[:3, :3] = np.linalg.inv(m[:3, :3]).T
+        return normal.T.astype(np.float32).tobytes()
+
+
+ops = _Glm if glm is not None else _Numpy
+
+
+def target_block(encode_srgb):
+    return _TARGETS[bool(encode_srgb)]
