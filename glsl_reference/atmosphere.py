@@ -97,11 +97,12 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 
 
 def _exact_column(x, sun, atm):
-    """Exact optical depth (m, 3) from points x (m, 3) toward the Sun to the top of the shell
-    (Gauss-Legendre on geometric panels, 16 nodes each)."""
+    """Exact optical depth (m, 3) from points x (m, 3) toward the Sun, to 50 Rayleigh scale heights
+    above the ground (the medium, not the drawn shell: the Chapman form integrates to infinity);
+    Gauss-Legendre on geometric panels, 16 nodes each."""
     bR = np.asarray(atm["rayleigh"], dtype=np.float64)
     b = x @ sun
-    c = np.einsum("ij,ij->i", x, x) - atm["top"] ** 2
+    c = np.einsum("ij,ij->i", x, x) - (atm["radius"] + 50.0 * atm["rayleigh_height"]) ** 2
     s_max = -b + np.sqrt(np.maximum(0.0, b * b - c))
     edges = np.concatenate([[0.0], np.geomspace(1e-4, 1.0, 30)])
     tau = np.zeros((x.shape[0], 3))

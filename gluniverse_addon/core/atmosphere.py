@@ -33,7 +33,7 @@ EARTH = {
     "mie_height": 1.2,
     "mie_g": 0.8,
 }
-DEFAULT_SAMPLES = 8
+DEFAULT_SAMPLES = 16
 MAX_SAMPLES = 64
 
 

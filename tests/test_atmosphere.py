@@ -1,0 +1,93 @@
+"""The single-scattering atmosphere: constants, the Chapman approximation, the cheap march
+against a fine quadrature, and what it looks like (blue day limb, red terminator, dark night)."""
+import numpy as np
+import pytest
+
+from glsl_reference import atmosphere as ref
+from gluniverse_addon.core import atmosphere
+
+ATM = atmosphere.EARTH
+R = ATM["radius"]
+SUN = np.array([1.0, 0.0, 0.0])
+
+
+def limb_rays(heights_km, angles_deg, distance=4.0):
+    """Rays along +y grazing the limb at tangent height h, at angle a from the Sun in the x-z plane."""
+    h, a = np.meshgrid(np.asarray(heights_km, float), np.radians(angles_deg))
+    h, a = h.ravel(), a.ravel()
+    q = np.stack([np.cos(a), np.zeros_like(a), np.sin(a)], axis=1)
+    o = (R + h)[:, None] * q - np.array([0.0, distance * R, 0.0])
+    return o, np.tile([0.0, 1.0, 0.0], (h.size, 1))
+
+
+def test_constants_are_the_cited_ones():
+    assert ATM["rayleigh"] == (5.802e-3, 13.558e-3, 33.1e-3)             # Bruneton 2017, 1/km
+    assert (ATM["rayleigh_height"], ATM["mie_height"]) == (8.0, 1.2)      # issue 17, Bruneton 2017
+    assert ATM["mie_scattering"] / ATM["mie_extinction"] == pytest.approx(0.9, abs=1e-3)
+    # Rayleigh's 1/lambda^4 law between the three wavelengths (680, 550, 440 nm) within 3 %
+    lam = np.array([680.0, 550.0, 440.0])
+    assert np.allclose(np.array(ATM["rayleigh"]) / ATM["rayleigh"][0], (lam[0] / lam) ** 4, rtol=0.03)
+
+
+@pytest.mark.parametrize("band, bound", [((0, 80), 0.10), ((80, 90), 0.18), ((90, 95), 0.07)])
+def test_chapman_approximation_against_quadrature(band, bound):
+    """Column density toward the Sun from 0-60 km against Gauss-Legendre quadrature, both scale
+    heights.  Measured worst |approx/exact - 1|: 0.083 (zenith 0-80), 0.151 (80-90), 0.055 (90-95):
+    Schueler's form is exact at the zenith and good at the horizon, crude in between (docs/phenomena.md)."""
+    rng = np.random.default_rng(4)
+    worst = 0.0
+    for _ in range(150):
+        h, z = rng.uniform(0, 60), np.radians(rng.uniform(*band))
+        if (R + h) * np.sin(z) < R and z > np.pi / 2:
+            continue                                          # the planet hides the Sun
+        x, sun = np.array([[R + h, 0.0, 0.0]]), np.array([np.cos(z), np.sin(z), 0.0])
+        for H, atm in ((ATM["rayleigh_height"], dict(ATM, rayleigh=(1.0, 0, 0), mie_extinction=0.0)),
+                       (ATM["mie_height"], dict(ATM, rayleigh=(0.0, 0, 0), mie_extinction=1.0))):
+            exact = ref._exact_column(x, sun, atm)[0, 0]
+            worst = max(worst, abs(ref.chapman_column(R + h, np.cos(z), R, H) / exact - 1))
+    assert worst < bound, worst
+    assert ref.chapman_column(R, 1.0, R, 8.0) == pytest.approx(8.0)      # zenith: H exactly
+
+
+def test_fine_quadrature_has_converged():
+    o, d = limb_rays([0.5, 10.0, 30.0], [0.0, 85.0])
+    coarse = ref.exact(o, d, SUN, ATM, steps=2000)
+    fine = ref.exact(o, d, SUN, ATM, steps=4000)
+    assert np.max(np.abs(coarse - fine)) < 1e-7 * np.max(fine)
+
+
+def test_march_against_fine_quadrature():
+    """The shader's scheme against the fine quadrature, as a fraction of the brightest value:
+    measured 0.66 (4 samples), 0.149 (8), 0.043 (16, the default), 0.043 (32), 0.045 (64): from
+    16 samples on the Chapman approximation, not the march, sets the error."""
+    o, d = limb_rays([0.0, 3.0, 8.0, 15.0, 25.0, 40.0], [0.0, 45.0, 80.0, 88.0, 92.0])
+    exact = ref.exact(o, d, SUN, ATM, steps=4000)
+    cheap = ref.march(o, d, SUN, ATM, atmosphere.DEFAULT_SAMPLES)
+    assert np.max(np.abs(cheap - exact)) < 0.05 * np.max(exact)
+    assert np.max(np.abs(ref.march(o, d, SUN, ATM, 8) - exact)) < 0.18 * np.max(exact)
+
+
+def test_day_limb_is_blue_terminator_red_night_dark():
+    day = ref.exact(*limb_rays([10.0, 20.0, 30.0], [0.0, 30.0]), SUN, ATM, steps=4000)
+    assert np.all(day[:, 2] > day[:, 1]) and np.all(day[:, 1] > day[:, 0])          # blue > green > red
+    dusk = ref.exact(*limb_rays([2.0, 10.0, 20.0], [95.0]), SUN, ATM, steps=4000)
+    assert np.all(dusk[:, 0] > dusk[:, 2])                                          # red beyond the terminator
+    assert np.all(dusk[:, 0] / dusk[:, 2] > 1.5 * day[:3, 0] / day[:3, 2])
+    night = ref.march(*limb_rays([0.0, 10.0, 30.0, 60.0], [120.0, 180.0]), SUN, ATM, 16)
+    assert np.all(night == 0.0)
+    assert np.all(ref.march(*limb_rays([75.0], [0.0]), SUN, ATM, 16) == 0.0)         # above the shell
+
+
+def test_bad_parameters_name_the_field():
+    with pytest.raises(ValueError, match="atmosphere.top"):
+        atmosphere.pack(dict(ATM, top=R - 1))
+    with pytest.raises(ValueError, match="atmosphere.mie_g"):
+        atmosphere.pack(dict(ATM, mie_g=1.0))
+    with pytest.raises(ValueError, match="atmosphere.rayleigh"):
+        atmosphere.pack(dict(ATM, rayleigh=(1, 2)))
+    with pytest.raises(ValueError, match="samples"):
+        atmosphere.pack(ATM, samples=0)
+    with pytest.raises(ValueError, match="atmosphere.mie_height: missing"):
+        atmosphere.pack({k: v for k, v in ATM.items() if k != "mie_height"})
+    block = atmosphere.pack(ATM, 16, scale=1e-3)
+    assert block.shape == (4, 4) and block[1, 3] == 16 and block[3, 0] == pytest.approx(1000.0)
