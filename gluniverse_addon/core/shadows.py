@@ -123,16 +123,34 @@ def resolve_model(model, jd_tdb):
 
 def apparent(source, receiver, jd_tdb, model, light_time=True):
     """(rel (n, 3), tau (n,)): source - receiver centre at the retarded time t - tau, km, J2000
-    ecliptic, tau = |rel| / c (two iterations).  To first order in v/c this is also the Sun's
+    ecliptic, tau = |rel| / c.  One iteration: tau then errs by (radial speed) tau / c, 0.8 ms
+    for the Sun from the Earth (25 m).  To first order in v/c this is also the Sun's
     aberration for an observer moving with the receiver."""
     jd = np.atleast_1d(np.asarray(jd_tdb, dtype=np.float64))
-    tau = np.zeros(jd.size)
     rel = ephemeris.relative_to(source, receiver, jd, model=model)
-    if light_time:
-        for _ in range(2):
-            tau = np.linalg.norm(rel, axis=-1) / C_KM_S
-            rel = ephemeris.relative_to(source, receiver, jd - tau / 86400.0, model=model)
-    return rel, tau
+    if not light_time:
+        return rel, np.zeros(jd.size)
+    tau = np.linalg.norm(rel, axis=-1) / C_KM_S
+    return ephemeris.relative_to(source, receiver, jd - tau / 86400.0, model=model), tau
+
+
+def _can_touch(body, names, dates, model, margin=5e-4):
+    """The occluders whose disc may overlap the Sun's from some point of `body` at some date
+    (geometric positions; margin in rad covers light-time and aberration, <= 1e-4 rad)."""
+    sun = ephemeris.relative_to("Sun", body, dates, model=model)
+    ds = np.linalg.norm(sun, axis=-1)
+    sun_ang = np.arcsin(bodies.get("Sun").radius_equatorial_km / ds)
+    body_r = bodies.get(body).radius_equatorial_km
+    keep = []
+    for name in names:
+        o = ephemeris.relative_to(name, body, dates, model=model)
+        do, r = np.linalg.norm(o, axis=-1), sphere_radius(name)
+        near = do <= (r + body_r) * 1.001
+        safe = np.where(near, r + body_r + 1.0, do)
+        reach = sun_ang + np.arcsin(np.minimum(r / safe, 1.0)) + 2 * np.arcsin(np.minimum(body_r / safe, 1.0))
+        if np.any(near | ((do < ds + body_r) & (separation(sun, o) < reach + margin))):
+            keep.append(name)
+    return tuple(keep)
 
 
 def _check_sunlight(body, lat_deg, lon_deg, jd_tdb, model):
@@ -199,7 +217,7 @@ def sunlight(body, lat_deg, lon_deg, jd_tdb, model="auto", *, occluders=None, li
     occluders: body names (default: every body but the Sun and `body`).
     """
     body, shape, arrays, model = _check_sunlight(body, lat_deg, lon_deg, jd_tdb, model)
-    names = _occluders(body, occluders)
+    names = _can_touch(body, _occluders(body, occluders), np.unique(arrays["jd_tdb"]), model)
     to_sun, *to_occ = _source_vectors(body, shape, arrays, model, ("Sun",) + names, light_time)
     sun_r = bodies.get("Sun").radius_equatorial_km
     covered = np.zeros(to_sun.shape[0])
@@ -219,54 +237,85 @@ def discs(body, lat_deg, lon_deg, jd_tdb, occluder, model="auto", *, light_time=
     return R.reshape(shape), r.reshape(shape), separation(to_sun, to_occ).reshape(shape)
 
 
-def shadow_block(body, jd_tdb, model="auto", *, occluders=None, axes=None, light_time=True):
-    """The fragment shader's GluShadows block for one shaded body at one date: (6, 4) float32.
+def shadow_blocks(receivers, jd_tdb, model="auto", *, occluders=None, axes=None, light_time=True):
+    """GluShadows blocks for several shaded bodies at one date: {name: (6, 4) float32}.
 
-    Rows (std140, every member a vec4), all in the body's own object frame (body-fixed axes,
+    Rows (std140, every member a vec4), in each body's own object frame (body-fixed axes,
     origin at the body's centre, km of TRUE geometry):
       0 sun:  xyz Sun centre, w Sun radius;   1-4 occ0..occ3: xyz centre, w radius (0: unused);
       5 info: x = number of occluders in use.
-    Occluders: those of `occluders` (default every other body) whose disc can touch the Sun's
-    as seen from some point of the body, nearest to the Sun's direction first, at most 4.
-    axes: (3, 3) body axes in the J2000 ecliptic (columns), e.g. the scene object's rotation;
-    default body_axes(body, jd_tdb).  A fragment's true point is its object-space position
-    scaled to the true radii, so compressed and classic scales shadow the right place.
+    occluders: the bodies of the scene that cast shadows (default: all); of these, those whose
+    disc can touch the Sun's from some point of the body, nearest the Sun's direction first,
+    at most 4.  axes: {name: (3, 3) body axes in the J2000 ecliptic (columns)}, e.g. the scene
+    objects' rotations; default body_axes().  Light-time by a linear step back along the
+    relative velocity (central difference over 10 min): under 1 m for the Sun and the Moon.
+    A fragment's true point is its object-space position scaled to the true radii, so
+    compressed and classic scales shadow the right place of the globe.
     """
-    body = bodies.canonical(body, field="body")
-    if body == "Sun":
-        raise ValueError("body: the Sun is the light; choose a body it shines on")
     jd = float(np.asarray(jd_tdb, dtype=np.float64))
     if not np.isfinite(jd):
         raise ValueError("jd_tdb: must be finite")
     model = resolve_model(model, jd)
-    frame = body_axes(body, jd)[0] if axes is None else np.asarray(axes, dtype=np.float64)
-    if frame.shape != (3, 3) or not np.all(np.isfinite(frame)):
-        raise ValueError("axes: expected a finite 3x3 matrix (columns: body axes in the J2000 ecliptic)")
-    sun, _ = apparent("Sun", body, jd, model, light_time)
-    sun = frame.T @ sun[0]
+    names = tuple(bodies.canonical(n, field="receivers") for n in receivers)
+    if "Sun" in names:
+        raise ValueError("receivers: the Sun is the light; choose bodies it shines on")
+    casters = bodies.BODY_NAMES[1:] if occluders is None else tuple(
+        bodies.canonical(n, field="occluders") for n in occluders if str(n).lower() != "sun")
+    axes = {} if axes is None else {bodies.canonical(k, field="axes"): v for k, v in axes.items()}
+    step = 300.0 / 86400.0
+    dates = np.array([jd - step, jd, jd + step])
+    pos, vel = {}, {}
+    for n in set(names) | set(casters) | {"Sun"}:
+        p = ephemeris.position(n, dates, model=model)
+        pos[n], vel[n] = p[1], (p[2] - p[0]) / (2 * step * 86400.0)
     sun_r = bodies.get("Sun").radius_equatorial_km
-    body_r = bodies.get(body).radius_equatorial_km
-    ranked = []
-    for name in _occluders(body, occluders):
-        rel, _ = apparent(name, body, jd, model, light_time)
-        o = frame.T @ rel[0]
-        r = sphere_radius(name)
-        dist = np.linalg.norm(o)
-        if dist >= np.linalg.norm(sun) or dist <= r + body_r:
-            reach = np.pi if dist <= r + body_r else -1.0
-        else:
-            reach = (np.arcsin(sun_r / np.linalg.norm(sun)) + np.arcsin(r / dist)
-                     + 2.0 * np.arcsin(min(body_r / dist, 1.0)))
-        gap = float(separation(sun, o)) - reach
-        if gap < 0.0:
-            ranked.append((gap, o, r))
-    ranked.sort(key=lambda item: item[0])
-    block = np.zeros((6, 4), dtype=np.float64)
-    block[0, :3], block[0, 3] = sun, sun_r
-    for i, (_, o, r) in enumerate(ranked[:MAX_OCCLUDERS]):
-        block[1 + i, :3], block[1 + i, 3] = o, r
-    block[5, 0] = min(len(ranked), MAX_OCCLUDERS)
-    return block.astype(np.float32)
+
+    def seen_from(source, receiver):
+        rel = pos[source] - pos[receiver]
+        if light_time:
+            rel = rel - (np.linalg.norm(rel) / C_KM_S) * (vel[source] - vel[receiver])
+        return rel
+
+    out = {}
+    for body in names:
+        frame = axes.get(body)
+        frame = body_axes(body, jd)[0] if frame is None else np.asarray(frame, dtype=np.float64)
+        if frame.shape != (3, 3) or not np.all(np.isfinite(frame)):
+            raise ValueError(f"axes: {body}: expected a finite 3x3 matrix (columns: body axes in the J2000 ecliptic)")
+        sun = seen_from("Sun", body)
+        ds = np.linalg.norm(sun)
+        body_r = bodies.get(body).radius_equatorial_km
+        ranked = []
+        for name in casters:
+            if name == body:
+                continue
+            o = seen_from(name, body)
+            do, r = np.linalg.norm(o), sphere_radius(name)
+            sep = float(separation(sun, o))
+            if do <= r + body_r:
+                ranked.append((sep, o, r))
+                continue
+            reach = np.arcsin(sun_r / ds) + np.arcsin(r / do) + 2 * np.arcsin(min(body_r / do, 1.0))
+            if do < ds + body_r and sep < reach:
+                ranked.append((sep, o, r))
+        ranked.sort(key=lambda item: item[0])
+        block = np.zeros((6, 4))
+        block[0, :3], block[0, 3] = frame.T @ sun, sun_r
+        for i, (_, o, r) in enumerate(ranked[:MAX_OCCLUDERS]):
+            block[1 + i, :3], block[1 + i, 3] = frame.T @ o, r
+        block[5, 0] = min(len(ranked), MAX_OCCLUDERS)
+        out[body] = block.astype(np.float32)
+    return out
+
+
+def shadow_block(body, jd_tdb, model="auto", *, occluders=None, axes=None, light_time=True):
+    """The GluShadows block (6, 4) float32 of one shaded body (see shadow_blocks)."""
+    body = bodies.canonical(body, field="body")
+    if body == "Sun":
+        raise ValueError("body: the Sun is the light; choose a body it shines on")
+    blocks = shadow_blocks([body], jd_tdb, model, occluders=occluders,
+                           axes=None if axes is None else {body: axes}, light_time=light_time)
+    return blocks[body]
 
 
 class Eclipse(NamedTuple):
