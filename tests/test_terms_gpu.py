@@ -1,0 +1,293 @@
+"""The GLSL terms (rings.glsl, atmosphere.glsl, limb.glsl) on the GPU against their float64
+references, random and hard cases, with stated float32 tolerances (eps = 2^-23)."""
+import numpy as np
+import pytest
+
+from glsl_reference import atmosphere as ref_atm
+from glsl_reference import limb as ref_limb
+from glsl_reference import rings as ref_rings
+from gluniverse_addon.core import atmosphere, limb, rings
+
+pytestmark = pytest.mark.gpu
+EPS = 2.0 ** -23
+SUN_RADIUS_AT_SATURN = 4.65e-3 / 9.58           # rad
+
+
+def terms():
+    from gluniverse_addon import gpu_eval_terms
+    return gpu_eval_terms
+
+
+# ---------------------------------------------------------------- limb darkening and glare
+
+def test_limb_factor_random_and_hard(gpu_ready):
+    mu = np.concatenate([np.random.default_rng(1).uniform(-0.2, 1.2, 50_000), [0.0, 1.0, -1e-30, 1 + 1e-7]])
+    block = limb.pack(4.65e-3)
+    g = terms().limb(mu, block)
+    r = ref_limb.factor(mu, limb.COEFFICIENTS)
+    tol = 16 * EPS * np.abs(limb.COEFFICIENTS / limb.disc_mean()[:, None]).sum(axis=1)   # Horner bound
+    assert np.all(np.isfinite(g))
+    ratio = np.max(np.abs(g - r) / tol)
+    assert ratio <= 1.0, ratio                   # measured worst 0.02
+
+
+def test_glare_off_in_the_reference_checks_and_on(gpu_ready):
+    R = 4.65e-3
+    theta = np.linspace(0, 8 * R, 20_001)
+    assert np.all(terms().glare(theta, limb.pack(R)) == 0.0)
+    g = terms().glare(theta, limb.pack(R, 0.05, 4.0))
+    r = ref_limb.glare(theta, R, 0.05, 4.0)
+    assert np.all(np.abs(g - r) <= 1e-7 + 16 * EPS * r)
+
+
+def test_limb_profile_in_a_rendered_close_up(gpu_ready):
+    """A 401 x 401 px raster of the Sun's disc (telephoto, 200 solar radii away): per channel the
+    profile I(r)/I(centre) is within 0.02 of Neckel & Labs' polynomials and the disc's mean is the
+    flat disc's (within 0.3 %)."""
+    n = 401
+    x = (np.arange(n) - n // 2) / (n // 2) * 1.02
+    X, Y = np.meshgrid(x, x)
+    rho2 = X ** 2 + Y ** 2
+    on = rho2 < 1
+    D = 200.0                                                  # camera distance in solar radii
+    # exact mu = N.V for the perspective ray through each pixel (pixel centre on the image plane at the Sun)
+    d = np.stack([X[on], Y[on], -np.full(on.sum(), D)], axis=1)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    o = np.array([0.0, 0.0, D])
+    b = d @ o
+    t = -b - np.sqrt(np.maximum(0.0, b * b - (o @ o - 1)))
+    N = o + t[:, None] * d
+    mu = -np.einsum("ij,ij->i", N, d)
+    img = terms().limb(mu, limb.pack(4.65e-3))
+    centre = img[np.argmin(rho2[on])]
+    published = limb.ratio(np.sqrt(np.maximum(0, 1 - rho2[on])))     # the table at the disc radius
+    assert np.max(np.abs(img / centre - published)) < 0.02
+    hit = np.isfinite(t) & (b * b - (o @ o - 1) >= 0)
+    assert np.allclose(img[hit].mean(axis=0), 1.0, atol=3e-3)
+
+
+# ---------------------------------------------------------------- rings
+
+def _ring_setup(seed=0):
+    rng = np.random.default_rng(seed)
+    a, c, r_in, r_out = rings.radii_km()
+    pole = rng.normal(size=3)
+    pole /= np.linalg.norm(pole)
+    centre = rng.uniform(-4e5, 4e5, 3)              # Saturn's centre relative to the eye, km
+    rg = dict(centre=centre, pole=pole, a=a, c=c, r_in=r_in, r_out=r_out, sun_radius=SUN_RADIUS_AT_SATURN)
+    block = rings.pack(centre, pole, a, c, r_in, r_out, SUN_RADIUS_AT_SATURN)
+    e1 = np.cross(pole, [1.0, 0, 0] if abs(pole[0]) < 0.9 else [0, 1.0, 0])
+    e1 /= np.linalg.norm(e1)
+    return rng, rg, block, (e1, np.cross(pole, e1))
+
+
+def _ring_points(rg, basis, r, phi):
+    e1, e2 = basis
+    return rg["centre"] + r[:, None] * (np.cos(phi)[:, None] * e1 + np.sin(phi)[:, None] * e2)
+
+
+def _envelope(fn, P, radial, dr):
+    """min and max of the reference at P - dr, P, P + dr along the radial direction."""
+    vals = np.stack([fn(P + k * dr[:, None] * radial) for k in (-1.0, 0.0, 1.0)])
+    return vals.min(axis=0), vals.max(axis=0), vals[1]
+
+
+def _units(rng, n):
+    v = rng.normal(size=(n, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def _ring_check(P, V, L, rg, block, table):
+    """Worst excess over the tolerance (0 = inside) and the worst |gpu - ref| / tol.
+
+    Tolerance: the reference's envelope over float32 input errors - positions 8 eps (|P| + |centre|)
+    along the radius, V and L tilted by 4 eps across the ring plane (either side of the plane is
+    accepted within it) - widened by 1e-6 + 16 eps |ref| + 16 eps / R_sun |ref| (the planet's
+    penumbra, ~1e-3 rad wide, turns angle errors of ~eps into fraction errors of eps / R_sun)."""
+    g = terms().ring_shade(P, V, L, block, table)
+    pole = rg["pole"]
+    radial = P - rg["centre"]
+    radial -= (radial @ pole)[:, None] * pole
+    radial /= np.linalg.norm(radial, axis=1, keepdims=True)
+    dr = 8 * EPS * (np.linalg.norm(P, axis=1) + np.linalg.norm(rg["centre"]))
+    vals = []
+    for kr in (-1.0, 0.0, 1.0):
+        for kv in (-4.0, 0.0, 4.0):
+            for kl in (-4.0, 0.0, 4.0):
+                Vt = V + kv * EPS * pole
+                Lt = L + kl * EPS * pole
+                vals.append(ref_rings.shade(P + kr * dr[:, None] * radial, Vt / np.linalg.norm(Vt, axis=1, keepdims=True),
+                                            Lt / np.linalg.norm(Lt, axis=1, keepdims=True), rg, table))
+    vals = np.stack(vals)
+    r = vals[13]                                     # the unperturbed reference
+    lo, hi = vals.min(axis=0), vals.max(axis=0)
+    tol = 1e-6 + 16 * EPS * np.abs(r) + 16 * EPS / rg["sun_radius"] * np.abs(r)
+    assert np.all(np.isfinite(g))
+    excess = np.maximum(np.maximum(lo - tol - g, g - hi - tol), 0.0)
+    return g, r, float(np.max(excess / tol))
+
+
+def test_ring_shade_random(gpu_ready):
+    rng, rg, block, basis = _ring_setup(1)
+    table = rings.profile()
+    n = 100_000
+    P = _ring_points(rg, basis, rng.uniform(rg["r_in"] * 0.97, rg["r_out"] * 1.03, n), rng.uniform(0, 2 * np.pi, n))
+    g, r, over = _ring_check(P, _units(rng, n), _units(rng, n), rg, block, table)
+    assert over <= 1.0, over
+    assert np.max(np.abs(g - r)) < 0.01         # only a handful of samples sit on a table step
+
+
+RING_HARD = {
+    # name: (radius factor in [0, 1] of the span or absolute km, V-in-plane, L-in-plane)
+    "camera in the ring plane": ("plane_v",),
+    "Sun in the ring plane": ("plane_l",),
+    "edge-on and Sun in plane": ("plane_v", "plane_l"),
+    "inner and outer edge": ("edges",),
+    "Encke gap edges": ("encke",),
+    "Sun behind the planet": ("umbra",),
+}
+
+
+@pytest.mark.parametrize("case", sorted(RING_HARD))
+def test_ring_shade_hard_cases(gpu_ready, case):
+    rng, rg, block, basis = _ring_setup(2)
+    table = rings.profile()
+    flags = RING_HARD[case]
+    n = 4000
+    r = rng.uniform(rg["r_in"], rg["r_out"], n)
+    if "edges" in flags:
+        r = np.repeat([rg["r_in"], rg["r_out"], rg["r_in"] - 1e-3, rg["r_out"] + 1e-3], n // 4)
+    if "encke" in flags:
+        r = np.repeat([133_570.0 - 162.5, 133_570.0 + 162.5], n // 2)
+    phi = rng.uniform(0, 2 * np.pi, n)
+    P = _ring_points(rg, basis, r, phi)
+    V, L = _units(rng, n), _units(rng, n)
+    pole = rg["pole"]
+    if "plane_v" in flags:
+        V -= (V @ pole)[:, None] * pole
+        V /= np.linalg.norm(V, axis=1, keepdims=True)
+    if "plane_l" in flags:
+        L -= (L @ pole)[:, None] * pole
+        L /= np.linalg.norm(L, axis=1, keepdims=True)
+    if "umbra" in flags:
+        L = -(P - rg["centre"]) / np.linalg.norm(P - rg["centre"], axis=1, keepdims=True)
+    g, ref, over = _ring_check(P, V, L, rg, block, table)
+    assert over <= 1.0, (case, over)          # measured worst 0.86 (outer edge), 0 elsewhere
+    if "umbra" in flags:
+        assert np.all(g[:, :3] == 0.0)
+    if "plane_l" in flags and "plane_v" not in flags:
+        assert np.all(g[:, :3] < 1e-5)              # a Sun in the ring plane lights nothing (float32 mu_s ~ 1e-7)
+
+
+def test_edge_on_sweep_has_no_flicker(gpu_ready):
+    """The camera crossing the ring plane in 2001 steps of 1e-6 rad: finite everywhere, and what
+    a pixel collects (I/F x |mu_v|) never exceeds w/4 |mu_v| (it fades to 0 at the crossing)."""
+    _, rg, block, basis = _ring_setup(3)
+    table = rings.profile()
+    e1, e2 = basis
+    k = np.arange(-1000, 1001) * 1e-6
+    V = np.cos(k)[:, None] * e2 + np.sin(k)[:, None] * rg["pole"]
+    P = np.repeat(_ring_points(rg, basis, np.array([100_000.0]), np.array([0.0])), k.size, axis=0)
+    L = np.tile(0.6 * e2 + 0.8 * rg["pole"], (k.size, 1))
+    g = terms().ring_shade(P, V, L, block, table)
+    assert np.all(np.isfinite(g))
+    mu = np.abs(np.sin(k))
+    assert np.all(g[:, 0] * mu <= 0.25 * 0.6 * mu + 1e-7)
+
+
+def test_ring_shadow_on_planet(gpu_ready):
+    rng, rg, block, _ = _ring_setup(4)
+    table = rings.profile()
+    n = 100_000
+    u = _units(rng, n)
+    z = u @ rg["pole"]
+    P = rg["centre"] + (u - z[:, None] * rg["pole"]) * rg["a"] + (z * rg["c"])[:, None] * rg["pole"]
+    L = _units(rng, n)
+    L[:200] -= (L[:200] @ rg["pole"])[:, None] * rg["pole"]                 # Sun in the ring plane
+    L[:200] /= np.linalg.norm(L[:200], axis=1, keepdims=True)
+    g = terms().ring_shadow_on_planet(P, L, block, table)
+    r = ref_rings.ring_shadow(P, L, rg, table)
+    assert np.all(np.isfinite(g)) and np.all(g[:200] == 1.0)
+    lz = np.maximum(np.abs(L @ rg["pole"]), 1e-3)
+    radial = np.cross(rg["pole"], np.cross(L, rg["pole"]))
+    radial /= np.maximum(np.linalg.norm(radial, axis=1, keepdims=True), 1e-30)
+    dr = 8 * EPS * (np.linalg.norm(P, axis=1) + np.linalg.norm(rg["centre"])) / lz
+    # the envelope over the hit-radius error: shift P along L's in-plane direction
+    vals = np.stack([ref_rings.ring_shadow(P + k * dr[:, None] * radial, L, rg, table) for k in (-1, 0, 1)])
+    tau_slant = -np.log(np.maximum(r, 1e-300))
+    tol = 1e-6 + 16 * EPS * (1 + tau_slant) * r
+    assert np.all((g >= vals.min(0) - tol) & (g <= vals.max(0) + tol))
+    assert np.mean(r < 0.99) > 0.05                                         # the test sees shadows
+
+
+def test_planet_shadow_on_ring(gpu_ready):
+    rng, rg, block, basis = _ring_setup(5)
+    n = 100_000
+    P = _ring_points(rg, basis, rng.uniform(rg["r_in"], rg["r_out"], n), rng.uniform(0, 2 * np.pi, n))
+    L = _units(rng, n)
+    # aim a third of the rays at the limb so the penumbra is well sampled
+    k = n // 3
+    to_c = rg["centre"] - P[:k]
+    L[:k] = to_c / np.linalg.norm(to_c, axis=1, keepdims=True) + rng.normal(scale=0.6, size=(k, 3))
+    L[:k] /= np.linalg.norm(L[:k], axis=1, keepdims=True)
+    g = terms().planet_shadow_on_ring(P, L, block, rings.profile())
+    r = ref_rings.planet_shadow(P, L, rg)
+    tol = 1e-5 + 16 * EPS / rg["sun_radius"]
+    assert np.all(np.isfinite(g))
+    ratio = np.max(np.abs(g - r) / tol)
+    assert ratio <= 1.0, ratio                       # measured worst about 0.06
+    assert np.sum((r > 0.01) & (r < 0.99)) > 20      # penumbra samples exist (43 here)
+
+
+# ---------------------------------------------------------------- atmosphere
+
+def _atm_rays(rng, n, far=30_000.0):
+    R = atmosphere.EARTH["radius"]
+    o = _units(rng, n) * rng.uniform(R + 1.0, far, n)[:, None]
+    aim = _units(rng, n) * rng.uniform(0, R + 80.0, n)[:, None]
+    d = aim - o
+    return o, d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def _atm_tol(o, ref_val):
+    """Positions are float32: r carries ~eps |o|, so densities exp(-h/H_M) carry eps |o| / H_M."""
+    return 2e-6 + 32 * EPS * (np.linalg.norm(o, axis=1) / atmosphere.EARTH["mie_height"])[:, None] * np.abs(ref_val)
+
+
+@pytest.mark.parametrize("samples", [8, 16])
+def test_atmosphere_random(gpu_ready, samples):
+    rng = np.random.default_rng(samples)
+    o, d = _atm_rays(rng, 3000)
+    sun = _units(rng, 1)[0]
+    block = atmosphere.pack(atmosphere.EARTH, samples)
+    g = terms().atmosphere(o, d, sun, block)
+    r = ref_atm.march(o, d, sun, atmosphere.EARTH, samples)
+    assert np.all(np.isfinite(g))
+    ratio = np.max(np.abs(g - r) / _atm_tol(o, r))
+    assert ratio <= 1.0, ratio
+    assert np.mean(r.max(axis=1) > 1e-3) > 0.2          # the sample set sees the atmosphere
+
+
+def test_atmosphere_hard_cases(gpu_ready):
+    R, top = atmosphere.EARTH["radius"], atmosphere.EARTH["top"]
+    sun = np.array([1.0, 0.0, 0.0])
+    o = np.array([[0.0, -4 * R, 0.0],            # straight at the centre
+                  [R + 10.0, -4 * R, 0.0],       # tangent 10 km, sub-solar limb
+                  [0.0, -4 * R, top],            # tangent at the top of the shell
+                  [0.0, -4 * R, top + 1.0],      # misses the shell
+                  [-R - 10.0, -4 * R, 0.0],      # night limb
+                  [R + 1.0, 0.0, 0.0],           # eye inside the shell, looking up
+                  [0.0, 0.0, R + 30.0],          # inside the shell at the terminator
+                  [1e6, 2e5, 0.0]])              # far away
+    d = np.array([[0, 1.0, 0], [0, 1.0, 0], [0, 1.0, 0], [0, 1.0, 0], [0, 1.0, 0], [1.0, 0, 0], [0, 1.0, 0],
+                  [-1.0, -0.2, 0.0]])
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    block = atmosphere.pack(atmosphere.EARTH, 16)
+    g = terms().atmosphere(o, d, sun, block)
+    r = ref_atm.march(o, d, sun, atmosphere.EARTH, 16)
+    assert np.all(np.isfinite(g))
+    assert np.all(np.abs(g - r) <= _atm_tol(o, r)), (g, r)
+    assert np.all(g[3] == 0) and np.all(g[4] == 0)
+    assert g[1, 2] > g[1, 1] > g[1, 0]            # the day limb is blue
+    t = terms().atmosphere_transmittance(o, d, block)
+    assert np.all((t > 0) & (t <= 1)) and np.all(t[3] == 1.0) and t[1, 0] > t[1, 2]
