@@ -1,10 +1,10 @@
-"""The Earth's orientation good to a metre-level on the ground: ITRS axes in the J2000 ecliptic.
+"""The Earth's orientation to metres on the ground: ITRS axes in the J2000 ecliptic.
 
 With pyerfa (`import erfa`): the IAU 2006/2000A celestial-to-terrestrial matrix `c2t06a`,
 Earth Rotation Angle from UT1, no polar motion (at most ~0.3" = 10 m on the ground).
 Without it, a NumPy fallback: ERA and GMST (IAU 2006 polynomial), IAU 1976 precession and the
 four largest nutation terms (Meeus ch. 22): within 0.34" (11 m on the ground) of erfa over
-1900-2050 (tested), at about 4x the cost.
+1900-2050 (tested), at 4.7x the cost (240 us against 51 us per date).
 Time: UT1 = TT - Delta-T (core.timescale; UTC is taken as UT1), TT = TDB - (TDB - TT).
 The WGCCRE formula of core.rotation (W on TDB days, no nutation) is up to 10.4 km off over
 1900-2050 and 9.0 km in April 2024 (docs/core.md): not good enough to place a shadow.

@@ -6,7 +6,7 @@ from functools import cache
 from .shader_source import source
 
 
-def shadow_blocks(info, slot):
+def declare_shadow_block(info, slot):
     """Declare the GluShadows struct and bind the block `shadows` at `slot` of a create-info.
 
     The struct comes from shadows.glsl itself (its include guard keeps a later
@@ -21,7 +21,7 @@ def shadow_eval_shader():
     """Evaluates the shadow functions on per-sample inputs from three RGBA32F textures."""
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
-    shadow_blocks(info, 0)
+    declare_shadow_block(info, 0)
     info.push_constant("INT", "mode")
     info.sampler(0, "FLOAT_2D", "a_tex")
     info.sampler(1, "FLOAT_2D", "b_tex")
