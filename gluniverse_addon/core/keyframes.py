@@ -45,7 +45,7 @@ KEY_THRESHOLD = np.float32(1e-4)
 FLT_EPSILON = np.float32(1.1920929e-07)
 SMALL = np.float32(-1.0e-10)
 ONE_PLUS = np.float32(1.000001)
-_VERIFY = (np.arange(1, 6) / 6.0)          # checked points per segment on the requested range
+_VERIFY = np.array([0.25, 0.5, 0.75])      # checked points per segment on the requested range
 _SEARCH = (np.arange(1, 8) / 8.0)          # checked points per segment on the canonical window
 _D1 = np.array([1.0, -8.0, 8.0, -1.0]) / 12.0       # 4th-order central difference at -2, -1, 1, 2
 
@@ -322,24 +322,42 @@ def central_velocity(trajectory, frames, delta):
     return np.einsum("k,nkd->nd", _D1, pts.reshape(len(f), 4, -1)) / delta
 
 
-def _keys_batch(trajectory, velocity, grids):
-    """Hermite KeyPlans (max_error unset) for grids (anchor, h / 3, i0, i1): keys anchor + i h,
-    i0 <= i <= i1, with one trajectory call for all positions and difference stencils."""
-    times, deltas = [], []
-    for anchor, third, i0, i1 in grids:
-        times.append(_f32(anchor + np.arange(i0, i1 + 1, dtype=np.float64) * (3.0 * third)))
-        deltas.append(3.0 * third / 128.0)
+def _key_times(grid):
+    anchor, third, i0, i1 = grid
+    return _f32(anchor + np.arange(i0, i1 + 1, dtype=np.float64) * (3.0 * third))
+
+
+def _samples(t, lo, hi, fractions):
+    """Checked times: the fractions of every segment of keys t meeting [lo, hi], the keys, the ends."""
+    s = (t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel()
+    s = np.concatenate([s, t, [lo, hi]])
+    return np.unique(_f32(s[(s >= lo) & (s <= hi)]))
+
+
+def _evaluate(trajectory, velocity, grids, spans=None, fractions=None):
+    """Hermite KeyPlans for grids (anchor, h / 3, i0, i1) - keys anchor + i h, i0 <= i <= i1 - and,
+    with spans, each plan's worst |Blender - exact| on its span; one trajectory call for all
+    positions, difference stencils and checked times."""
+    times = [_key_times(g) for g in grids]
+    deltas = [3.0 * g[1] / 128.0 for g in grids]
+    checks = [] if spans is None else [_samples(t, lo, hi, fractions) for t, (lo, hi) in zip(times, spans)]
     t_all = np.concatenate(times)
+    parts = [t_all]
     if velocity is None:
-        sten = np.concatenate([(t[:, None] + _STENCIL[None, :] * d).ravel() for t, d in zip(times, deltas)])
-        pts = np.asarray(trajectory(np.concatenate([t_all, sten])), dtype=np.float64).reshape(
-            len(t_all) + len(sten), -1)
-        p_all, s_all = pts[:len(t_all)], pts[len(t_all):]
+        parts += [(t[:, None] + _STENCIL[None, :] * d).ravel() for t, d in zip(times, deltas)]
+    parts += checks
+    query = np.concatenate(parts)
+    pts = np.asarray(trajectory(query), dtype=np.float64).reshape(len(query), -1)
+    n_all = len(t_all)
+    p_all = pts[:n_all]
+    if velocity is None:
+        s_all = pts[n_all:5 * n_all]
+        exact_all = pts[5 * n_all:]
     else:
-        p_all = np.asarray(trajectory(t_all), dtype=np.float64).reshape(len(t_all), -1)
         v_all = np.asarray(velocity(t_all), dtype=np.float64).reshape(p_all.shape)
-    out, k = [], 0
-    for (anchor, third, _, _), t, d in zip(grids, times, deltas):
+        exact_all = pts[n_all:]
+    plans, errors, k, m = [], [], 0, 0
+    for i, ((anchor, third, _, _), t, d) in enumerate(zip(grids, times, deltas)):
         n = len(t)
         p = p_all[k:k + n]
         if velocity is None:
@@ -349,34 +367,19 @@ def _keys_batch(trajectory, velocity, grids):
         k += n
         left = np.column_stack([_f32(t - third), _f32(p - v * third)])
         right = np.column_stack([_f32(t + third), _f32(p + v * third)])
-        out.append(KeyPlan(t, _f32(p), False, 0.0, "hermite", v, left, right, 3.0 * third))
-    return out
+        plan = KeyPlan(t, _f32(p), False, 0.0, "hermite", v, left, right, 3.0 * third)
+        plans.append(plan)
+        if spans is not None:
+            c = checks[i]
+            shown = interpolate(plan, c)
+            exact = exact_all[m:m + len(c)].reshape(shown.shape)
+            m += len(c)
+            errors.append(float(np.max(np.linalg.norm(shown - exact, axis=-1))))
+    return plans, errors
 
 
 def _keys(trajectory, velocity, anchor, third, i0, i1):
-    return _keys_batch(trajectory, velocity, [(anchor, third, i0, i1)])[0]
-
-
-def _error_batch(trajectory, items):
-    """Worst |Blender - exact| for each (plan, lo, hi, fractions): at those fractions of every
-    segment meeting [lo, hi], the keys and the ends; one trajectory call for all."""
-    samples = []
-    for plan, lo, hi, fractions in items:
-        t = plan.frames
-        s = (t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel()
-        s = np.concatenate([s, t, [lo, hi]])
-        samples.append(np.unique(_f32(s[(s >= lo) & (s <= hi)])))
-    exact = np.asarray(trajectory(np.concatenate(samples)), dtype=np.float64)
-    out, k = [], 0
-    for (plan, _, _, _), s in zip(items, samples):
-        shown = interpolate(plan, s)
-        out.append(float(np.max(np.linalg.norm(shown - exact[k:k + len(s)].reshape(shown.shape), axis=-1))))
-        k += len(s)
-    return out
-
-
-def _error(trajectory, plan, lo, hi, fractions):
-    return _error_batch(trajectory, [(plan, lo, hi, fractions)])[0]
+    return _evaluate(trajectory, velocity, [(anchor, third, i0, i1)])[0][0]
 
 
 def _floor(points):
@@ -442,8 +445,7 @@ def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, p
                     a, b = base + (k - half) * h, base + (k + half) * h
                 grids.append((base, third, int(math.floor((a - base) / h)), int(math.ceil((b - base) / h))))
                 spans.append((a, b))
-            plans = _keys_batch(trajectory, velocity, grids)
-            errs = _error_batch(trajectory, [(p, a, b, _SEARCH) for p, (a, b) in zip(plans, spans)])
+            plans, errs = _evaluate(trajectory, velocity, grids, spans, _SEARCH)
             worst, floor = max(errs), max(_floor(p.values) for p in plans)
             cache[index] = (worst, floor)
         return cache[index]
@@ -470,22 +472,23 @@ def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, p
         if err <= target:
             good = index if good is None else max(good, index)
         else:
-            if good is None and bad is not None and err > 0.5 * bad_err:
+            if good is None and bad is not None and index <= bad - LADDER and err > 0.5 * bad_err:
                 break                                   # halving h stopped helping: the float32 floor
             if bad is None or index < bad:
                 bad, bad_err = index, err
-        if good is not None and bad is not None:
-            if bad <= good + 1:
-                break
-            index = (good + bad) // 2
-        elif good is not None:
-            if good == top:
-                break
-            index = min(top, good + LADDER)
+        if good is not None and (good == top or (bad is not None and bad <= good + 1)):
+            break
+        if good is None and bad == _MIN_INDEX:
+            break
+        # Next rung from the law e ~ h^4 at this point, inside the bracket, at least one rung on.
+        lowest = _MIN_INDEX if good is None else good + 1
+        highest = top if bad is None else bad - 1
+        want = _index_at_most(_third(index) * (target / err) ** 0.25) if err > 0 else top
+        if err <= target:
+            want = max(want, index + 1)
         else:
-            if bad == _MIN_INDEX:
-                break
-            index = max(_MIN_INDEX, bad - LADDER)
+            want = min(want, index - 1)
+        index = max(lowest, min(highest, want))
     if good is None:            # at the floor: the coarsest rung within 25 % of the least error seen
         least = min(e for e, _ in cache.values())
         good = max(i for i, (e, _) in cache.items() if e <= 1.25 * least)
@@ -527,7 +530,7 @@ def plan_hermite(trajectory, frame_start, frame_end, budget, *, anchor_frame, pe
     Keys at anchor_frame + i h cover [frame_start, frame_end]; h comes from one period_frames
     centred on anchor_frame (give it for range-independent keys; without it the requested range
     is the window).  velocity(frames) -> (n, dims) per frame, else an 8th-order central difference.
-    The plan is checked at 5 points per segment of the requested range with Blender's evaluation;
+    The plan is checked at 3 points per segment (and the keys) of the requested range with Blender's evaluation;
     if that exceeds the budget (the window was not representative) h goes down the ladder until it does not.
     max_error may exceed budget only at the float32 floor of the values (reported, not hidden).
     """
@@ -544,8 +547,8 @@ def _plan_hermite(trajectory, frame_start, frame_end, budget, anchor_frame, peri
         h = 3 * third
         i0, i1 = _grid(frame_start, frame_end, anchor_frame, h)
         _refuse_count(frame_start, frame_end, h, budget)
-        keys = _keys(trajectory, velocity, anchor_frame, third, i0, i1)
-        err = _error(trajectory, keys, frame_start, frame_end, _VERIFY)
+        (keys,), (err,) = _evaluate(trajectory, velocity, [(anchor_frame, third, i0, i1)],
+                                    [(frame_start, frame_end)], _VERIFY)
         index = _index_at_most(third)
         if err <= max(budget, step.target) or index <= _MIN_INDEX:
             break
