@@ -170,3 +170,50 @@ def test_bad_inputs_name_the_field():
         rings.pack((0, np.nan, 0), (0, 0, 1), 1, 0.9, 1.2, 2.3, 1e-3)
     with pytest.raises(ValueError, match="n: texel count"):
         rings.profile(3)
+
+
+@pytest.mark.bpy
+def test_saturn_rings_object_for_eevee_and_cycles():
+    import bpy
+    from mathutils import Matrix
+
+    from gluniverse_addon.core import rotation
+    from gluniverse_addon.core.frames import rz
+    from gluniverse_addon.scene.builder import Builder
+    from gluniverse_addon.scene.rings import add_saturn_rings
+    from gluniverse_addon.scene.state import ensure_registered
+
+    ensure_registered()
+    scene = bpy.context.scene
+    coll = bpy.data.collections.new("test")
+    scene.collection.children.link(coll)
+    b = Builder(scene, coll, {"frame_start": 1, "frame_end": 2, "epoch_frame": 1})
+    t = jd("2017-10-16T00:00:00Z")
+    axis = b.obj("Saturn Axis")
+    w = rotation.elements("Saturn", t)[2][0]
+    axis.rotation_euler = Matrix((rotation.orientation("Saturn", t) @ rz(-math.radians(w))).tolist()).to_euler("XYZ")
+    scale = 1.0 / 1000.0
+    ob = add_saturn_rings(b, axis, scale)
+    bpy.context.view_layer.update()
+    assert ob.name == "Saturn Rings" and ob.parent is axis
+    co = np.array([v.co[:] for v in ob.data.vertices])
+    r = np.hypot(co[:, 0], co[:, 1])
+    assert np.allclose(co[:, 2], 0) and r.min() == pytest.approx(74.491, rel=1e-6) and r.max() == pytest.approx(136.775, rel=1e-6)
+    normal = np.array(ob.matrix_world.to_3x3() @ ob.data.polygons[0].normal)   # float32 transforms
+    normal /= np.linalg.norm(normal)
+    pole = iau_pole_ecliptic(t)
+    angle = math.degrees(math.atan2(np.linalg.norm(np.cross(normal, pole)), normal @ pole))
+    assert angle < 0.01, angle
+    uv = np.array([d.uv[:] for d in ob.data.uv_layers["UVMap"].data])
+    loop_r = r[[lp.vertex_index for lp in ob.data.loops]]
+    assert np.allclose(uv[:, 0], (loop_r - 74.491) / (136.775 - 74.491), atol=1e-6)
+    mat = ob.data.materials[0]
+    kinds = {n.bl_idname for n in mat.node_tree.nodes}
+    assert {"ShaderNodeBsdfTransparent", "ShaderNodeBsdfTranslucent", "ShaderNodeTexImage"} <= kinds
+    image = next(n.image for n in mat.node_tree.nodes if n.bl_idname == "ShaderNodeTexImage")
+    px = np.array(image.pixels[:]).reshape(-1, 4)
+    table = rings.profile()
+    assert np.allclose(px[:, :3], table[:, :3], atol=1e-6)
+    assert np.allclose(px[:, 3], 1 - np.exp(-table[:, 3]), atol=1e-6)
+    with pytest.raises(ValueError, match="radius_scale"):
+        add_saturn_rings(b, axis, -1.0)
