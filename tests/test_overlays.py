@@ -1,0 +1,274 @@
+"""Orbit paths (core), overlay geometry and layout (NumPy), and frames with orbits, labels and
+markers (GPU), checked against positions projected here from the core model."""
+import math
+
+import numpy as np
+import pytest
+
+from gluniverse_addon.core import ephemeris, orbits, scale
+
+JD = 2460409.5          # 2024-04-08
+
+
+# ----------------------------------------------------------------------------- core paths
+
+def test_planet_path_starts_at_the_body_and_closes_after_one_period():
+    age, pts = orbits.path("Earth", JD, mode="compressed")
+    here = scale.heliocentric(ephemeris.position("Earth", JD), "compressed")
+    np.testing.assert_allclose(pts[0], here, atol=1e-12)
+    assert age[0] == 0.0 and age[-1] == 1.0 and np.all(np.diff(age) > 0)
+    assert orbits.period_days("Earth") == pytest.approx(365.256, abs=0.01)       # sidereal year
+    assert orbits.period_days("Jupiter") == pytest.approx(4332.6, rel=2e-3)      # NASA fact sheet
+    r = np.linalg.norm(pts[0])
+    assert np.linalg.norm(pts[-1] - pts[0]) < 1e-3 * r          # one sidereal period: back (almost)
+    assert np.linalg.norm(pts[len(pts) // 2] - pts[0]) > r      # and it went round
+
+
+def test_true_scale_paths_are_relative_to_the_focus_now():
+    _, pts = orbits.path("Mars", JD, mode="true", focus="Earth")
+    expect = ephemeris.relative_to("Mars", "Earth", JD) / scale.TRUE_KM_PER_UNIT
+    np.testing.assert_allclose(pts[0], expect, atol=1e-6)
+    sun_now = -ephemeris.position("Earth", JD) / scale.TRUE_KM_PER_UNIT
+    later = np.linalg.norm(pts - sun_now, axis=1)                 # about the Sun's place now
+    helio = np.linalg.norm(ephemeris.position("Mars", JD - orbits.ages() * orbits.period_days("Mars")), axis=1)
+    np.testing.assert_allclose(later, helio / scale.TRUE_KM_PER_UNIT, rtol=1e-12)
+    age, sun = orbits.path("Sun", JD, mode="true", focus="Earth", span_days=100.0)
+    np.testing.assert_allclose(sun[0], sun_now, atol=1e-6)
+    assert orbits.path("Sun", JD, mode="compressed")[1].shape == (0, 3)
+
+
+def test_moon_path_circles_the_earth_now():
+    _, moon = orbits.path("Moon", JD, mode="compressed")
+    _, earth = orbits.path("Earth", JD, mode="compressed", samples=16)
+    geo = ephemeris.position("Moon", JD, center="earth")
+    expect = earth[0] + scale.satellite(geo, 6378.1366, "compressed")
+    np.testing.assert_allclose(moon[0], expect, atol=1e-12)
+    d = np.linalg.norm(moon - earth[0], axis=1)
+    assert d.max() / d.min() < 1.15                  # a (compressed) ellipse about the Earth
+
+
+@pytest.mark.parametrize("kwargs, field", [({"mode": "classic"}, "mode"), ({"samples": 3}, "samples"),
+                                           ({"span_days": -1.0}, "span_days"), ({"focus": "Vulcan"}, "focus")])
+def test_bad_path_arguments_name_the_field(kwargs, field):
+    with pytest.raises(ValueError, match=field):
+        orbits.path("Mars", JD, **kwargs)
+    with pytest.raises(ValueError, match="jd_tdb"):
+        orbits.path("Mars", float("nan"))
+
+
+# ----------------------------------------------------------------------------- geometry
+
+def look_at(eye, target, up=(0.0, 0.0, 1.0)):
+    f = np.asarray(target, float) - eye
+    f /= np.linalg.norm(f)
+    r = np.cross(f, up)
+    r /= np.linalg.norm(r)
+    v = np.eye(4)
+    v[0, :3], v[1, :3], v[2, :3] = r, np.cross(r, f), -f
+    v[:3, 3] = -v[:3, :3] @ eye
+    return v
+
+
+def perspective(fov_deg, w, h, near=0.01, far=1e4):
+    t = 1.0 / math.tan(math.radians(fov_deg) / 2)
+    p = np.zeros((4, 4))
+    p[0, 0], p[1, 1] = t, t * w / h
+    p[2, 2], p[2, 3], p[3, 2] = (far + near) / (near - far), 2 * far * near / (near - far), -1.0
+    return p
+
+
+def test_line_quads_are_centred_on_the_projected_segment_and_clipped_at_the_near_plane():
+    from gluniverse_addon.draw import overlays
+    w, h = 200, 100
+    view, proj = look_at(np.array([0.0, -10.0, 0.0]), (0, 0, 0)), perspective(40, w, h)
+    pts = np.array([[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    pos, color, shape = overlays.line_geometry(pts, [1.0, 0.5], (1, 0, 0), view, proj, (w, h), 0.75)
+    assert pos.shape == (6, 3) and color.shape == (6, 4) and shape.shape == (6, 3)
+    ypx = pos[:, 1] * h / 2
+    np.testing.assert_allclose(np.abs(ypx), 1.75, atol=1e-9)        # half width + 1 px each side
+    np.testing.assert_allclose(np.sort(np.unique(np.round(shape[:, 0], 9))), [-1.75, 1.75])
+    xs = (pos[:, 0] + 1) / 2 * w
+    span = 2 / (10 * math.tan(math.radians(20))) * w / 2            # 2 units at 10 units, 40 deg
+    assert xs.max() - xs.min() == pytest.approx(span, rel=1e-9)
+    assert set(np.round(color[:, 3], 9)) == {1.0, 0.5}
+    # A segment from in front of the eye to behind it keeps only the visible part.
+    pts = np.array([[0.0, 0.0, 0.0], [0.0, -20.0, 0.0]])
+    pos, _, _ = overlays.line_geometry(pts, [1.0, 1.0], (1, 1, 1), view, proj, (w, h))
+    assert np.all(np.abs(pos[:, 2]) <= 1.0 + 1e-9)
+    both_behind = np.array([[0.0, -11.0, 0.0], [0.0, -12.0, 0.0]])
+    assert overlays.line_geometry(both_behind, [1, 1], (1, 1, 1), view, proj, (w, h))[0].shape == (0, 3)
+
+
+def test_labels_sit_beside_their_disc_and_hide_behind_nearer_bodies():
+    from gluniverse_addon.draw import overlays
+    size = (400, 200)
+    measure = lambda name: (8 * len(name), 12)          # noqa: E731
+    projected = {"Jupiter": (200.0, 100.0, 30.0, 50.0, 0.9), "Io": (215.0, 100.0, 1.0, 60.0, 0.9),
+                 "Mars": (50.0, 50.0, 0.5, 40.0, 0.9)}
+    placed = {n: box for n, *box in overlays.label_layout(projected, measure, size)}
+    assert "Io" not in placed                             # behind Jupiter's disc
+    x, y, bw, bh = placed["Jupiter"]
+    assert x == pytest.approx(200 + 30 + overlays.LABEL_GAP_PX)         # just right of the disc
+    assert y + bh / 2 == pytest.approx(100.0)
+    x, y, bw, bh = placed["Mars"]                         # a tiny disc: beside its marker
+    assert x == pytest.approx(50 + overlays.MARKER_RADIUS_PX + overlays.LABEL_GAP_PX)
+    # No label box touches its own body's disc.
+    for name, (x, y, bw, bh) in placed.items():
+        cx, cy, r = projected[name][:3]
+        nx, ny = min(max(cx, x), x + bw), min(max(cy, y), y + bh)
+        assert math.hypot(cx - nx, cy - ny) >= max(r, overlays.MARKER_RADIUS_PX)
+
+
+# ----------------------------------------------------------------------------- frames
+
+def offscreen_frame(w, h, draw):
+    """Linear RGBA (h, w, 4), row 0 at the top, of draw() into an RGBA32F offscreen (0.08 linear is
+    about 80 sRGB levels: plainly visible on the black sky)."""
+    import gpu
+    off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
+    try:
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+            draw()
+            buf = fb.read_color(0, 0, w, h, 4, 0, "FLOAT")
+    finally:
+        off.free()
+    buf.dimensions = w * h * 4
+    return np.asarray(buf, dtype=np.float32).reshape(h, w, 4)[::-1].astype(np.float64)
+
+
+def scene_camera(scene, w, h):
+    dg = scene.view_layers[0].depsgraph
+    cam = scene.camera.evaluated_get(dg)
+    proj = np.array(cam.calc_matrix_camera(dg, x=w, y=h), dtype=np.float64)
+    return np.linalg.inv(np.array(cam.matrix_world, dtype=np.float64)), proj
+
+
+def world_positions(scene):
+    from gluniverse_addon.scene import body_objects
+    dg = scene.view_layers[0].depsgraph
+    return {n: np.array(o.evaluated_get(dg).matrix_world.translation, dtype=np.float64)
+            for n, o in body_objects(scene).items() if n != "Stars"}
+
+
+def project(points, view, proj, w, h):
+    c = np.concatenate([points, np.ones((len(points), 1))], axis=1) @ (proj @ view).T
+    ok = c[:, 3] > 0
+    ndc = c[:, :2] / c[:, 3:]
+    return np.stack([(ndc[:, 0] + 1) / 2 * w - 0.5, (1 - ndc[:, 1]) / 2 * h - 0.5], axis=1), ok
+
+
+def nearest(a, b, chunk=512):
+    """Distance from each point of a (n, 2) to the nearest point of b (m, 2)."""
+    out = np.empty(len(a))
+    for i in range(0, len(a), chunk):
+        d = a[i:i + chunk, None, :] - b[None, :, :]
+        out[i:i + chunk] = np.sqrt((d ** 2).sum(axis=-1).min(axis=1))
+    return out
+
+
+@pytest.fixture()
+def system(gpu_ready):
+    from gluniverse_addon.scene import build_scene
+    scene = build_scene("solar_system", textures=False)
+    return scene
+
+
+def _set(scene, **values):
+    for k, v in values.items():
+        setattr(scene.gl_universe, k, v)
+
+
+@pytest.mark.gpu
+def test_orbit_line_pixels_follow_the_projected_core_positions(system):
+    from gluniverse_addon.draw import overlays
+    from gluniverse_addon.scene import frame_to_jd
+    w, h = 480, 270
+    _set(system, show_orbits=True, show_labels=False, show_markers=False)
+    view, proj = scene_camera(system, w, h)
+    pos = world_positions(system)
+    img = offscreen_frame(w, h, lambda: overlays.draw_overlays(system, pos, view, proj, (w, h),
+                                                               encode_srgb=False, for_render=True))
+    lit = np.argwhere(img[..., :3].max(axis=-1) > 0.05)[:, ::-1].astype(float)     # (x, y)
+    # Independent curve: heliocentric positions from the ephemeris over each period, 20000 dates.
+    jd = frame_to_jd(system, system.frame_current)
+    curve = []
+    for name in ("Mercury", "Venus", "Earth", "Mars", "Jupiter", "Saturn", "Uranus", "Neptune", "Pluto"):
+        dates = jd - np.linspace(0, orbits.period_days(name), 20000)
+        xy, ok = project(scale.heliocentric(ephemeris.position(name, dates), "compressed"), view, proj, w, h)
+        curve.append(xy[ok])
+    curve = np.concatenate(curve)
+    d_lit = nearest(lit, curve)
+    assert len(lit) > 2000
+    assert np.mean(d_lit < 1.5) > 0.995, f"{np.mean(d_lit < 1.5):.4f} of line pixels within 1.5 px of the orbits"
+    inside = curve[(curve[:, 0] > 2) & (curve[:, 0] < w - 3) & (curve[:, 1] > 2) & (curve[:, 1] < h - 3)]
+    d_curve = nearest(inside[::10], lit)
+    assert np.mean(d_curve < 1.0) > 0.99                          # and the whole path is drawn
+
+
+@pytest.mark.gpu
+def test_every_planet_shows_as_a_marker_in_the_default_view(system):
+    from gluniverse_addon.draw import overlays
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    from gluniverse_addon.scene import body_objects
+    w, h = 1280, 720
+    dg = system.view_layers[0].depsgraph
+    view, proj = scene_camera(system, w, h)
+    pos = world_positions(system)
+    stars = body_objects(system)["Stars"]
+    stars.hide_render = True
+    try:
+        def frame(markers):
+            _set(system, show_orbits=False, show_labels=False, show_markers=markers)
+
+            def draw():
+                draw_scene(system, dg, view, proj, encode_srgb=False, for_render=True)
+                overlays.draw_overlays(system, pos, view, proj, (w, h), encode_srgb=False, for_render=True)
+            return offscreen_frame(w, h, draw)
+        on, off = frame(True), frame(False)
+    finally:
+        stars.hide_render = False
+    radii = overlays.body_radii(system)
+    projected = overlays.project_bodies(pos, radii, view, proj, (w, h))
+    small = [n for n, (_, _, r, _, _) in projected.items() if r < overlays.MARKER_RADIUS_PX]
+    assert {"Pluto", "Mercury"} <= set(small)
+    for name in ("Mercury", "Venus", "Earth", "Mars", "Jupiter", "Saturn", "Uranus", "Neptune", "Pluto"):
+        x, y = projected[name][:2]
+        xi, yi = int(x), int(y)
+        patch = on[yi - 1:yi + 2, xi - 1:xi + 2, :3]
+        assert patch.max() > 0.08, f"{name} is not visible at ({x:.1f}, {y:.1f})"
+        if name in small:
+            grown = (on[yi - 4:yi + 5, xi - 4:xi + 5, :3].max(axis=-1) > 0.1).sum()
+            bare = (off[yi - 4:yi + 5, xi - 4:xi + 5, :3].max(axis=-1) > 0.1).sum()
+            assert grown >= 12 and grown > bare, f"{name}: marker {grown} px, disc alone {bare} px"
+            colour = patch.reshape(-1, 3)[np.argmax(patch.reshape(-1, 3).sum(axis=1))]
+            np.testing.assert_allclose(colour / colour.max(), overlays.body_colour(name) /
+                                       overlays.body_colour(name).max(), atol=0.12)
+
+
+@pytest.mark.gpu
+def test_labels_are_drawn_next_to_their_bodies(system):
+    from gluniverse_addon.draw import overlays
+    w, h = 1280, 720
+    _set(system, show_orbits=False, show_labels=True, show_markers=False)
+    view, proj = scene_camera(system, w, h)
+    pos = world_positions(system)
+    img = offscreen_frame(w, h, lambda: overlays.draw_overlays(system, pos, view, proj, (w, h),
+                                                               encode_srgb=False, for_render=True))
+    projected = overlays.project_bodies(pos, overlays.body_radii(system), view, proj, (w, h))
+    layout = overlays.label_layout(projected, overlays.text_size_fn(overlays.font_px((w, h))), (w, h))
+    names = {n for n, *_ in layout}
+    assert {"Jupiter", "Saturn", "Uranus", "Neptune", "Pluto"} <= names
+    lit = img[..., :3].max(axis=-1) > 0.2
+    mask = np.zeros_like(lit)
+    for name, x, y, bw, bh in layout:
+        x0, y0 = int(math.floor(x)) - 2, int(math.floor(y)) - 2
+        box = lit[y0:int(math.ceil(y + bh)) + 2, x0:int(math.ceil(x + bw)) + 2]
+        assert box.sum() > 4 * len(name), f"{name}: label not drawn in its box"
+        mask[y0:int(math.ceil(y + bh)) + 2, x0:int(math.ceil(x + bw)) + 2] = True
+        # Within a few pixels of the body: the box's nearest point is gap + disc radius away.
+        cx, cy, r = projected[name][:3]
+        nx, ny = min(max(cx, x), x + bw), min(max(cy, y), y + bh)
+        assert math.hypot(cx - nx, cy - ny) <= max(r, overlays.MARKER_RADIUS_PX) + overlays.LABEL_GAP_PX + 0.5
+    assert not (lit & ~mask).any(), "text drawn outside the label boxes"
