@@ -147,3 +147,19 @@ def test_nearest_eclipse_compact_model_and_input():
         shadows.nearest_eclipse(float("nan"))
     with pytest.raises(ValueError, match="^date"):
         shadows.nearest_eclipse("April 8th")
+
+
+def test_transit_of_venus_2012_dims_the_sun_by_venus_disc():
+    """Transit of Venus 2012 Jun 05-06 (F. Espenak, NASA/GSFC, "2012 Transit of Venus"): from
+    22:09 to 04:49 UT, mid-transit near 01:29 UT, Venus about 58" across.  Wholly inside the
+    Sun's disc it hides (r/R)^2 of it, about 0.1 %, at the sub-solar point."""
+    from gluniverse_addon.core import earth
+    jd = timescale.iso_to_jd_tdb("2012-06-06T01:29:36Z")
+    sun, _ = shadows.apparent("Sun", "Earth", jd, DE421)
+    local = earth.orientation(jd).T @ sun[0]
+    lat, lon = np.degrees(np.arcsin(local[2] / np.linalg.norm(local))), np.degrees(np.arctan2(local[1], local[0]))
+    R, r, d = (float(x) for x in shadows.discs("Earth", lat, lon, jd, "Venus", model=DE421))
+    assert d < R - r                                            # Venus wholly on the disc
+    assert 2 * np.degrees(r) * 3600 == pytest.approx(57.8, abs=0.3)
+    f = float(shadows.sunlight("Earth", lat, lon, jd, model=DE421))
+    assert f == pytest.approx(1 - (r / R) ** 2, abs=1e-12) and 0.998 < f < 0.9995
