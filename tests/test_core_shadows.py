@@ -243,3 +243,19 @@ def test_ray_tracer_shadow_multiplies_diffuse_and_specular_only():
     P = origin + dirs[on] * t[on][:, None]
     core = shadows.visible_fraction(P, (0.0, 0.0, 40.0), 2.0, [(0.0, 0.0, 3.0)], [0.3])
     np.testing.assert_allclose(frac[on], core, atol=1e-9)
+
+
+def test_shadow_blocks_use_the_given_axes_and_agree_with_single_blocks():
+    jd = JD_2024
+    flat = shadows.shadow_block("Earth", jd, model="de421", axes=np.eye(3)).astype(np.float64)
+    frame = earth.orientation(jd)
+    turned = shadows.shadow_block("Earth", jd, model="de421", axes=frame).astype(np.float64)
+    np.testing.assert_allclose(turned[0, :3], frame.T @ flat[0, :3], rtol=1e-6)
+    np.testing.assert_allclose(turned[1, :3], frame.T @ flat[1, :3], rtol=1e-6, atol=0.1)
+    both = shadows.shadow_blocks(["Earth", "Moon"], jd, model="de421")
+    np.testing.assert_array_equal(both["Earth"], shadows.shadow_block("Earth", jd, model="de421"))
+    # The block's Sun is the light-time position: about 20.5" from the geometric direction.
+    geo = ephemeris.relative_to("Sun", "Earth", jd, model="de421")
+    assert 19.0 < np.degrees(shadows.separation(flat[0, :3], geo)) * 3600 < 22.0
+    with pytest.raises(ValueError, match="^receivers"):
+        shadows.shadow_blocks(["Sun"], jd)
