@@ -169,16 +169,18 @@ def test_uv_sphere_mesh(bpy_mod):
 
 @pytest.mark.parametrize("body", ["Earth", "Mars", "Jupiter", "Uranus", "Moon"])
 def test_orientation_at_the_date_matches_iau(bpy_mod, body):
-    """The mesh's x axis (texture longitude 0) and pole follow core.rotation.orientation."""
+    """The mesh's x axis (texture longitude 0) and pole follow the IAU orientation (the Earth: from UT1
+    with IAU 2006/2000A precession-nutation, core.earth, which the IAU's TDB formula misses by Delta-T)."""
     from gluniverse_addon.scene import build_scene, frame_to_jd
     from gluniverse_addon.scene import body_objects
-    from gluniverse_addon.core import rotation
+    from gluniverse_addon.core import earth, rotation
     scene = build_scene("solar_system", days_per_frame=0.05, frame_end=100, textures=False)
     ob = body_objects(scene)[body]
     for frame in (1, 37, 100):
         m = np.array(evaluated(scene, ob, frame).to_3x3())
         m /= np.linalg.norm(m, axis=0, keepdims=True)              # remove the scale
-        want = rotation.orientation(body, frame_to_jd(scene, frame))
+        jd = frame_to_jd(scene, frame)
+        want = earth.orientation(jd) if body == "Earth" else rotation.orientation(body, jd)
         # spin keys are linear in W from the start date: the Moon's periodic terms drift slowly
         tol = 2e-3 if body == "Moon" else 2e-4
         np.testing.assert_allclose(m, want, atol=tol)

@@ -8,10 +8,10 @@ a white Lambert surface facing the Sun gives 1):
 rho(h) = exp(-h/H); tau_v from the eye to the point; tau_s from the point toward the Sun
 (infinite where the planet blocks the Sun: the night side gets nothing); c = cos(angle between
 the view direction and the Sun direction).  PR = 3/(16 pi) (1 + c^2); PM the Cornette-Shanks
-phase function with asymmetry g.  The shader (shaders/atmosphere.glsl) marches `samples` midpoints
-and takes tau_s from Schueler's Chapman approximation (GPU Pro 3, 2012):
-    Ch(X, mu) ~ C / ((C - 1) mu + 1), C = sqrt(pi X / 2), X = r/H, for mu >= 0;
-    Ch(X, mu < 0) = 2 Ch(X sin z, 0) exp(X (1 - sin z)) - Ch(X, -mu).
+phase function with asymmetry g.  The medium ends at the top of the shell.  The shader
+(shaders/atmosphere.glsl) marches `samples` midpoints and takes tau_s from a 256 x 64 table of
+column densities built once here (transmittance_lut, Bruneton 2017's parameterisation), read with
+bilinear interpolation between texel centres.
 glsl_reference/atmosphere.py integrates the same equation finely and measures the difference.
 """
 from __future__ import annotations
@@ -65,18 +65,64 @@ def check(params):
     return out
 
 
-def chapman(X, mu):
-    """Schueler's Chapman-function approximation Ch(X, mu), mu = cos(zenith angle), vectorised."""
-    X, mu = np.broadcast_arrays(np.asarray(X, dtype=np.float64), np.asarray(mu, dtype=np.float64))
+LUT_SIZE = (256, 64)          # (x_mu, x_r) texels, the transmittance-LUT size of Bruneton 2017 / Hillaire 2020
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
 
-    def up(x, m):
-        c = np.sqrt(0.5 * np.pi * x)
-        return c / ((c - 1.0) * m + 1.0)
 
-    sin_z = np.sqrt(np.maximum(0.0, 1.0 - mu * mu))
-    with np.errstate(over="ignore", invalid="ignore"):
-        down = 2.0 * up(X * sin_z, 0.0) * np.exp(X * (1.0 - sin_z)) - up(X, -mu)
-    return np.where(mu >= 0, up(X, np.maximum(mu, 0.0)), down)
+def lut_coordinates(r, mu, radius, top):
+    """Bruneton's (2017) transmittance-LUT coordinates (x_mu, x_r) in [0, 1] of a ray from radius r
+    toward cos(zenith) mu that reaches the top of the shell without meeting the ground."""
+    H = np.sqrt(top * top - radius * radius)
+    rho = np.sqrt(np.maximum(0.0, (r - radius) * (r + radius)))
+    d = np.maximum(0.0, -r * mu + np.sqrt(np.maximum(0.0, r * r * (mu * mu - 1.0) + top * top)))
+    d_min, d_max = top - r, rho + H
+    return (d - d_min) / np.maximum(d_max - d_min, 1e-30), rho / H
+
+
+def _ray_from_coordinates(x_mu, x_r, radius, top):
+    """The inverse of lut_coordinates: (r, mu, d = distance to the top)."""
+    H = np.sqrt(top * top - radius * radius)
+    rho = H * x_r
+    r = np.sqrt(rho * rho + radius * radius)
+    d_min, d_max = top - r, rho + H
+    d = d_min + x_mu * (d_max - d_min)
+    mu = np.where(d > 0, (H * H - rho * rho - d * d) / np.maximum(2.0 * r * d, 1e-30), 1.0)
+    return r, np.clip(mu, -1.0, 1.0), d
+
+
+def columns(r, mu, d, radius, heights):
+    """Column densities (n, len(heights)) in km x ground density along the ray from radius r toward
+    cos(zenith) mu over length d: Gauss-Legendre on panels graded geometrically away from the ray's
+    densest point (its start, or its lowest point for a ray going down)."""
+    r, mu, d = (np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (r, mu, d))
+    s_low = np.clip(-r * mu, 0.0, d)                         # where the ray is lowest
+    grade = np.concatenate([[0.0], np.geomspace(1e-6, 1.0, 24)])
+    out = np.zeros((r.size, len(heights)))
+    for a, b, toward_a in ((s_low, np.zeros_like(s_low), True), (s_low, d, True)):
+        span = b - a                                         # signed; panels from the low point outward
+        for lo, hi in zip(grade[:-1], grade[1:]):
+            u = lo + (hi - lo) * (_GL_X + 1) / 2
+            s = a[:, None] + span[:, None] * u[None, :]
+            w = np.abs(span)[:, None] * ((hi - lo) / 2 * _GL_W)[None, :]
+            alt = np.sqrt(np.maximum(0.0, r[:, None] ** 2 + s * s + 2 * r[:, None] * mu[:, None] * s)) - radius
+            for k, H in enumerate(heights):
+                out[:, k] += np.sum(w * np.exp(-alt / H), axis=1)
+    return out
+
+
+def transmittance_lut(params, size=LUT_SIZE):
+    """The optical-depth table (size[1], size[0], 4) float64, built once: per texel centre (x_mu, x_r),
+    the column densities to the top of the shell for the Rayleigh (channel 0) and Mie (channel 1)
+    scale heights; the shader multiplies by the extinction coefficients."""
+    p = check(params)
+    nm, nr = size
+    if not (8 <= nm <= 1024 and 4 <= nr <= 1024):
+        raise ValueError(f"size: need 8..1024 x 4..1024 texels, got {size!r}")
+    xm, xr = np.meshgrid((np.arange(nm) + 0.5) / nm, (np.arange(nr) + 0.5) / nr)
+    r, mu, d = _ray_from_coordinates(xm.ravel(), xr.ravel(), p["radius"], p["top"])
+    table = np.zeros((nr * nm, 4))
+    table[:, :2] = columns(r, mu, d, p["radius"], (p["rayleigh_height"], p["mie_height"]))
+    return table.reshape(nr, nm, 4)
 
 
 def pack(params, samples=DEFAULT_SAMPLES, scale=1.0):

@@ -58,6 +58,12 @@ class _Glm:
         return np.array((m * glm.dvec4(float(p[0]), float(p[1]), float(p[2]), 1.0)).xyz)
 
     @staticmethod
+    def axes(m):
+        """The unit axes (3, 3) of the upper 3x3, as columns."""
+        a = np.array(glm.dmat3(m), dtype=np.float64)     # the array holds the matrix by rows
+        return a / np.linalg.norm(a, axis=0, keepdims=True)
+
+    @staticmethod
     def col_major(m):
         return bytes(glm.transpose(glm.mat4(m)))       # pyglm's buffer is row-major
 
@@ -102,6 +108,11 @@ class _Numpy:
     @staticmethod
     def transform_point(m, p):
         return m[:3, :3] @ np.asarray(p, dtype=np.float64) + m[:3, 3]
+
+    @staticmethod
+    def axes(m):
+        a = m[:3, :3]
+        return a / np.linalg.norm(a, axis=0, keepdims=True)
 
     @staticmethod
     def col_major(m):

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..core import lighting as params
 from ..scene.ownership import body_objects
-from . import batches, frame_state
+from . import batches, frame_state, shadow_state
 from .matrices import ops as M
 from .matrices import target_block
 from .shaders import lit_shader, unlit_shader
@@ -29,9 +29,16 @@ def material_dict(ob):
             "specular": tuple(g.specular), "shininess": g.shininess}
 
 
-def _transform_block(model_view, projection_bytes, encode_srgb):
-    """GluTransform: model-view, projection, normal matrix (inverse-transpose of the 3x3), target."""
-    return M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target_block(encode_srgb)
+def _transform_block(model_view, projection_bytes, encode_srgb, true_scale):
+    """GluTransform: model-view, projection, normal matrix (inverse-transpose of the 3x3), target,
+    and the true km per object unit along each axis."""
+    return (M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target_block(encode_srgb)
+            + true_scale)
+
+
+def _true_scale(ob):
+    g = ob.gl_universe
+    return np.array([*(t / r for t, r in zip(g.true_radii_km, g.radii)), 0.0], dtype=np.float32).tobytes()
 
 
 def _material_block(ob):
@@ -90,6 +97,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
                                     np.zeros(3))
     light_ubo = _ubos.get("light", light_block)
 
+    shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
     lit, unlit = lit_shader(), unlit_shader()
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     gpu.state.depth_test_set("LESS_EQUAL")
@@ -102,7 +110,8 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
             model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
             gpu.state.depth_mask_set(False)
             gpu.state.face_culling_set("NONE")
-            _draw_body(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb, "stars")
+            _draw_body(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb, "stars",
+                       None)
             gpu.state.depth_mask_set(True)
         gpu.state.face_culling_set("BACK")
         for name, ob in objs.items():
@@ -112,10 +121,10 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
             if name == "Sun":
                 g_sun = ob.gl_universe
                 core = M.scaled(mv, g_sun.core_radius / g_sun.radius)
-                _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core")
+                _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None)
                 if g_sun.unlit_only:
                     continue
-            _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name)
+            _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name))
     finally:                                  # give Blender back the state it had
         gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(saved[0])
@@ -123,15 +132,17 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         gpu.state.blend_set(saved[2])
 
 
-def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key):
+def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block):
     batch = batches.body_batch(shader, ob.data)
     tex = batches.albedo_texture(ob)
     material_ubo = _ubos.get(("material", key), _material_block(ob))
-    xf_ubo = _ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb))
+    xf_ubo = _ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb, _true_scale(ob)))
+    shadow_ubo = _ubos.get(("shadows", key), shadow_state.NO_SHADOW if shadow_block is None else shadow_block)
     shader.bind()
     shader.uniform_block("light", light_ubo)
     shader.uniform_block("material", material_ubo)
     shader.uniform_block("xf", xf_ubo)
+    shader.uniform_block("shadows", shadow_ubo)
     shader.uniform_sampler("albedo", tex)
     batch.draw(shader)
 

@@ -35,10 +35,11 @@ def eval_shader():
 def _body_info(fragment_file):
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(source("lighting_types.glsl") + source("transform_types.glsl"))
+    info.typedef_source(source("lighting_types.glsl") + source("transform_types.glsl") + source("shadows.glsl"))
     info.uniform_buf(0, "GluLight", "light")
     info.uniform_buf(1, "GluMaterial", "material")
     info.uniform_buf(2, "GluTransform", "xf")
+    info.uniform_buf(3, "GluShadows", "shadows")
     info.sampler(0, "FLOAT_2D", "albedo")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC3", "nor")
@@ -47,6 +48,7 @@ def _body_info(fragment_file):
     iface.smooth("VEC3", "v_position")
     iface.smooth("VEC3", "v_normal")
     iface.smooth("VEC2", "v_uv")
+    iface.smooth("VEC3", "v_object")
     info.vertex_out(iface)
     info.fragment_out(0, "VEC4", "fragColor")
     info.vertex_source(source("lit_vert.glsl"))

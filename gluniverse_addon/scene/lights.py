@@ -45,12 +45,16 @@ def attenuation(kc, kl, kq, d):
 def _lighting(b):
     """The lighting values this build ends with: the preset's (b.lighting) over the scene's."""
     g = b.scene.gl_universe
-    keys = ("global_ambient", "light_ambient", "light_color") + _DRIVEN
-    return {k: b.lighting.get(k, tuple(getattr(g, k)) if k not in _DRIVEN else getattr(g, k)) for k in keys}
+    out = {k: b.lighting.get(k, tuple(getattr(g, k))) for k in ("global_ambient", "light_ambient", "light_color")}
+    out.update({k: b.lighting.get(k, getattr(g, k)) for k in _DRIVEN + ("shading_model",)})
+    return out
 
 
 def _add_driver(idblock, path, expression, variables, index=-1):
-    """A Simple-Expression driver on idblock.path; variables: {name: ("LOC_DIFF", a, b) | ("PROP", id, path)}."""
+    """A Simple-Expression driver on idblock.path.
+
+    variables: {name: ("LOC_DIFF", a, b) | ("PROP", scene, path) | ("LOC", object, axis 0-2)}.
+    """
     fcurve = idblock.driver_add(path, index) if index >= 0 else idblock.driver_add(path)
     drv = fcurve.driver
     drv.type = "SCRIPTED"
@@ -61,6 +65,11 @@ def _add_driver(idblock, path, expression, variables, index=-1):
         if spec[0] == "LOC_DIFF":
             var.type = "LOC_DIFF"
             var.targets[0].id, var.targets[1].id = spec[1], spec[2]
+        elif spec[0] == "LOC":
+            var.type = "TRANSFORMS"
+            var.targets[0].id = spec[1]
+            var.targets[0].transform_type = "LOC_" + "XYZ"[spec[2]]
+            var.targets[0].transform_space = "WORLD_SPACE"
         else:
             var.type = "SINGLE_PROP"
             var.targets[0].id_type = "SCENE"
@@ -91,6 +100,12 @@ def _camera_only(ob):
     ob.visible_volume_scatter = False
 
 
+def _sharp_shadows(data):
+    """EEVEE filters shadow maps by default (soft eclipse edges); the report's light is a point."""
+    if hasattr(data, "shadow_filter_radius"):
+        data.shadow_filter_radius = 0.0
+
+
 def _receivers(b, name, body):
     coll = b.own(bpy.data.collections.new(f"GL-Universe {name} light link"))
     coll.objects.link(body)
@@ -105,6 +120,7 @@ def _sun_lamps(b, sun, bodies):
         data = b.own(bpy.data.lights.new(f"GL-Universe {name} lamp", "SUN"))
         data.angle = 0.0                   # a point source, as in the report: hard terminator
         data.use_shadow = True
+        _sharp_shadows(data)
         _drive_colour(data, b.scene)
         _add_driver(data, "energy", _att_expression(repr(math.pi)), _att_variables(b.scene, sun, body))
         lamp = b.obj(f"{name} Sun lamp", data, parent=sun, role="LIGHT", body=name)
@@ -123,6 +139,7 @@ def _point_light(b, sun, bodies):
     ref = _reference(bodies)
     data = b.own(bpy.data.lights.new("GL-Universe Sun light", "POINT"))
     data.shadow_soft_size = 0.0
+    _sharp_shadows(data)
     if hasattr(data, "use_custom_distance"):       # EEVEE would cut the light off by its threshold
         data.use_custom_distance = True
         data.cutoff_distance = 1e30
@@ -156,8 +173,11 @@ def add_sun_lights(b, sun, bodies):
         materials.sync_material(ob, lit, unlit_colour=unlit)
     for body in bodies.values():
         materials.sync_material(body, lit)
-        _add_driver(body.data.materials[0].node_tree, _node_value(materials.NODE_ATT), _att_expression("1"),
-                    _att_variables(b.scene, sun, body))
+        tree = body.data.materials[0].node_tree
+        _add_driver(tree, _node_value(materials.NODE_ATT), _att_expression("1"), _att_variables(b.scene, sun, body))
+        for axis in range(3):
+            _add_driver(tree, f'nodes["{materials.NODE_SUN}"].inputs[{axis}].default_value', "s",
+                        {"s": ("LOC", sun, axis)})
     if design() == SUN_LAMPS:
         _sun_lamps(b, sun, bodies)
     else:

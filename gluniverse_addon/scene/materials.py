@@ -1,9 +1,10 @@
 """Node materials that give EEVEE and Cycles the report's lighting, and texture lookup with a
 flat-colour fallback.
 
-A lit body is a Principled BSDF: base colour Md*T (times a light factor, 1 unless the lamps need a
-per-body correction), emission T*(Me + Ga*Ma + att*La*Ma) for the emissive and ambient terms, and a
-GGX highlight matched to Blinn-Phong (see docs/engines.md). The Sun and the sky are emission
+A lit body is a Principled BSDF with its own specular off: base colour Md*T (times a light factor,
+1 unless the lamps need a per-body correction) and emission T*(Me + Ga*Ma + att*La*Ma) for the
+emissive and ambient terms; plus a Beckmann Glossy BSDF matched to the Blinn-Phong highlight
+(see docs/engines.md). The Sun and the sky are emission
 T*(Me + Ga*Ma) seen by camera rays only, so in Cycles they light nothing (the lamps do that).
 """
 import math
@@ -58,8 +59,13 @@ NODE_EMIT = "GLU emission"        # RGB: Me + Ga*Ma
 NODE_LA = "GLU light ambient"     # RGB: La*Ma, scaled by the attenuation
 NODE_ATT = "GLU attenuation"      # Value: att(d) (driven by lights.py for lit bodies)
 NODE_FACTOR = "GLU light factor"  # Value: per-body irradiance correction (1 with sun lamps)
-NODE_BSDF = "GLU bsdf"
-PRINCIPLED_F0 = 0.04              # Fresnel reflectance at normal incidence for IOR 1.5
+NODE_BSDF = "GLU bsdf"            # Principled (diffuse, emission) or Emission (Sun, sky)
+NODE_MS = "GLU specular"          # RGB: Cycles' Glossy colour, from Ms and shininess
+NODE_GLOSSY = "GLU highlight"     # Glossy BSDF, Beckmann (Cycles)
+NODE_MS_RAW = "GLU specular Ms"   # RGB: Ms itself (EEVEE's Blinn-Phong/Phong term)
+NODE_SHININESS = "GLU shininess"  # Value: alpha
+NODE_PHONG = "GLU phong"          # Value: 0 = Blinn-Phong (N.H), 1 = Phong (R.V)
+NODE_SUN = "GLU sun position"     # Combine XYZ: the Sun's world position (driven by lights.py)
 
 
 def _node(nodes, kind, name, location):
@@ -69,83 +75,168 @@ def _node(nodes, kind, name, location):
     return node
 
 
-def body_material(name, image, flat_color, *, emissive=False):
-    """A node material for a body (Principled) or for the Sun and sky (`emissive`: camera-only emission).
+def _math(nodes, links, operation, a, b=None, *, vector=False, name=None, location=(0, 0)):
+    """A Math or Vector Math node fed from sockets or constants; returns its main output."""
+    node = nodes.new("ShaderNodeVectorMath" if vector else "ShaderNodeMath")
+    node.operation = operation
+    node.location = location
+    if name:
+        node.name = node.label = name
+    for i, src in enumerate((a, b)):
+        if src is None:
+            continue
+        if isinstance(src, bpy.types.NodeSocket):
+            links.new(src, node.inputs[i])
+        else:
+            node.inputs[i].default_value = src
+    out = node.outputs["Value"] if not vector and "Value" in node.outputs else node.outputs[0]
+    if vector and operation in ("DOT_PRODUCT", "LENGTH", "DISTANCE"):
+        out = node.outputs["Value"]
+    return out
 
-    Colours and strengths are placeholders until sync_material() copies the lighting values in.
+
+def body_material(name, image, flat_color, *, emissive=False):
+    """A node material for a body, or for the Sun and sky (`emissive`: camera-only emission).
+
+    Colours and strengths are placeholders until sync_material() copies the lighting values in
+    and lights.py adds the drivers (attenuation, Sun position, light factor).
     """
     mat = bpy.data.materials.new(name)
     mat.use_nodes = True
     nodes, links = mat.node_tree.nodes, mat.node_tree.links
     nodes.clear()
-    out = _node(nodes, "ShaderNodeOutputMaterial", "GLU output", (900, 0))
+    out = _node(nodes, "ShaderNodeOutputMaterial", "GLU output", (1200, 0))
     if image is not None:
-        tex = _node(nodes, "ShaderNodeTexImage", NODE_T, (-600, 0))
+        tex = _node(nodes, "ShaderNodeTexImage", NODE_T, (-900, 0))
         tex.image = image
     else:
-        tex = _node(nodes, "ShaderNodeRGB", NODE_T, (-600, 0))
+        tex = _node(nodes, "ShaderNodeRGB", NODE_T, (-900, 0))
         tex.outputs[0].default_value = (*flat_color, 1.0)
-    emit_rgb = _node(nodes, "ShaderNodeRGB", NODE_EMIT, (-900, -300))
-    la_rgb = _node(nodes, "ShaderNodeRGB", NODE_LA, (-900, -500))
-    att = _node(nodes, "ShaderNodeValue", NODE_ATT, (-900, -700))
+    emit_rgb = _node(nodes, "ShaderNodeRGB", NODE_EMIT, (-1200, -300))
+    la_rgb = _node(nodes, "ShaderNodeRGB", NODE_LA, (-1200, -500))
+    att = _node(nodes, "ShaderNodeValue", NODE_ATT, (-1200, -700))
     att.outputs[0].default_value = 1.0
-    emit_sum = _node(nodes, "ShaderNodeVectorMath", "GLU emission + att*La*Ma", (-600, -400))
+    emit_sum = _node(nodes, "ShaderNodeVectorMath", "GLU emission + att*La*Ma", (-900, -400))
     emit_sum.operation = "MULTIPLY_ADD"
     links.new(la_rgb.outputs[0], emit_sum.inputs[0])
     links.new(att.outputs[0], emit_sum.inputs[1])
     links.new(emit_rgb.outputs[0], emit_sum.inputs[2])
-    emit_mul = _node(nodes, "ShaderNodeVectorMath", "GLU T*emission", (-300, -300))
-    emit_mul.operation = "MULTIPLY"
-    links.new(tex.outputs["Color"], emit_mul.inputs[0])
-    links.new(emit_sum.outputs[0], emit_mul.inputs[1])
+    emit_t = _math(nodes, links, "MULTIPLY", tex.outputs["Color"], emit_sum.outputs[0], vector=True,
+                   name="GLU T*emission", location=(-600, -300))
     if emissive:
-        shader = _node(nodes, "ShaderNodeEmission", NODE_BSDF, (300, 0))
-        path = _node(nodes, "ShaderNodeLightPath", "GLU light path", (0, 200))
-        links.new(emit_mul.outputs[0], shader.inputs["Color"])
+        shader = _node(nodes, "ShaderNodeEmission", NODE_BSDF, (600, 0))
+        path = _node(nodes, "ShaderNodeLightPath", "GLU light path", (300, 200))
+        links.new(emit_t, shader.inputs["Color"])
         links.new(path.outputs["Is Camera Ray"], shader.inputs["Strength"])
+        links.new(shader.outputs[0], out.inputs["Surface"])
     else:
-        shader = _node(nodes, "ShaderNodeBsdfPrincipled", NODE_BSDF, (300, 0))
-        md = _node(nodes, "ShaderNodeRGB", NODE_MD, (-600, 300))
-        factor = _node(nodes, "ShaderNodeValue", NODE_FACTOR, (-600, 500))
+        factor = _node(nodes, "ShaderNodeValue", NODE_FACTOR, (-1200, 500))
         factor.outputs[0].default_value = 1.0
-        base = _node(nodes, "ShaderNodeVectorMath", "GLU Md*T", (-300, 200))
-        base.operation = "MULTIPLY"
-        scaled = _node(nodes, "ShaderNodeVectorMath", "GLU Md*T*factor", (-100, 200))
-        scaled.operation = "SCALE"
-        level = _node(nodes, "ShaderNodeMath", "GLU specular level", (-100, 450))
-        level.operation = "MULTIPLY"
-        links.new(tex.outputs["Color"], base.inputs[0])
-        links.new(md.outputs[0], base.inputs[1])
-        links.new(base.outputs[0], scaled.inputs[0])
-        links.new(factor.outputs[0], scaled.inputs["Scale"])
-        links.new(factor.outputs[0], level.inputs[1])
-        links.new(scaled.outputs[0], shader.inputs["Base Color"])
-        links.new(level.outputs[0], shader.inputs["Specular IOR Level"])
-        links.new(emit_mul.outputs[0], shader.inputs["Emission Color"])
-        shader.inputs["Emission Strength"].default_value = 1.0
-        shader.inputs["Metallic"].default_value = 0.0
-        shader.inputs["IOR"].default_value = 1.5
-    links.new(shader.outputs[0], out.inputs["Surface"])
+        md = _node(nodes, "ShaderNodeRGB", NODE_MD, (-1200, 300))
+        md_t = _math(nodes, links, "MULTIPLY", tex.outputs["Color"], md.outputs[0], vector=True,
+                     name="GLU Md*T", location=(-600, 200))
+        _cycles_surface(nodes, links, out, md_t, emit_t, factor.outputs[0])
+        _eevee_surface(nodes, links, md_t, emit_t, factor.outputs[0])
     mat.diffuse_color = (*flat_color, 1.0)
+    cycles = getattr(mat, "cycles", None)
+    if cycles is not None and hasattr(cycles, "emission_sampling"):
+        cycles.emission_sampling = "NONE"     # the lamps light the scene; emission is only seen
     return mat
 
 
-def highlight(specular, shininess):
-    """Principled (roughness, specular IOR level, tint) for a Blinn-Phong highlight Ms (N.H)^n.
+def _cycles_surface(nodes, links, out, md_t, emit_t, factor):
+    """Principled (Lambert diffuse Md*T, emission, its own specular off) + a Beckmann highlight."""
+    bsdf = _node(nodes, "ShaderNodeBsdfPrincipled", NODE_BSDF, (300, 0))
+    links.new(_math(nodes, links, "SCALE", md_t, None, vector=True, location=(0, 200)), bsdf.inputs["Base Color"])
+    links.new(factor, bsdf.inputs["Base Color"].links[0].from_node.inputs["Scale"])
+    links.new(emit_t, bsdf.inputs["Emission Color"])
+    bsdf.inputs["Emission Strength"].default_value = 1.0
+    bsdf.inputs["Metallic"].default_value = 0.0
+    bsdf.inputs["Roughness"].default_value = 1.0
+    bsdf.inputs["Specular IOR Level"].default_value = 0.0
+    ms = _node(nodes, "ShaderNodeRGB", NODE_MS, (-300, 600))
+    ms_scaled = _math(nodes, links, "SCALE", ms.outputs[0], None, vector=True, location=(0, 600))
+    links.new(factor, ms_scaled.node.inputs["Scale"])
+    glossy = _node(nodes, "ShaderNodeBsdfGlossy", NODE_GLOSSY, (300, 500))
+    glossy.distribution = "BECKMANN"
+    links.new(ms_scaled, glossy.inputs["Color"])
+    add = _node(nodes, "ShaderNodeAddShader", "GLU diffuse + highlight", (900, 200))
+    links.new(bsdf.outputs[0], add.inputs[0])
+    links.new(glossy.outputs[0], add.inputs[1])
+    links.new(add.outputs[0], out.inputs["Surface"])
+    out.target = "CYCLES"
 
-    GGX with alpha^2 = 2/(n+2) has the same peak curvature as (N.H)^n; the level makes the peak
-    radiance at normal incidence equal Ms*Lc*att when the base colour matches Md*T under a lamp of
-    irradiance pi*Lc*att: F0 = 8 Ms/(n+2), level = F0 / (2 * 0.04).
+
+def _eevee_surface(nodes, links, md_t, emit_t, factor):
+    """The report's equation as emission, with the lamp's irradiance and shadows from Shader to RGB.
+
+    D = Shader-to-RGB(white Lambert) * factor = Lc*att*max(N.L, 0)*shadow; colour =
+    T*(Me + Ga*Ma + att*La*Ma) + Md*T*D + Ms*D*x^alpha / N.L, x = N.H (Blinn-Phong) or R.V (Phong),
+    L from the shading point to the Sun, as in the GLSL.
+    """
+    y = -1400
+    geo = _node(nodes, "ShaderNodeNewGeometry", "GLU geometry", (-1200, y))
+    sun = _node(nodes, "ShaderNodeCombineXYZ", NODE_SUN, (-1200, y - 300))
+    white = _node(nodes, "ShaderNodeBsdfDiffuse", "GLU white Lambert", (-1200, y + 400))
+    white.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+    to_rgb = _node(nodes, "ShaderNodeShaderToRGB", "GLU irradiance", (-900, y + 400))
+    links.new(white.outputs[0], to_rgb.inputs[0])
+    irradiance = _math(nodes, links, "SCALE", to_rgb.outputs["Color"], None, vector=True, location=(-600, y + 400))
+    links.new(factor, irradiance.node.inputs["Scale"])
+    n = geo.outputs["Normal"]
+    v = geo.outputs["Incoming"]
+    light = _math(nodes, links, "NORMALIZE", _math(nodes, links, "SUBTRACT", sun.outputs[0], geo.outputs["Position"],
+                                                    vector=True, location=(-900, y - 200)),
+                  vector=True, location=(-600, y - 200))
+    half = _math(nodes, links, "NORMALIZE", _math(nodes, links, "ADD", light, v, vector=True, location=(-300, y - 100)),
+                 vector=True, location=(0, y - 100))
+    n_dot_h = _math(nodes, links, "DOT_PRODUCT", n, half, vector=True, location=(300, y - 100))
+    reflected = _math(nodes, links, "REFLECT", _math(nodes, links, "SCALE", light, None, vector=True,
+                                                     location=(-300, y - 400)), n, vector=True, location=(0, y - 400))
+    reflected.node.inputs[0].links[0].from_node.inputs["Scale"].default_value = -1.0
+    r_dot_v = _math(nodes, links, "DOT_PRODUCT", reflected, v, vector=True, location=(300, y - 400))
+    phong = _node(nodes, "ShaderNodeValue", NODE_PHONG, (300, y - 600))
+    mix = _node(nodes, "ShaderNodeMix", "GLU highlight x", (600, y - 250))
+    mix.data_type = "FLOAT"
+    links.new(phong.outputs[0], mix.inputs["Factor"])
+    links.new(n_dot_h, mix.inputs[2])
+    links.new(r_dot_v, mix.inputs[3])
+    x = _math(nodes, links, "MAXIMUM", mix.outputs[0], 0.0, location=(900, y - 250))
+    shininess = _node(nodes, "ShaderNodeValue", NODE_SHININESS, (900, y - 500))
+    x_pow = _math(nodes, links, "POWER", x, shininess.outputs[0], location=(1200, y - 250))
+    n_dot_l = _math(nodes, links, "MAXIMUM", _math(nodes, links, "DOT_PRODUCT", n, light, vector=True,
+                                                   location=(300, y - 700)), 1e-4, location=(600, y - 700))
+    spec_scale = _math(nodes, links, "DIVIDE", x_pow, n_dot_l, location=(1500, y - 400))
+    ms = _node(nodes, "ShaderNodeRGB", NODE_MS_RAW, (1200, y + 100))
+    spec = _math(nodes, links, "SCALE", _math(nodes, links, "MULTIPLY", ms.outputs[0], irradiance, vector=True,
+                                              location=(1500, y + 100)), None, vector=True, location=(1800, y))
+    links.new(spec_scale, spec.node.inputs["Scale"])
+    diffuse = _math(nodes, links, "MULTIPLY", md_t, irradiance, vector=True, location=(1500, y + 400))
+    total = _math(nodes, links, "ADD", _math(nodes, links, "ADD", emit_t, diffuse, vector=True, location=(1800, y + 400)),
+                  spec, vector=True, location=(2100, y + 200))
+    emission = _node(nodes, "ShaderNodeEmission", "GLU EEVEE model", (2400, y + 200))
+    links.new(total, emission.inputs["Color"])
+    emission.inputs["Strength"].default_value = 1.0
+    out = _node(nodes, "ShaderNodeOutputMaterial", "GLU EEVEE output", (2700, y + 200))
+    out.target = "EEVEE"
+    links.new(emission.outputs[0], out.inputs["Surface"])
+
+
+def highlight(specular, shininess):
+    """(roughness, colour) of a Beckmann Glossy BSDF standing in for the highlight Ms (N.H)^n.
+
+    Blinn-Phong (N.H)^n is close to a Beckmann lobe with alpha^2 = 2/(n+2) (Blender roughness =
+    sqrt(alpha)); under a lamp of irradiance pi*Lc*att the lobe's peak radiance at normal incidence
+    is colour/(4 alpha^2) * Lc*att, so colour = 4 alpha^2 Ms = 8 Ms/(n+2) gives the report's Ms*Lc*att.
     """
     if not (math.isfinite(shininess) and shininess >= 0.0):
         raise ValueError(f"shininess: must be a finite number >= 0, got {shininess!r}")
-    peak = max(float(c) for c in specular)
-    if peak < 0.0 or not math.isfinite(peak):
-        raise ValueError(f"specular: colours must be finite and >= 0, got {tuple(specular)!r}")
-    roughness = min(1.0, max(0.02, (2.0 / (shininess + 2.0)) ** 0.25))
-    f0 = min(1.0, 8.0 * peak / (shininess + 2.0))
-    tint = tuple(float(c) / peak for c in specular) if peak > 0 else (1.0, 1.0, 1.0)
-    return roughness, f0 / (2.0 * PRINCIPLED_F0), tint
+    colour = tuple(float(c) for c in specular)
+    if not all(math.isfinite(c) and c >= 0.0 for c in colour):
+        raise ValueError(f"specular: colours must be finite and >= 0, got {colour!r}")
+    alpha2 = 2.0 / (shininess + 2.0)
+    roughness = min(1.0, max(0.01, alpha2 ** 0.25))
+    return roughness, tuple(min(1.0, 4.0 * alpha2 * c) for c in colour)
 
 
 def emission_colour(material, global_ambient):
@@ -182,8 +273,10 @@ def sync_material(ob, lighting, *, unlit_colour=None):
     bsdf = nodes[NODE_BSDF]
     if bsdf.bl_idname == "ShaderNodeBsdfPrincipled":
         nodes[NODE_MD].outputs[0].default_value = (*material["diffuse"], 1.0)
-        roughness, level, tint = highlight(material["specular"], g.shininess)
-        bsdf.inputs["Roughness"].default_value = roughness
-        nodes["GLU specular level"].inputs[0].default_value = level
-        bsdf.inputs["Specular Tint"].default_value = (*tint, 1.0)
+        roughness, colour = highlight(material["specular"], g.shininess)
+        nodes[NODE_GLOSSY].inputs["Roughness"].default_value = roughness
+        nodes[NODE_MS].outputs[0].default_value = (*colour, 1.0)
+        nodes[NODE_MS_RAW].outputs[0].default_value = (*material["specular"], 1.0)
+        nodes[NODE_SHININESS].outputs[0].default_value = g.shininess
+        nodes[NODE_PHONG].outputs[0].default_value = 1.0 if lighting.get("shading_model") == "phong" else 0.0
     return mat

@@ -4,7 +4,7 @@ import math
 import numpy as np
 from mathutils import Matrix
 
-from ..core import bodies, positions, rotation, scale
+from ..core import bodies, earth, positions, rotation, scale
 from ..core.frames import rz
 from .builder import camera, stars
 from .options import frame_jd
@@ -31,7 +31,10 @@ def build(b):
         axis = b.obj(f"{name} Axis", parent=system, role="AXIS", body=name)
         # Axis empty: the pole and node at the epoch; the body spins W about its z from there.
         w = rotation.elements(name, o["jd_tdb"])[2][0]
-        tilt = rotation.orientation(name, o["jd_tdb"]) @ rz(-math.radians(w))
+        # The Earth from UT1 with precession-nutation (core.earth): the IAU formula in TDB days is
+        # Delta-T (0.29 deg, 32 km at the equator) off, which would misplace eclipse shadows.
+        axes = earth.orientation(o["jd_tdb"]) if name == "Earth" else rotation.orientation(name, o["jd_tdb"])
+        tilt = axes @ rz(-math.radians(w))
         axis.rotation_euler = Matrix(tilt.tolist()).to_euler("XYZ")
         r_eq = radii[name]
         r_pol = r_eq * body.radius_polar_km / body.radius_equatorial_km

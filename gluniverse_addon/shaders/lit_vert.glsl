@@ -4,5 +4,6 @@ void main()
   v_position = view_pos.xyz;
   v_normal = mat3(xf.normal_matrix) * nor;
   v_uv = uv;
+  v_object = pos;
   gl_Position = xf.projection * view_pos;
 }

@@ -4,4 +4,5 @@ struct GluTransform {
   mat4 projection;
   mat4 normal_matrix;  /* inverse-transpose of model_view's 3x3, in the upper 3x3 */
   vec4 target;         /* x: 1 = encode sRGB in the shader (viewport), 0 = linear (files) */
+  vec4 true_scale;     /* xyz: true km per object unit along each axis (eclipse shadows) */
 };
