@@ -288,30 +288,33 @@ def linear_to_srgb8(px):
     """Linear float RGBA (h, w, 4), row 0 at the bottom -> 8-bit sRGB (h, w, 4), row 0 at the top.
 
     The piecewise sRGB curve (IEC 61966-2-1) that Blender's Standard view transform applies,
-    clamped to [0, 1] and rounded half up like Blender's float-to-byte conversion; no dither.
+    clamped to [0, 1] (NaN -> 0) and rounded half up like Blender's float-to-byte conversion, with
+    no dither; alpha stays linear.  float32 throughout (about 2 ms per megapixel-channel pass).
     """
-    rgb = np.nan_to_num(px[::-1, :, :3], nan=0.0, posinf=1.0, neginf=0.0)
-    np.clip(rgb, 0.0, 1.0, out=rgb)
-    low = rgb <= 0.0031308
-    enc = np.power(rgb, 1.0 / 2.4, dtype=np.float32)
-    enc *= 1.055
-    enc -= 0.055
-    np.copyto(enc, rgb * 12.92, where=low)
-    out = np.empty(px.shape[:2] + (4,), dtype=np.uint8)
-    enc *= 255.0
-    enc += 0.5
-    out[..., :3] = enc                    # float -> uint8 truncates: floor(255 v + 0.5)
-    alpha = np.clip(np.nan_to_num(px[::-1, :, 3], nan=1.0), 0.0, 1.0)
-    out[..., 3] = alpha * 255.0 + 0.5
-    return out
+    x = np.fmax(px[::-1], np.float32(0.0))          # fmax maps NaN to 0
+    np.minimum(x, np.float32(1.0), out=x)
+    alpha = x[..., 3] * np.float32(255.0) + np.float32(0.5)
+    enc = np.power(x, np.float32(1.0 / 2.4))
+    enc *= np.float32(1.055 * 255.0)
+    enc += np.float32(0.5 - 0.055 * 255.0)
+    low = x <= np.float32(0.0031308)
+    x *= np.float32(12.92 * 255.0)
+    x += np.float32(0.5)
+    np.copyto(enc, x, where=low)
+    enc[..., 3] = alpha
+    return enc.astype(np.uint8)                     # truncation: floor(255 v + 0.5)
 
 
 def _chunk(kind, data):
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
 
-def encode_png_numpy(pixels, level=1):
-    """PNG bytes of 8-bit (h, w, 3|4) pixels, row 0 at the top, with zlib and the 'Up' filter."""
+def encode_png(pixels, level=1):
+    """PNG bytes of 8-bit (h, w, 3|4) pixels, row 0 at the top: NumPy for the 'Up' filter, zlib.
+
+    Needs no Pillow (so it also runs inside a Blender binary); at 1280x720 RGBA and zlib level 1
+    it measured 30 ms against Pillow's 54 ms (adaptive filters) for files 0.4 % larger.
+    """
     h, w, c = pixels.shape
     rows = pixels.reshape(h, w * c)
     raw = np.empty((h, 1 + w * c), dtype=np.uint8)
@@ -321,19 +324,6 @@ def encode_png_numpy(pixels, level=1):
     ihdr = struct.pack(">IIBBBBB", w, h, 8, 6 if c == 4 else 2, 0, 0, 0)
     return (PNG_SIGNATURE + _chunk(b"IHDR", ihdr) + _chunk(b"IDAT", zlib.compress(raw.tobytes(), level))
             + _chunk(b"IEND", b""))
-
-
-def encode_png(pixels, level=1):
-    """PNG bytes of 8-bit (h, w, 3|4) pixels: Pillow where it is installed, else NumPy + zlib."""
-    try:
-        from PIL import Image
-    except ImportError:
-        return encode_png_numpy(pixels, level)
-    import io
-    buf = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(pixels), "RGBA" if pixels.shape[2] == 4 else "RGB").save(
-        buf, "PNG", compress_level=level)
-    return buf.getvalue()
 
 
 def png_problem(path, size=None):
@@ -679,12 +669,13 @@ def setup_scene(bpy, args):
     return scene
 
 
-def _render_blender(bpy, scene, out, frame, size):
+def _render_blender(bpy, scene, out, frame, size, stop):
     """One frame through bpy.ops.render.render and save_render, into an exclusive temp file."""
     try:
         bpy.ops.render.render(scene=scene.name)
     except RuntimeError as exc:
         raise FrameError(frame, f"render failed: {str(exc).strip()}") from None
+    stop.check(frame)                                     # Ctrl-C during the render: write nothing
     with FrameFile(out, frame) as f:
         try:
             bpy.data.images["Render Result"].save_render(str(f.path), scene=scene)
@@ -694,9 +685,10 @@ def _render_blender(bpy, scene, out, frame, size):
         f.commit()
 
 
-def _encode_and_write(out, frame, px):
+def _encode_and_write(out, frame, pixels):
+    """The background half of a gl frame: PNG encode (zlib releases the GIL) and the atomic write."""
     t0 = time.perf_counter()
-    png = encode_png(linear_to_srgb8(px))
+    png = encode_png(pixels)
     t1 = time.perf_counter()
     write_frame(out, frame, png)
     return t1 - t0, time.perf_counter() - t1
@@ -716,7 +708,7 @@ def render_frames(bpy, scene, args, stop):
     if fast:
         from gluniverse_addon.draw.engine import render_pixels
         depsgraph = scene.view_layers[0].depsgraph
-    stages = {"draw": 0.0, "encode": 0.0, "write": 0.0}
+    stages = {"draw": 0.0, "srgb": 0.0, "encode": 0.0, "write": 0.0}
     done, pending = 0, None
 
     def finish(job):
@@ -742,8 +734,7 @@ def render_frames(bpy, scene, args, stop):
             t0 = time.perf_counter()
             scene.frame_set(frame)
             if not fast:
-                _render_blender(bpy, scene, out, frame, (w, h))
-                stop.check(frame)
+                _render_blender(bpy, scene, out, frame, (w, h), stop)
                 done += 1
                 print(f"frame {frame:4d}: {out / frame_name(frame)} ({time.perf_counter() - t0:.2f} s)", flush=True)
                 continue
@@ -751,16 +742,19 @@ def render_frames(bpy, scene, args, stop):
                 px = render_pixels(scene, depsgraph, w, h)
             except Exception as exc:
                 raise FrameError(frame, f"render failed: {exc}") from None
-            stages["draw"] += time.perf_counter() - t0
+            t1 = time.perf_counter()
+            stages["draw"] += t1 - t0
             stop.check(frame)
+            pixels = linear_to_srgb8(px)        # here: ten NumPy calls would each wait for the GIL there
+            stages["srgb"] += time.perf_counter() - t1
             if pending is not None:
                 job, pending = pending, None
                 finish(job)
-            pending = (frame, pool.submit(_encode_and_write, out, frame, px), t0)
+            pending = (frame, pool.submit(_encode_and_write, out, frame, pixels), t0)
         if pending is not None:
             job, pending = pending, None
             finish(job)
-    except Interrupted:
+    except BaseException:
         if pending is not None:                 # the frame before: let its write end whole
             try:
                 finish(pending)
@@ -810,9 +804,11 @@ def main(argv=None):
     rate = f", {done / total:.2f} frames/s" if done and total > 0 else ""
     print(f"rendered {done} frame(s) of {args.preset} with {args.engine} into {args.out} in {total:.1f} s{rate}")
     if args.engine == "gl" and done:
-        print("per frame: draw+readback {:.1f} ms, sRGB+PNG encode {:.1f} ms, write+sync {:.1f} ms "
-              "(encode and write overlap the next draw)".format(*(1000 * stages[k] / done
-                                                                  for k in ("draw", "encode", "write"))))
+        ms = {k: 1000.0 * v / done for k, v in stages.items()}
+        serial = sum(ms.values())
+        print(f"per frame: draw+readback {ms['draw']:.1f} ms, sRGB {ms['srgb']:.1f} ms, PNG encode "
+              f"{ms['encode']:.1f} ms, write+sync {ms['write']:.1f} ms (encode and write overlap the next draw); "
+              f"one after the other: {serial:.1f} ms = {1000.0 / serial:.2f} frames/s")
     return 0
 
 

@@ -25,9 +25,9 @@ def _pixels(h=37, w=53, c=4, seed=1):
 
 
 @pytest.mark.parametrize("channels", [3, 4])
-def test_numpy_png_writer_decodes_to_the_same_pixels_in_pillow(channels):
+def test_png_writer_decodes_to_the_same_pixels_in_pillow(channels):
     px = _pixels(c=channels)
-    img = Image.open(io.BytesIO(R.encode_png_numpy(px)))
+    img = Image.open(io.BytesIO(R.encode_png(px)))
     img.load()
     assert img.mode == ("RGBA" if channels == 4 else "RGB")
     assert np.array_equal(np.asarray(img), px)
@@ -44,7 +44,7 @@ def test_srgb_conversion_matches_the_iec_formula_and_flips_rows():
     out = R.linear_to_srgb8(px)
     assert out.shape == (2, lin.size, 4) and out.dtype == np.uint8
     assert np.abs(out[1, :, 0].astype(int) - ref).max() <= 1          # float32 vs float64 at ties
-    assert (out[1, :, 0] != ref).mean() < 0.01
+    assert (out[1, :, 0] != ref).mean() < 1e-3                          # only float32 ties
     assert np.all(out[0, :, :3] == 0) and np.all(out[..., 3] == 255)
     nan = np.full((1, 3, 4), np.nan, np.float32)
     assert np.all(R.linear_to_srgb8(nan)[..., :3] == 0)
@@ -56,12 +56,12 @@ def test_png_check_accepts_complete_files_of_the_right_size(tmp_path):
     assert R.png_problem(p) is None
     assert R.png_problem(p, (53, 37)) is None
     assert "not 54x37" in R.png_problem(p, (54, 37))
-    p.write_bytes(R.encode_png_numpy(_pixels(c=3)))
+    p.write_bytes(R.encode_png(_pixels(c=3)))
     assert R.png_problem(p, (53, 37)) is None
 
 
 def test_png_check_rejects_every_truncation_and_any_damage(tmp_path):
-    good = R.encode_png_numpy(_pixels())
+    good = R.encode_png(_pixels())
     p = tmp_path / "frame.png"
     for cut in list(range(0, len(good), 97)) + [len(good) - 1, len(good) - 12]:
         p.write_bytes(good[:cut])
