@@ -159,13 +159,18 @@ def project(points, view, proj, w, h):
     return np.stack([(ndc[:, 0] + 1) / 2 * w - 0.5, (1 - ndc[:, 1]) / 2 * h - 0.5], axis=1), ok
 
 
-def nearest(a, b, chunk=512):
-    """Distance from each point of a (n, 2) to the nearest point of b (m, 2)."""
-    out = np.empty(len(a))
-    for i in range(0, len(a), chunk):
-        d = a[i:i + chunk, None, :] - b[None, :, :]
-        out[i:i + chunk] = np.sqrt((d ** 2).sum(axis=-1).min(axis=1))
-    return out
+def near_mask(points, w, h, radius):
+    """(h, w) mask of the pixel centres within `radius` px of any of the points (n, 2)."""
+    mask = np.zeros((h, w), dtype=bool)
+    base = np.floor(points).astype(int)
+    k = int(math.ceil(radius)) + 1
+    for dy in range(-k, k + 1):
+        for dx in range(-k, k + 1):
+            px, py = base[:, 0] + dx, base[:, 1] + dy
+            ok = (px >= 0) & (px < w) & (py >= 0) & (py < h)
+            close = np.hypot(px - points[:, 0], py - points[:, 1]) <= radius
+            mask[py[ok & close], px[ok & close]] = True
+    return mask
 
 
 @pytest.fixture()
@@ -190,7 +195,7 @@ def test_orbit_line_pixels_follow_the_projected_core_positions(system):
     pos = world_positions(system)
     img = offscreen_frame(w, h, lambda: overlays.draw_overlays(system, pos, view, proj, (w, h),
                                                                encode_srgb=False, for_render=True))
-    lit = np.argwhere(img[..., :3].max(axis=-1) > 0.05)[:, ::-1].astype(float)     # (x, y)
+    lit = img[..., :3].max(axis=-1) > 0.05
     # Independent curve: heliocentric positions from the ephemeris over each period, 20000 dates.
     jd = frame_to_jd(system, system.frame_current)
     curve = []
@@ -199,12 +204,18 @@ def test_orbit_line_pixels_follow_the_projected_core_positions(system):
         xy, ok = project(scale.heliocentric(ephemeris.position(name, dates), "compressed"), view, proj, w, h)
         curve.append(xy[ok])
     curve = np.concatenate(curve)
-    d_lit = nearest(lit, curve)
-    assert len(lit) > 2000
-    assert np.mean(d_lit < 1.5) > 0.995, f"{np.mean(d_lit < 1.5):.4f} of line pixels within 1.5 px of the orbits"
+    assert lit.sum() > 2000
+    on_path = np.mean(near_mask(curve, w, h, 1.5)[lit])
+    assert on_path > 0.995, f"{on_path:.4f} of line pixels within 1.5 px of the orbits"
+    # And the whole path is drawn: a lit pixel within 1 px of (nearly) every projected point.
     inside = curve[(curve[:, 0] > 2) & (curve[:, 0] < w - 3) & (curve[:, 1] > 2) & (curve[:, 1] < h - 3)]
-    d_curve = nearest(inside[::10], lit)
-    assert np.mean(d_curve < 1.0) > 0.99                          # and the whole path is drawn
+    reached = np.zeros(len(inside), dtype=bool)
+    base = np.floor(inside).astype(int)
+    for dy in (-1, 0, 1, 2):
+        for dx in (-1, 0, 1, 2):
+            px, py = base[:, 0] + dx, base[:, 1] + dy
+            reached |= lit[py, px] & (np.hypot(px - inside[:, 0], py - inside[:, 1]) <= 1.0)
+    assert np.mean(reached) > 0.99
 
 
 @pytest.mark.gpu
