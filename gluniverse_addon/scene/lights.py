@@ -172,6 +172,7 @@ def add_sun_lights(b, sun, bodies):
         unlit = tuple(lit["light_color"]) if ob.gl_universe.role == "SUN" and ob.gl_universe.unlit_only else None
         materials.sync_material(ob, lit, unlit_colour=unlit)
     for body in bodies.values():
+        body.visible_glossy = False     # no body mirrored in another (the report has no reflections)
         materials.sync_material(body, lit)
         tree = body.data.materials[0].node_tree
         _add_driver(tree, _node_value(materials.NODE_ATT), _att_expression("1"), _att_variables(b.scene, sun, body))

@@ -155,8 +155,13 @@ def _cycles_surface(nodes, links, out, md_t, emit_t, factor):
     bsdf.inputs["Roughness"].default_value = 1.0
     bsdf.inputs["Specular IOR Level"].default_value = 0.0
     ms = _node(nodes, "ShaderNodeRGB", NODE_MS, (-300, 600))
+    # A microfacet lobe's radiance carries 1/(N.V) that (N.H)^n lacks: the colour takes N.V back out.
+    geo = _node(nodes, "ShaderNodeNewGeometry", "GLU view geometry", (-900, 900))
+    n_dot_v = _math(nodes, links, "MAXIMUM", _math(nodes, links, "DOT_PRODUCT", geo.outputs["Normal"],
+                                                   geo.outputs["Incoming"], vector=True, location=(-600, 900)),
+                    0.0, location=(-300, 900))
     ms_scaled = _math(nodes, links, "SCALE", ms.outputs[0], None, vector=True, location=(0, 600))
-    links.new(factor, ms_scaled.node.inputs["Scale"])
+    links.new(_math(nodes, links, "MULTIPLY", factor, n_dot_v, location=(0, 800)), ms_scaled.node.inputs["Scale"])
     glossy = _node(nodes, "ShaderNodeBsdfGlossy", NODE_GLOSSY, (300, 500))
     glossy.distribution = "BECKMANN"
     links.new(ms_scaled, glossy.inputs["Color"])
@@ -226,8 +231,9 @@ def highlight(specular, shininess):
     """(roughness, colour) of a Beckmann Glossy BSDF standing in for the highlight Ms (N.H)^n.
 
     Blinn-Phong (N.H)^n is close to a Beckmann lobe with alpha^2 = 2/(n+2) (Blender roughness =
-    sqrt(alpha)); under a lamp of irradiance pi*Lc*att the lobe's peak radiance at normal incidence
-    is colour/(4 alpha^2) * Lc*att, so colour = 4 alpha^2 Ms = 8 Ms/(n+2) gives the report's Ms*Lc*att.
+    sqrt(alpha)); under a lamp of irradiance pi*Lc*att the lobe's peak radiance, once its 1/(N.V)
+    is multiplied out in the material, is colour/(4 alpha^2) * Lc*att, so colour = 4 alpha^2 Ms =
+    8 Ms/(n+2) gives the report's Ms*Lc*att.
     """
     if not (math.isfinite(shininess) and shininess >= 0.0):
         raise ValueError(f"shininess: must be a finite number >= 0, got {shininess!r}")

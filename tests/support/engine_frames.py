@@ -38,7 +38,12 @@ def blender_frame(scene, engine, width, height, samples):
     r.resolution_x, r.resolution_y, r.resolution_percentage = width, height, 100
     r.image_settings.file_format = "PNG"
     r.image_settings.color_mode = "RGB"
+    # A one-pixel box filter in both engines, like the GL frame's supersampling (Blender's default
+    # 1.5 px Blackman-Harris spreads a body's edge and terminator over the neighbouring pixels).
+    r.filter_size = 1.0
     if engine == "CYCLES":
+        scene.cycles.pixel_filter_type = "BOX"
+        scene.cycles.filter_width = 1.0
         scene.cycles.device = "CPU"
         scene.cycles.samples = samples
         scene.cycles.use_denoising = False
@@ -87,16 +92,37 @@ def body_labels(scene, width, height, names):
     return labels, discs
 
 
-def compare(gl, other, scene, names, *, min_radius_px=3.0, rel_threshold=0.25):
-    """Per body: (iou, brightness ratio other/gl, lit pixels in gl) over the lit masks.
+def gl_frames(scene, width, height):
+    """(GL frame, GL frame with the Sun's light colour set to 0): the second holds only the terms
+    that do not depend on the light direction (emissive, global and light ambient)."""
+    from .frames import gl_frame
+    g = scene.gl_universe
+    full = gl_frame(scene, width, height)
+    saved = tuple(g.light_color)
+    g.light_color = (0.0, 0.0, 0.0)
+    try:
+        ambient = gl_frame(scene, width, height)
+    finally:
+        g.light_color = saved
+    return full, ambient
 
-    A body's lit mask: pixels at least 1 px inside its visible disc whose linear luminance is above
-    rel_threshold times the 95th percentile of the GL frame's luminance on that disc.
+
+def compare(gl, gl_ambient, other, scene, names, *, min_radius_px=3.0, lit_factor=2.0, floor=1e-3):
+    """Per body: {name: (iou, brightness ratio other/gl, lit pixels in gl)}.
+
+    A body's lit mask: pixels at least 1 px inside its visible disc whose linear luminance exceeds
+    lit_factor times the GL ambient-only luminance there (plus `floor`), i.e. where the Sun's
+    direct light is at least as bright as the ambient terms; the same per-pixel threshold is used
+    for both frames. The ratio compares mean luminance over each frame's own lit mask. Emissive
+    bodies (the Sun) have no lit mask: iou is None and the ratio is over the whole inner disc.
     """
     h, w = gl.shape[:2]
     labels, discs = body_labels(scene, w, h, names)
     ys, xs = np.mgrid[0:h, 0:w] + 0.5
     lum_gl, lum_other = gl[..., :3] @ LUMA, other[..., :3] @ LUMA
+    threshold = lit_factor * (gl_ambient[..., :3] @ LUMA) + floor
+    from gluniverse_addon.scene import body_objects
+    objs = body_objects(scene)
     out = {}
     for i, (name, (cx, cy), r_px) in discs.items():
         if r_px < min_radius_px:
@@ -104,7 +130,9 @@ def compare(gl, other, scene, names, *, min_radius_px=3.0, rel_threshold=0.25):
         core = (labels == i) & ((xs - cx) ** 2 + (ys - cy) ** 2 <= (r_px - 1.0) ** 2)
         if core.sum() < 8:
             continue
-        threshold = rel_threshold * np.percentile(lum_gl[core], 95)
+        if objs[name].gl_universe.role == "SUN":
+            out[name] = (None, float(lum_other[core].mean() / lum_gl[core].mean()), int(core.sum()))
+            continue
         a, b = core & (lum_gl > threshold), core & (lum_other > threshold)
         union = (a | b).sum()
         if union == 0:
