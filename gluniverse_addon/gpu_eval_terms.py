@@ -37,11 +37,15 @@ def _texture(rows, width, height):
 
 
 def table_texture(table):
-    """The ring profile (n, 4) as an n x 1 RGBA32F texture (read with texelFetch)."""
+    """A table as an RGBA32F texture read with texelFetch: the ring profile (n, 4) as n x 1, the
+    atmosphere's optical-depth table (rows, columns, 4) as columns x rows."""
     import gpu
-    t = np.ascontiguousarray(np.asarray(table, dtype=np.float32))
+    t = np.asarray(table, dtype=np.float32)
+    if t.ndim == 2:
+        t = t[None]
+    t = np.ascontiguousarray(t)
     buf = gpu.types.Buffer("FLOAT", t.size, t.ravel())
-    return gpu.types.GPUTexture((t.shape[0], 1), format="RGBA32F", data=buf)
+    return gpu.types.GPUTexture((t.shape[1], t.shape[0]), format="RGBA32F", data=buf)
 
 
 def _evaluate(term, inputs, block, table=None):
@@ -85,7 +89,7 @@ def _run(term, inputs, block, table_tex):
                 for name, tex in zip(("in0", "in1", "in2"), textures):
                     shader.uniform_sampler(name, tex)
                 if table_tex is not None:
-                    shader.uniform_sampler("ring_table", table_tex)
+                    shader.uniform_sampler(TERMS[term][3], table_tex)
                 batch.draw(shader)
             pixels = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
     finally:
@@ -113,11 +117,13 @@ def planet_shadow_on_ring(P, L, block, table):
     return _evaluate("planet_shadow", [P, _rows("L", L, P.shape[0])], block, table)[:, 0]
 
 
-def atmosphere(origin, direction, sun, block):
-    """(n, 3) in-scattered I/F (glu_atmosphere); km, relative to the planet's centre."""
+def atmosphere(origin, direction, sun, block, lut):
+    """(n, 3) in-scattered I/F (glu_atmosphere); km, relative to the planet's centre; lut from
+    core.atmosphere.transmittance_lut()."""
     o = _rows("origin", origin)
     n = o.shape[0]
-    return _evaluate("atmosphere", [o, _rows("direction", direction, n), _rows("sun", sun, n)], block)[:, :3]
+    return _evaluate("atmosphere", [o, _rows("direction", direction, n), _rows("sun", sun, n)], block,
+                     lut)[:, :3]
 
 
 def atmosphere_transmittance(origin, direction, block):

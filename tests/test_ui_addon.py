@@ -260,3 +260,26 @@ def test_build_uses_the_preferences_default_preset(addon, monkeypatch):
     assert not bpy.context.scene.gl_universe_build.is_property_set("preset")
     bpy.ops.glu.build_scene()
     assert bpy.context.window.scene.gl_universe.preset == "geocentric"
+
+
+@pytest.mark.gpu
+def test_find_eclipse_frames_the_umbra(addon, gpu_ready):
+    """glu.find_eclipse builds the scene at NASA's greatest eclipse (2024-04-08 18:18:29 TD, JD
+    2460409.262835) and aims the camera so the frame's centre is in the umbra."""
+    bpy = addon
+    import numpy as np
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene import frame_to_jd
+    assert bpy.ops.glu.find_eclipse(date="2024-03-25T00:00:00Z", kind="solar") == {"FINISHED"}
+    scene = bpy.context.window.scene
+    assert abs(frame_to_jd(scene, 120) - 2460409.262835) * 86400 < 30
+    assert scene.frame_current == 120
+    from gluniverse_addon.draw import shadow_state
+    dg = scene.view_layers[0].depsgraph
+    lum = engine.render_pixels(scene, dg, 160, 90)[..., :3] @ [0.2126, 0.7152, 0.0722]
+    saved, shadow_state.blocks = shadow_state.blocks, (lambda *a, **k: {})
+    try:
+        bare = engine.render_pixels(scene, dg, 160, 90)[..., :3] @ [0.2126, 0.7152, 0.0722]
+    finally:
+        shadow_state.blocks = saved
+    assert bare[45, 80] > 0.3 and lum[45, 80] < 0.25 * bare[45, 80]    # the sunlit centre is in the umbra

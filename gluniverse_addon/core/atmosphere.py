@@ -98,7 +98,7 @@ def columns(r, mu, d, radius, heights):
     s_low = np.clip(-r * mu, 0.0, d)                         # where the ray is lowest
     grade = np.concatenate([[0.0], np.geomspace(1e-6, 1.0, 24)])
     out = np.zeros((r.size, len(heights)))
-    for a, b, toward_a in ((s_low, np.zeros_like(s_low), True), (s_low, d, True)):
+    for a, b in ((s_low, np.zeros_like(s_low)), (s_low, d)):
         span = b - a                                         # signed; panels from the low point outward
         for lo, hi in zip(grade[:-1], grade[1:]):
             u = lo + (hi - lo) * (_GL_X + 1) / 2
@@ -125,10 +125,11 @@ def transmittance_lut(params, size=LUT_SIZE):
     return table.reshape(nr, nm, 4)
 
 
-def pack(params, samples=DEFAULT_SAMPLES, scale=1.0):
+def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE):
     """The GluAtmosphere uniform block (shaders/atmosphere.glsl), float32 (4, 4).
 
-    scale: shading-space units per km (origins passed to the shader are in km after dividing by it)."""
+    scale: shading-space units per km (origins passed to the shader are in km after dividing by it);
+    lut_size: (x_mu, x_r) texels of the table from transmittance_lut()."""
     p = check(params)
     if not (isinstance(samples, (int, np.integer)) and 1 <= samples <= MAX_SAMPLES):
         raise ValueError(f"samples: must be an integer in [1, {MAX_SAMPLES}], got {samples!r}")
@@ -139,4 +140,5 @@ def pack(params, samples=DEFAULT_SAMPLES, scale=1.0):
     block[1, :3], block[1, 3] = p["rayleigh"], samples
     block[2] = (p["mie_scattering"], p["mie_extinction"], p["mie_g"], 0.0)
     block[3, 0] = 1.0 / scale
+    block[3, 1:3] = lut_size
     return block

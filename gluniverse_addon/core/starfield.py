@@ -106,9 +106,11 @@ def v_and_bv(g, bp, rp):
     return g - g_minus_v, np.clip(0.796 * x, -0.4, 2.0)
 
 
-def _nearest(ra, dec, ra0, dec0):
-    u = radec_vectors(ra, dec)
-    return int(np.argmax(u @ radec_vectors(ra0, dec0)))
+def _nearest(ra, dec, ra0, dec0, within_deg=0.1):
+    """Index of the record nearest (ra0, dec0), or None if none lies within `within_deg`."""
+    cos = radec_vectors(ra, dec) @ radec_vectors(ra0, dec0)
+    k = int(np.argmax(cos))
+    return k if cos[k] >= np.cos(np.radians(within_deg)) else None
 
 
 def build(records: np.ndarray) -> dict:
@@ -129,6 +131,8 @@ def build(records: np.ndarray) -> dict:
     pm = np.zeros((len(records), 2))
     for ra0, dec0, pmra, pmdec in HIGH_PM.values():
         k = _nearest(records["ra"], records["dec"], ra0, dec0)
+        if k is None:
+            continue
         # Equatorial east/north unit vectors, moved to the ecliptic; pm components along the ecliptic's.
         ra, dec = np.radians(records["ra"][k]), np.radians(records["dec"][k])
         east = np.array([-np.sin(ra), np.cos(ra), 0.0])

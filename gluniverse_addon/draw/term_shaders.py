@@ -11,16 +11,16 @@ from functools import cache
 from .shader_source import source
 
 MARKER = "/* glu: functions */"
-# term: (file, struct, uniform-block instance name, needs the ring table, define)
+# term: (file, struct, uniform-block instance name, table sampler or None, define)
 TERMS = {
-    "rings_shade": ("rings.glsl", "GluRings", "u_rings", True, "GLU_TERM_RINGS_SHADE"),
-    "ring_shadow": ("rings.glsl", "GluRings", "u_rings", True, "GLU_TERM_RING_SHADOW"),
-    "planet_shadow": ("rings.glsl", "GluRings", "u_rings", True, "GLU_TERM_PLANET_SHADOW"),
-    "atmosphere": ("atmosphere.glsl", "GluAtmosphere", "u_atmosphere", False, "GLU_TERM_ATMOSPHERE"),
-    "atmosphere_transmittance": ("atmosphere.glsl", "GluAtmosphere", "u_atmosphere", False,
+    "rings_shade": ("rings.glsl", "GluRings", "u_rings", "ring_table", "GLU_TERM_RINGS_SHADE"),
+    "ring_shadow": ("rings.glsl", "GluRings", "u_rings", "ring_table", "GLU_TERM_RING_SHADOW"),
+    "planet_shadow": ("rings.glsl", "GluRings", "u_rings", "ring_table", "GLU_TERM_PLANET_SHADOW"),
+    "atmosphere": ("atmosphere.glsl", "GluAtmosphere", "u_atmosphere", "atm_lut", "GLU_TERM_ATMOSPHERE"),
+    "atmosphere_transmittance": ("atmosphere.glsl", "GluAtmosphere", "u_atmosphere", None,
                                  "GLU_TERM_ATMOSPHERE_TRANSMITTANCE"),
-    "limb": ("limb.glsl", "GluLimb", "u_limb", False, "GLU_TERM_LIMB"),
-    "glare": ("limb.glsl", "GluLimb", "u_limb", False, "GLU_TERM_GLARE"),
+    "limb": ("limb.glsl", "GluLimb", "u_limb", None, "GLU_TERM_LIMB"),
+    "glare": ("limb.glsl", "GluLimb", "u_limb", None, "GLU_TERM_GLARE"),
 }
 
 
@@ -55,7 +55,7 @@ def eval_shader(term):
     for slot, name in enumerate(("in0", "in1", "in2")):
         info.sampler(slot, "FLOAT_2D", name)
     if table:
-        info.sampler(3, "FLOAT_2D", "ring_table")
+        info.sampler(3, "FLOAT_2D", table)
     info.vertex_in(0, "VEC2", "pos")
     info.fragment_out(0, "VEC4", "fragColor")
     info.vertex_source(source("eval_vert.glsl"))

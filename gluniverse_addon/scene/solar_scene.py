@@ -31,8 +31,9 @@ def build(b):
         axis = b.obj(f"{name} Axis", parent=system, role="AXIS", body=name)
         # Axis empty: the pole and node at the epoch; the body spins W about its z from there.
         w = rotation.elements(name, o["jd_tdb"])[2][0]
-        # The Earth from UT1 with precession-nutation (core.earth): the IAU formula in TDB days is
-        # Delta-T (0.29 deg, 32 km at the equator) off, which would misplace eclipse shadows.
+        # The Earth from UT1 with IAU 2006/2000A precession-nutation (core.earth): the IAU formula in
+        # TDB days puts the ground 9 km off in 2024 (docs/core.md), so the texture would not sit
+        # under the eclipse shadow computed from true geometry.
         axes = earth.orientation(o["jd_tdb"]) if name == "Earth" else rotation.orientation(name, o["jd_tdb"])
         tilt = axes @ rz(-math.radians(w))
         axis.rotation_euler = Matrix(tilt.tolist()).to_euler("XYZ")

@@ -5,28 +5,29 @@ struct GluAtmosphere {
   vec4 radii;    /* x: planet radius, y: top of the shell, z: Rayleigh scale height, w: Mie scale height */
   vec4 rayleigh; /* rgb: Rayleigh scattering (1/km); w: march samples */
   vec4 mie;      /* x: Mie scattering, y: Mie extinction (1/km), z: asymmetry g */
-  vec4 scale;    /* x: km per shading-space unit (for callers converting positions) */
+  vec4 scale;    /* x: km per shading-space unit (for callers converting positions); y, z: LUT texels (x_mu, x_r) */
 };
 /* glu: functions */
 
-/* Schueler's Chapman approximation for a ray going up (mu >= 0). */
-float glu_atm_chapman_up(float X, float mu)
+/* Column densities (Rayleigh, Mie) from radius r toward cos(zenith) mu to the top of the shell, from
+ * the table core/atmosphere.py builds once (Bruneton 2017's coordinates; bilinear between texel
+ * centres, clamped at the edges).  The caller excludes rays that meet the ground. */
+vec2 glu_atm_columns(sampler2D lut, float r, float mu, GluAtmosphere atm)
 {
-  float c = sqrt(1.5707963 * X);
-  return c / ((c - 1.0) * mu + 1.0);
-}
-
-/* Column density (km times the ground density) of an exponential layer of scale height H above
- * radius R, from radius r toward cos(zenith) = mu, to infinity.  The caller excludes rays that
- * hit the planet.  The density factors are folded into the exponentials so nothing overflows. */
-float glu_atm_column(float r, float mu, float R, float H)
-{
-  if (mu >= 0.0) {
-    return H * exp((R - r) / H) * glu_atm_chapman_up(r / H, mu);
-  }
-  float rt = r * sqrt(max(0.0, 1.0 - mu * mu));    /* radius of the ray's lowest point */
-  return H * (2.0 * exp((R - rt) / H) * glu_atm_chapman_up(rt / H, 0.0) -
-              exp((R - r) / H) * glu_atm_chapman_up(r / H, -mu));
+  float R = atm.radii.x, top = atm.radii.y;
+  float H = sqrt((top - R) * (top + R));
+  float rho = sqrt(max(0.0, (r - R) * (r + R)));
+  float d = max(0.0, -r * mu + sqrt(max(0.0, top * top - r * r * (1.0 - mu * mu))));
+  float d_min = top - r, d_max = rho + H;
+  float x_mu = (d - d_min) / max(d_max - d_min, 1e-30);
+  vec2 n = atm.scale.yz;
+  vec2 x = clamp(vec2(x_mu, rho / H) * n - 0.5, vec2(0.0), n - 1.0);
+  vec2 i0 = floor(x);
+  vec2 i1 = min(i0 + 1.0, n - 1.0);
+  vec2 f = x - i0;
+  vec2 a = mix(texelFetch(lut, ivec2(i0), 0).xy, texelFetch(lut, ivec2(i1.x, i0.y), 0).xy, f.x);
+  vec2 b = mix(texelFetch(lut, ivec2(i0.x, i1.y), 0).xy, texelFetch(lut, ivec2(i1), 0).xy, f.x);
+  return mix(a, b, f.y);
 }
 
 /* Both roots of |o + t d| = R for unit d (stable forms); false when the line misses. */
@@ -49,8 +50,8 @@ bool glu_atm_sphere(vec3 o, vec3 d, float R, out float t0, out float t1)
 }
 
 /* In-scattered I/F (rgb) along the ray o + t d, t > 0 (o: eye relative to the planet's centre, km;
- * d, sun: unit).  The ray stops at the ground.  Midpoint march, Chapman optical depth to the Sun. */
-vec3 glu_atmosphere(vec3 o, vec3 d, vec3 sun, GluAtmosphere atm)
+ * d, sun: unit).  The ray stops at the ground.  Midpoint march, optical depth to the Sun from the table. */
+vec3 glu_atmosphere(sampler2D lut, vec3 o, vec3 d, vec3 sun, GluAtmosphere atm)
 {
   float R = atm.radii.x;
   float top = atm.radii.y;
@@ -93,7 +94,8 @@ vec3 glu_atmosphere(vec3 o, vec3 d, vec3 sun, GluAtmosphere atm)
     if (mu < 0.0 && r * r * (1.0 - mu * mu) < R * R) {
       continue;                                                     /* the planet hides the Sun */
     }
-    vec3 tau_sun = bR * glu_atm_column(r, mu, R, HR) + bMe * glu_atm_column(r, mu, R, HM);
+    vec2 col = glu_atm_columns(lut, r, mu, atm);
+    vec3 tau_sun = bR * col.x + bMe * col.y;
     sum += (bR * rhoR * pR + bMs * rhoM * pM) * exp(-(tau_here + tau_sun)) * step;
   }
   return 3.14159265 * sum;

@@ -14,7 +14,7 @@ void main()
 #elif defined(GLU_TERM_PLANET_SHADOW)
   result = vec4(glu_planet_shadow_on_ring(a.xyz, b.xyz, u_rings), 0.0, 0.0, 0.0);
 #elif defined(GLU_TERM_ATMOSPHERE)
-  result = vec4(glu_atmosphere(a.xyz, b.xyz, c.xyz, u_atmosphere), 0.0);
+  result = vec4(glu_atmosphere(atm_lut, a.xyz, b.xyz, c.xyz, u_atmosphere), 0.0);
 #elif defined(GLU_TERM_ATMOSPHERE_TRANSMITTANCE)
   result = vec4(glu_atmosphere_transmittance(a.xyz, b.xyz, u_atmosphere), 0.0);
 #elif defined(GLU_TERM_LIMB)

@@ -135,6 +135,33 @@ class GLU_OT_jump_to_date(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class GLU_OT_find_eclipse(bpy.types.Operator):
+    """Build the solar system at the greatest eclipse nearest the date and aim the camera at the shadow"""
+    bl_idname = ids.FIND_ECLIPSE
+    bl_label = "Find Eclipse"
+    bl_options = {"REGISTER", "UNDO"}
+
+    date: StringProperty(name="Near (UTC)", description="ISO 8601; the panel's date when empty")
+    kind: EnumProperty(name="Kind", items=[("solar", "Solar", "The Moon's shadow on the Earth"),
+                                           ("lunar", "Lunar", "The Earth's shadow on the Moon")])
+
+    def execute(self, context):
+        from ..scene import eclipse_view
+        settings = context.scene.gl_universe_build
+        try:
+            eclipse, when = eclipse_view.eclipse_date(self.date or settings.date, self.kind)
+            options = {k: v for k, v in settings.options().items() if k in ("textures", "tolerance_px")}
+            built = scene_build.build_scene("solar_system", date=when, days_per_frame=1 / 1440, frame_start=1,
+                                            frame_end=240, epoch_frame=120, **options)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        eclipse_view.aim(built, eclipse)
+        _switch_window(context, built)
+        self.report({"INFO"}, f"Greatest {self.kind} eclipse: {when} (frame 120, one minute per frame)")
+        return {"FINISHED"}
+
+
 class GLU_OT_date_now(bpy.types.Operator):
     """Set the build date to the current time (UTC)"""
     bl_idname = ids.DATE_NOW
@@ -198,5 +225,5 @@ class GLU_OT_render_animation(bpy.types.Operator):
 
 
 CLASSES = (GLU_OT_build_scene, GLU_OT_toggle_scene, GLU_OT_focus_body, GLU_OT_jump_to_date,
-           GLU_OT_date_now, GLU_OT_reset_material, GLU_OT_toggle_viewport, GLU_OT_render_animation)
+           GLU_OT_find_eclipse, GLU_OT_date_now, GLU_OT_reset_material, GLU_OT_toggle_viewport, GLU_OT_render_animation)
 register, unregister = bpy.utils.register_classes_factory(CLASSES)

@@ -43,6 +43,13 @@ class GLU_PT_main(_Panel, bpy.types.Panel):
         g = getattr(context.scene, "gl_universe", None)
         if g is not None and g.preset == "solar_system":
             self.layout.operator(ids.JUMP_TO_DATE, icon="NEXT_KEYFRAME")
+        row = self.layout.row(align=True)
+        row.operator(ids.FIND_ECLIPSE, text="Solar Eclipse", icon="LIGHT_SUN").kind = "solar"
+        row.operator(ids.FIND_ECLIPSE, text="Lunar Eclipse", icon="SHADING_RENDERED").kind = "lunar"
+        from ..core import precise
+        if not precise.available():
+            self.layout.label(text="Precise ephemeris (DE421) not installed: eclipses use the compact model (~20 km)",
+                              icon="INFO")
 
 
 class GLU_PT_lighting(_Panel, bpy.types.Panel):
