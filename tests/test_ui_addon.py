@@ -267,7 +267,6 @@ def test_find_eclipse_frames_the_umbra(addon, gpu_ready):
     """glu.find_eclipse builds the scene at NASA's greatest eclipse (2024-04-08 18:18:29 TD, JD
     2460409.262835) and aims the camera so the frame's centre is in the umbra."""
     bpy = addon
-    import numpy as np
     from gluniverse_addon.draw import engine
     from gluniverse_addon.scene import frame_to_jd
     assert bpy.ops.glu.find_eclipse(date="2024-03-25T00:00:00Z", kind="solar") == {"FINISHED"}
