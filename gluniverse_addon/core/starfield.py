@@ -129,9 +129,11 @@ def build(records: np.ndarray) -> dict:
     eq = radec_vectors(records["ra"], records["dec"])
     ecl = equatorial_to_ecliptic(eq)
     pm = np.zeros((len(records), 2))
-    for ra0, dec0, pmra, pmdec in HIGH_PM.values():
+    table = np.array(list(HIGH_PM.values()))
+    for i, (ra0, dec0, pmra, pmdec) in enumerate(table):
         k = _nearest(records["ra"], records["dec"], ra0, dec0)
-        if k is None:
+        # Only a mutual match: a close pair (61 Cyg A, B) must not hand one star both motions.
+        if k is None or _nearest(table[:, 0], table[:, 1], records["ra"][k], records["dec"][k]) != i:
             continue
         # Equatorial east/north unit vectors, moved to the ecliptic; pm components along the ecliptic's.
         ra, dec = np.radians(records["ra"][k]), np.radians(records["dec"][k])
