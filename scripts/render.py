@@ -284,12 +284,34 @@ def check_gpu(args):
 
 # ---------------------------------------------------------------- PNG bytes
 
-def linear_to_srgb8(px):
+def blender_dither(width, height, intensity):
+    """Blender's float-to-byte dither for a width x height frame, in 8-bit levels, rows top-down,
+    shape (h, w, 1); None when intensity is 0.
+
+    What imbuf adds before rounding (float_to_byte_dither_v4): a triangle-distributed value in
+    [-1, 1) from the iqint3 hash of the integer pixel position (Jarzynski & Olano, "Hash Functions
+    for GPU Rendering", JCGT 9(3), 2020), times 0.0033 times scene.render.dither_intensity.
+    Checked against save_render in tests/test_render_cli_pixels.py.
+    """
+    if not intensity:
+        return None
+    y, x = np.mgrid[0:height, 0:width].astype(np.uint32)          # y = 0 is the bottom row in imbuf
+    k = np.uint32(1103515245)
+    with np.errstate(over="ignore"):
+        qx = k * ((x >> np.uint32(1)) ^ y)
+        qy = k * ((y >> np.uint32(1)) ^ x)
+        n = k * (qx ^ (qy >> np.uint32(3)))
+    v = n.astype(np.float32) * np.float32(2.0 / 4294967295.0) - np.float32(1.0)
+    tri = np.sign(v) * (np.float32(1.0) - np.sqrt(np.float32(1.0) - np.abs(v)))
+    return (tri[::-1] * np.float32(0.0033 * 255.0 * intensity))[..., None].astype(np.float32)
+
+
+def linear_to_srgb8(px, dither=None):
     """Linear float RGBA (h, w, 4), row 0 at the bottom -> 8-bit sRGB (h, w, 4), row 0 at the top.
 
     The piecewise sRGB curve (IEC 61966-2-1) that Blender's Standard view transform applies,
-    clamped to [0, 1] (NaN -> 0) and rounded half up like Blender's float-to-byte conversion, with
-    no dither; alpha stays linear.  float32 throughout (about 2 ms per megapixel-channel pass).
+    clamped to [0, 1] (NaN -> 0), plus `dither` (blender_dither()) on RGB, rounded half up and
+    clamped like Blender's float-to-byte conversion; alpha stays linear.  float32 throughout.
     """
     x = np.fmax(px[::-1], np.float32(0.0))          # fmax maps NaN to 0
     np.minimum(x, np.float32(1.0), out=x)
@@ -301,6 +323,9 @@ def linear_to_srgb8(px):
     x *= np.float32(12.92 * 255.0)
     x += np.float32(0.5)
     np.copyto(enc, x, where=low)
+    if dither is not None:
+        enc[..., :3] += dither
+        np.clip(enc, np.float32(0.0), np.float32(255.5), out=enc)
     enc[..., 3] = alpha
     return enc.astype(np.uint8)                     # truncation: floor(255 v + 0.5)
 
@@ -708,6 +733,7 @@ def render_frames(bpy, scene, args, stop):
     if fast:
         from gluniverse_addon.draw.engine import render_pixels
         depsgraph = scene.view_layers[0].depsgraph
+        dither = blender_dither(w, h, scene.render.dither_intensity)
     stages = {"draw": 0.0, "srgb": 0.0, "encode": 0.0, "write": 0.0}
     done, pending = 0, None
 
@@ -745,7 +771,7 @@ def render_frames(bpy, scene, args, stop):
             t1 = time.perf_counter()
             stages["draw"] += t1 - t0
             stop.check(frame)
-            pixels = linear_to_srgb8(px)        # here: ten NumPy calls would each wait for the GIL there
+            pixels = linear_to_srgb8(px, dither)        # here: ten NumPy calls would each wait for the GIL there
             stages["srgb"] += time.perf_counter() - t1
             if pending is not None:
                 job, pending = pending, None

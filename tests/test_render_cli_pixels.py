@@ -1,5 +1,6 @@
 """scripts/render.py pixels: a render of part of a range equals that part of the whole range,
-and the gl fast path writes what Blender's own save_render writes (within one 8-bit level)."""
+and the gl fast path writes what Blender's own save_render writes, dither included (within one
+8-bit level, on fewer than 0.5 % of the values)."""
 import json
 import subprocess
 import sys
@@ -77,8 +78,9 @@ COMPARE = textwrap.dedent("""
     report = []
     for frame in args.frames:
         scene.frame_set(frame)
-        mine = R.linear_to_srgb8(render_pixels(scene, depsgraph, w, h)).astype(int)
+        px = render_pixels(scene, depsgraph, w, h)
         for dither in (0.0, 1.0):
+            mine = R.linear_to_srgb8(px, R.blender_dither(w, h, dither)).astype(int)
             scene.render.dither_intensity = dither
             bpy.ops.render.render(scene=scene.name)
             path = f"{sys.argv[2]}/blender_{frame}_{dither}.png"
@@ -106,8 +108,7 @@ def test_gl_fast_path_bytes_match_blenders_save_render(tmp_path, preset, camera)
     for row in report:
         assert row["lit"] > 500, row                       # a real picture, not a black frame
         assert row["max"] <= 1, row                        # within one level, dither or not
-        if row["dither"] == 0.0:
-            assert row["share"] < 0.01, row                # without dither: the same bytes almost everywhere
+        assert row["share"] < 0.005, row                   # the same bytes almost everywhere (0.1 % seen)
 
 
 SKY = textwrap.dedent("""
