@@ -165,3 +165,15 @@ def test_stale_temporary_frames_of_dead_runs_are_removed_and_nothing_else(tmp_pa
     names[link.name] = True                                          # links are never touched
     assert R.remove_stale_temps(tmp_path) == 2
     assert {p.name for p in tmp_path.iterdir()} == {n for n, keep in names.items() if keep}
+
+
+def test_dither_is_blenders_triangle_noise_of_under_one_level():
+    assert R.blender_dither(8, 4, 0.0) is None
+    d = R.blender_dither(640, 360, 1.0)[..., 0]
+    top = 0.0033 * 255
+    assert d.shape == (360, 640) and np.abs(d).max() <= top
+    assert abs(d.mean()) < 0.01 * top
+    assert abs(np.mean(np.abs(d) < top / 2) - 0.75) < 0.01     # triangle pdf: P(|t| < 1/2) = 3/4
+    assert np.array_equal(d, R.blender_dither(640, 360, 1.0)[..., 0])   # a fixed pattern per pixel
+    assert np.allclose(R.blender_dither(640, 360, 0.5)[..., 0], d / 2)
+    assert np.array_equal(R.blender_dither(640, 360, 1.0)[-1], R.blender_dither(640, 1, 1.0)[0])  # y from the bottom
