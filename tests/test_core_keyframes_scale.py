@@ -155,9 +155,13 @@ def test_time_scales_that_cannot_be_keyed_name_days_per_frame():
             keyframes.plan_hermite(traj, 1.0, 250.0, 1e-3, anchor_frame=1.0, period_frames=period)
     with pytest.raises(ValueError, match="days_per_frame"):                  # 1e-4 frames per orbit
         keyframes.plan_hermite(Recorder(1e-4), 1.0, 2.0, 1e-3, anchor_frame=1.0, period_frames=1e-4)
-    frozen = lambda t: np.tile([1.0, 2.0, 3.0], (np.size(t), 1))   # noqa: E731  jd + 1e-300 f == jd
-    with pytest.raises(ValueError, match="days_per_frame"):
-        keyframes.plan_hermite(frozen, 1.0, 250.0, 1e-3, anchor_frame=1.0, period_frames=1e302)
+    for dpf in (1e-300, 0.0, np.inf, 1e308):                                # jd + dpf == jd, or overflow
+        with pytest.raises(ValueError, match="days_per_frame"):
+            keyframes.check_time_scale(dpf, 2460409.26, frames=250)
+    keyframes.check_time_scale(1e-8, 2460409.26, frames=250)                 # 1 ms per frame is fine
+    frozen = lambda t: np.tile([1.0, 2.0, 3.0], (np.size(t), 1))   # noqa: E731  a focus body: at rest
+    still = keyframes.plan_hermite(frozen, 1.0, 250.0, 1e-3, anchor_frame=1.0, period_frames=1e302)
+    assert still.count <= 3 and still.max_error == 0.0
     with pytest.raises(ValueError, match="days_per_frame"):
         keyframes.linear_cycle(1.0, np.inf, 0.0, 1.0)
     slow = keyframes.plan_hermite(circle(1.0, 1e302), 1.0, 250.0, 1e-3, anchor_frame=1.0, period_frames=1e302)

@@ -407,13 +407,14 @@ class _Step:
     target: float
 
 
-def _check_clock(trajectory, anchor, period_frames):
-    if period_frames is None:
-        return
-    probe = np.asarray(trajectory(np.array([anchor, anchor + period_frames / 4, anchor + period_frames / 2])))
-    if np.all(probe == probe[0]):
-        raise ValueError(f"days_per_frame: the clock does not advance (the position is identical a quarter "
-                         f"and a half period of {period_frames:g} frames from the anchor)")
+def check_time_scale(days_per_frame, jd, frames=1.0):
+    """Refuse a frame -> date mapping that cannot animate: one frame must advance the float64 date
+    `jd` (underflow: jd + days_per_frame == jd) and `frames` frames must stay finite (overflow)."""
+    d = float(days_per_frame)
+    if not (math.isfinite(d) and d > 0) or jd + d == jd or not math.isfinite(d * max(1.0, abs(frames))):
+        raise ValueError(f"days_per_frame: {days_per_frame!r} does not advance the date {jd} by a representable "
+                         f"step per frame (float64 resolution {math.ulp(jd):.2g} days) or overflows over "
+                         f"{frames:g} frames")
 
 
 def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, period_frames):
@@ -513,7 +514,6 @@ def estimate_keys(trajectory, frame_start, frame_end, budget, *, anchor_frame, p
     """Keys per channel that plan_hermite will write (the same step rule, no dense check);
     raises the same ValueErrors.  Costs a few hundred trajectory samples."""
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
-    _check_clock(trajectory, anchor_frame, period_frames)
     return _estimate(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity)
 
 
@@ -535,7 +535,6 @@ def plan_hermite(trajectory, frame_start, frame_end, budget, *, anchor_frame, pe
     max_error may exceed budget only at the float32 floor of the values (reported, not hidden).
     """
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
-    _check_clock(trajectory, anchor_frame, period_frames)
     return _plan_hermite(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity)
 
 
@@ -603,7 +602,6 @@ def plan_hermite_channels(trajectory, frame_start, frame_end, budget, *, anchor_
     A nearly flat orbit's z needs far fewer keys than its x and y; the budget is split so the
     sum of squared group errors stays within budget^2 (see _group_budgets)."""
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
-    _check_clock(trajectory, anchor_frame, period_frames)
     budgets = _group_budgets(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, groups)
     parts = []
     for g, b in zip(groups, budgets):
@@ -619,7 +617,6 @@ def estimate_channels(trajectory, frame_start, frame_end, budget, *, anchor_fram
                       velocity=None, groups=GROUPS) -> int:
     """Key values (keys x channels) plan_hermite_channels will write; the same ValueErrors, no dense check."""
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
-    _check_clock(trajectory, anchor_frame, period_frames)
     budgets = _group_budgets(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, groups)
     total = 0
     for g, b in zip(groups, budgets):
