@@ -73,3 +73,43 @@ def test_the_earths_shadow_darkens_the_moon_in_a_lunar_eclipse(gpu_ready):
     disc = bare_lum > 0.2
     assert disc.sum() > 500
     assert np.median(lum[disc] / bare_lum[disc]) < 0.25
+
+
+def test_eclipse_frame_matches_the_ray_traced_reference(gpu_ready, monkeypatch):
+    """True scale at the 2024 greatest eclipse, a close-up of the umbra: the GL frame (shadow from
+    shadows.glsl at each fragment) against the exact ray tracer (analytic ellipsoids, the float64
+    reference's overlap at each hit point), both on the same geometric positions (no light-time, the
+    compact ephemeris), flat textures: interior pixels within 1 sRGB level."""
+    import functools
+    from gluniverse_addon.core import shadows
+    from gluniverse_addon.draw import engine, frame_state
+    from gluniverse_addon.draw.scene_draw import light_dict, material_dict
+    from gluniverse_addon.scene import body_objects, build_scene
+    from glsl_reference import raytrace
+    from support.frames import camera, interior, levels
+    monkeypatch.setattr(shadows, "shadow_block", functools.partial(shadows.shadow_block, model="kepler_rates",
+                                                                    light_time=False))
+    scene = build_scene("solar_system", date=GREATEST_2024_UTC, textures=False, frame_end=3, scale="true",
+                        focus="Earth", segments=256, rings=128)
+    _, _, _ = frames(scene, "Earth", surface(*POINT_2024), 0.6)
+    dg = scene.view_layers[0].depsgraph
+    gl = levels(engine.render_pixels(scene, dg, W, H)[..., :3].astype(np.float64))
+    objs = {n: o for n, o in body_objects(scene).items() if n != "Stars"}
+    worlds = {n: np.array(w, dtype=np.float64)                # either backend -> rows (4, 4)
+              for n, w in frame_state.world_matrices(scene, dg, objs, scene.frame_current).items()}
+    bodies = [dict(world=worlds[n], radii=tuple(o.gl_universe.radii), material=material_dict(o),
+                   albedo=tuple(o.gl_universe.flat_color), unlit=False,
+                   shadow_radius=None if n == "Sun" else shadows.sphere_radius(n) / 1000.0)
+              for n, o in objs.items()]
+    sun = worlds["Sun"][:3, 3]
+    view, proj = camera(scene, dg, W, H)
+    g = scene.gl_universe
+    sunlight = np.zeros((H, W))
+    ref, index = raytrace.render(W, H, view, proj, bodies, light=light_dict(scene, sun),
+                                 global_ambient=tuple(g.global_ambient), model=g.shading_model,
+                                 sun_radius=695.7, sunlight_out=sunlight)
+    earth = [n for n in objs].index("Earth")
+    ok = interior(index) & (index == earth)
+    assert ok.sum() > 0.5 * W * H and sunlight[ok].min() < 0.05           # the umbra is in view
+    diff = np.abs(gl - levels(ref)).max(axis=-1)[ok]
+    assert np.mean(diff <= 1) >= 0.995, f"{100 * np.mean(diff <= 1):.2f} % within 1 level, worst {diff.max()}"
