@@ -1,10 +1,12 @@
 """Speed against error, measured on this machine: one command, one report.
 
-    python scripts/bench.py            # full run, writes docs/benchmarks.md + docs/bench_*.png
-    python scripts/bench.py --quick    # under two minutes on 2 cores (CI runs it as a smoke test)
+    python scripts/bench.py --write-docs          # full run: docs/benchmarks.md, docs/bench_*.png, README numbers
+    python scripts/bench.py --quick               # a few minutes on 2 cores, into a scratch directory
+    python scripts/bench.py --quick --out DIR     # the smoke test's form
 
 Every benchmark is a ratio against a baseline measured in the same run, the median of several
-repetitions.  The README's numbers block is rewritten from the same results.
+repetitions.  Only a full run with --write-docs rewrites the README's numbers block (between
+<!-- bench:start --> and <!-- bench:end -->); nothing touches docs/ without --write-docs.
 """
 from __future__ import annotations
 
@@ -12,8 +14,10 @@ import argparse
 import datetime
 import os
 import platform
+import shutil
 import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -59,7 +63,7 @@ class Report:
 def bench_lighting(rep, quick, plot):
     from glsl_reference import colour, lighting as ref
     from gluniverse_addon import gpu_eval
-    from lighting_cases import GLOBAL_AMBIENT, border_allowance, light, material, random_samples, tolerance
+    from support.lighting_cases import GLOBAL_AMBIENT, border_allowance, light, material, random_samples, tolerance
     n = 100_000 if quick else 1_000_000
     repeat = 3 if quick else 5
     rows, series = [], {}
@@ -170,7 +174,7 @@ def bench_kepler(rep, quick, plot):
 # ----------------------------------------------------------------------------- positions
 
 def bench_positions(rep, quick, plot):
-    import de421
+    from support import de421
     from gluniverse_addon.core import ephemeris
     jd = np.linspace(de421.DE421_RANGE[0], de421.DE421_RANGE[1], 1500 if quick else 5479)
 
@@ -232,49 +236,175 @@ def _insert_loop(plans):
     return bpy
 
 
-def bench_keyframes(rep, quick, plot):
-    import bpy
-    from gluniverse_addon.scene import build_scene, fcurves
-    from gluniverse_addon.core import keyframes
+def _one_orbit(e, period=100.0):
     from gluniverse_addon.core.kepler import solve
-    rows = []
-    curves = {}
-    for e in (0.2056, 0.967):
-        n = 2 * np.pi / 100.0
+    n = 2 * np.pi / period
 
-        def f(t):
-            E = solve(n * np.asarray(t) + 0.3, e)
-            return np.stack([np.cos(E) - e, np.sqrt(1 - e * e) * np.sin(E), 0 * E], axis=-1)
-        for budget in (1e-2, 1e-3, 1e-4):
+    def f(t):
+        E = solve(n * np.asarray(t) + 0.3, e)
+        return np.stack([np.cos(E) - e, np.sqrt(1 - e * e) * np.sin(E), 0 * E], axis=-1)
+    return f, n
+
+
+def bench_keys_per_orbit(rep, quick, plot):
+    from gluniverse_addon.core import keyframes
+    rows, curves = [], {}
+    for e in (0.0167, 0.2056, 0.967):
+        f, n = _one_orbit(e)
+        for budget in ((1e-2, 1e-4) if quick else (1e-2, 1e-3, 1e-4, 1e-5)):
             uniform = keyframes.plan(f, 0.0, 100.0, budget)
             in_e = keyframes.plan(f, 0.0, 100.0, budget, eccentricity=e, mean_anomaly0=0.3, rate=n)
-            rows.append((f"{e}", f"{budget:g}", uniform.count - 1, in_e.count - 1, f"{uniform.count / in_e.count:.1f}x",
-                         f"{in_e.max_error:.1e}"))
-            curves.setdefault(e, []).append((in_e.count - 1, uniform.count - 1, budget))
+            herm = keyframes.plan_hermite(f, 0.0, 100.0, budget, anchor_frame=0.0, period_frames=100.0)
+            per_orbit = 100.0 / herm.step
+            rows.append((f"{e}", f"{budget:g}", uniform.count - 1, in_e.count - 1, f"{per_orbit:.1f}",
+                         f"{min(uniform.count, in_e.count) / per_orbit:.1f}x", f"{in_e.max_error / budget:.2f}",
+                         f"{herm.max_error / budget:.2f}"))
+            curves.setdefault(e, []).append((budget, in_e.count - 1, uniform.count - 1, per_orbit))
     rep.table("Keyframes: keys per orbit against the error budget",
-              "One orbit (semi-major axis 1); LINEAR keys uniform in time against keys uniform in eccentric "
-              "anomaly (the planner), each grown until dense resampling meets the budget.",
-              ["e", "budget (x a)", "keys, uniform in time", "keys, uniform in E", "saving", "error reached"], rows,
-              "keys uniform in E: the same budget with fewer keys, most at high eccentricity; LINEAR because "
-              "Blender evaluates it exactly as the planner does, so the reported error is the error on screen.")
-    frames = 1000 if quick else 10_000
-    t_build = median_time(lambda: build_scene("solar_system", frame_end=frames, textures=False), 3)
-    scene = build_scene("solar_system", frame_end=frames, textures=False)
+              "One orbit (semi-major axis 1). LINEAR: keys uniform in time, or uniform in eccentric anomaly E "
+              "(the previous planner), grown until dense resampling meets the budget. Hermite: Bezier keys with "
+              "FREE handles at a third of the interval and slopes from the velocity, on a grid anchored at the "
+              "epoch with a spacing chosen from one period (range-independent), planned against Blender's own "
+              "F-curve evaluation (float32 storage, its root solver), so the error is the error on screen.",
+              ["e", "budget (x a)", "LINEAR, uniform in t", "LINEAR, uniform in E", "Hermite keys per orbit",
+               "fewer keys", "LINEAR error / budget", "Hermite error / budget"], rows,
+              "Hermite keys: the error falls as h^4 instead of h^2, so a circle needs ~2 pi (r / 384 B)^(1/4) keys "
+              "per orbit (24 at 1.2e-5 r against 635 LINEAR); at e = 0.967 the uniform-in-time Hermite grid "
+              "crowds no keys at perihelion and loses its advantage over LINEAR keys uniform in E - no body of "
+              "the solar_system preset has e > 0.25.")
+    if plot:
+        ax = rep.figure("bench_keyframes.png", "budget (fraction of a)", "keys per orbit")
+        for e, pts in curves.items():
+            b = [p[0] for p in pts]
+            ax.loglog(b, [p[1] for p in pts], "o--", label=f"LINEAR in E, e={e}")
+            ax.loglog(b, [p[3] for p in pts], "s-", label=f"Hermite, e={e}")
+        ax.legend(fontsize=6)
+
+
+def _solar_trajectories(frames):
+    """(options, [(name, trajectory, period_frames)]) of the solar_system preset's animated bodies."""
+    from gluniverse_addon.core import bodies, positions
+    from gluniverse_addon.scene import solar_scene
+    from gluniverse_addon.scene.options import validate
+    o = validate("solar_system", dict(frame_end=frames, textures=False))
+    out = []
+    for name in bodies.BODY_NAMES:
+        if name == "Sun":
+            continue
+        out.append((name, solar_scene.trajectory(o, name), positions.period_days(name) / o["days_per_frame"]))
+    return o, out
+
+
+def _evaluate_written(obj_curves, frames):
+    return np.array([[fc.evaluate(float(f)) for fc in obj_curves] for f in frames], dtype=np.float64)
+
+
+def bench_keys_solar(rep, quick, plot):
+    """LINEAR (the previous planner) against Hermite on the solar_system trajectories, both written
+    into F-curves and read back with fcurve.evaluate against the exact trajectory."""
+    import bpy
+    from gluniverse_addon.core import keyframes, positions
+    from gluniverse_addon.scene import fcurves
+    from gluniverse_addon.scene.options import frame_jd
+    frames = 2000 if quick else 10_000
+    o, trajs = _solar_trajectories(frames)
+    budget = o["key_budget"]
+    f0, f1, anchor = float(o["frame_start"]), float(o["frame_end"]), float(o["epoch_frame"])
+    rng = np.random.default_rng(5)
+    check = np.concatenate([np.arange(f0, f1 + 1, 7.0), rng.uniform(f0, f1, 300 if quick else 1500)])
+    scene = bpy.data.scenes.new("bench keys")
+    rows, tot_lin, tot_her, worst_lin, worst_her = [], 0, 0, 0.0, 0.0
+    t_lin = t_her = 0.0
+    for name, traj, period in trajs:
+        phase = positions.kepler_phase(name, frame_jd(o, f0), o["days_per_frame"])
+        ellipse = dict(eccentricity=phase[0], mean_anomaly0=phase[1], rate=phase[2]) if phase else {}
+        # The previous builder's start: a circle's LINEAR key count (chord sagitta, 25 % margin).
+        radius = float(np.linalg.norm(traj(np.array([f0]))[0]))
+        per_orbit = 1.25 * np.pi / np.sqrt(2.0 * budget / radius) if radius > budget else 1.0
+        ellipse["initial_segments"] = max(8, int(np.ceil(per_orbit * (f1 - f0) / period)))
+        t = time.perf_counter()
+        lin = keyframes.plan(traj, f0, f1, budget, **ellipse)
+        t_lin += time.perf_counter() - t
+        t = time.perf_counter()
+        her = keyframes.plan_hermite_channels(traj, f0, f1, budget, anchor_frame=anchor, period_frames=period)
+        t_her += time.perf_counter() - t
+        errs = []
+        for plan in (lin, her):
+            ob = bpy.data.objects.new(f"bench {name}", None)
+            scene.collection.objects.link(ob)
+            shown = _evaluate_written(fcurves.write_plan(ob, "location", plan), check)
+            errs.append(float(np.linalg.norm(shown - traj(np.float32(check).astype(np.float64)), axis=1).max()))
+            model = keyframes.interpolate(plan, check)
+            errs.append(float(np.abs(model - shown).max()))
+            bpy.data.objects.remove(ob)
+        n_lin, n_her = lin.values.size, her.values_count
+        tot_lin, tot_her = tot_lin + n_lin, tot_her + n_her
+        worst_lin, worst_her = max(worst_lin, errs[0] / budget), max(worst_her, errs[2] / budget)
+        rows.append((name, f"{period:,.0f}", n_lin, n_her, f"{n_lin / n_her:.1f}x", f"{errs[0] / budget:.2f}",
+                     f"{errs[2] / budget:.2f}", f"{her.max_error / budget:.2f}", f"{max(errs[1], errs[3]):.0e}"))
+    rows.append(("**total**", "", f"**{tot_lin:,}**", f"**{tot_her:,}**", f"{tot_lin / tot_her:.1f}x",
+                 f"{worst_lin:.2f}", f"{worst_her:.2f}", "", ""))
+    bpy.data.scenes.remove(scene)
+    rep.headline.update(keys_frames=frames, keys_linear=tot_lin, keys_hermite=tot_her, keys_worst=worst_her)
+    rep.table(f"Keyframes: the solar_system preset, {frames:,} frames, default budget",
+              f"Budget {budget:.3g} scene units (tolerance_px 0.5 at the default camera). Key values = keys x "
+              "channels. Both plans written with scene/fcurves.write_plan and read back with fcurve.evaluate at "
+              f"{len(check):,} frames (every 7th frame and random subframes) against the exact float64 trajectory. "
+              "Hermite keys: x and y on one anchored grid, z on its own (the budget split so the 3D error stays in "
+              f"budget). Planning time: LINEAR {t_lin:.2f} s, Hermite {t_her:.2f} s. Goal: at most 8,000 key values "
+              "(aim 4,000), every position within the budget.",
+              ["body", "period (frames)", "LINEAR key values", "Hermite key values", "fewer", "LINEAR error / budget",
+               "Hermite error / budget (Blender)", "Hermite error / budget (planner)",
+               "planner model vs fcurve.evaluate"], rows,
+              f"Hermite keys: {tot_her:,} key values against {tot_lin:,} LINEAR, every checked position within "
+              f"{worst_her:.2f} of the budget as Blender evaluates it; the planner's model of Blender's evaluation "
+              "agrees with fcurve.evaluate to the bit, so the planner's error is the error on screen.")
+    if plot:
+        ax = rep.figure("bench_keys_solar.png", "body", "key values")
+        names = [r[0] for r in rows[:-1]]
+        x = np.arange(len(names))
+        ax.bar(x - 0.2, [r[2] for r in rows[:-1]], 0.4, label="LINEAR")
+        ax.bar(x + 0.2, [r[3] for r in rows[:-1]], 0.4, label="Hermite")
+        ax.set_xticks(x, names, rotation=45, fontsize=6)
+        ax.set_yscale("log")
+        ax.legend(fontsize=6)
+
+
+def _read_back(scene):
+    """[(data_path, KeyPlan of co values)] of every owned action's F-curves (values only)."""
+    from gluniverse_addon.core import keyframes
     plans, key_count = [], 0
-    for ob in list(scene.objects):             # read back the keys the builder wrote
+    for ob in list(scene.objects):
         ad = ob.animation_data
         if not (ad and ad.action):
             continue
-        channelbag = ad.action.layers[0].strips[0].channelbag(ad.action_slot)
+        action = ad.action
+        if hasattr(action, "layers") and len(action.layers):
+            curves = action.layers[0].strips[0].channelbag(ad.action_slot).fcurves
+        else:
+            curves = action.fcurves
         by_path = {}
-        for fc in channelbag.fcurves:
+        for fc in curves:
             co = np.empty(len(fc.keyframe_points) * 2, dtype=np.float32)
             fc.keyframe_points.foreach_get("co", co)
             by_path.setdefault(fc.data_path, []).append(co.reshape(-1, 2))
+            key_count += len(fc.keyframe_points)
         for path, chans in by_path.items():
-            values = np.stack([c[:, 1] for c in chans], axis=-1)
-            plans.append((path, keyframes.KeyPlan(chans[0][:, 0], values, False, 0.0)))
-            key_count += values.size
+            n = min(len(c) for c in chans)
+            values = np.stack([c[:n, 1] for c in chans], axis=-1)
+            plans.append((path, keyframes.KeyPlan(chans[0][:n, 0].astype(np.float64), values.astype(np.float64),
+                                                  False, 0.0)))
+    return plans, key_count
+
+
+def bench_build(rep, quick, plot):
+    import bpy
+    from gluniverse_addon.scene import build_scene, fcurves
+    from gluniverse_addon.core import keyframes
+    frames = 1000 if quick else 10_000
+    t_build = median_time(lambda: build_scene("solar_system", frame_end=frames, textures=False), 3)
+    scene = build_scene("solar_system", frame_end=frames, textures=False)
+    plans, key_count = _read_back(scene)
 
     def dummies():
         out = []
@@ -299,7 +429,6 @@ def bench_keyframes(rep, quick, plot):
     _insert_loop(targets)
     t_same = time.perf_counter() - t0
     cleanup(targets)
-    # The naive alternative: a key on every frame for every animated channel, with keyframe_insert.
     per_frame = [(path, keyframes.KeyPlan(np.arange(1, frames + 1, dtype=np.float64),
                                           np.zeros((frames, 3 if path == "location" else 1)), False, 0.0))
                  for path, _ in plans]
@@ -310,13 +439,32 @@ def bench_keyframes(rep, quick, plot):
     t_naive = time.perf_counter() - t0
     cleanup(targets)
     plans[:] = saved
+    # True scale against compressed, default frames and the long range (issue 14: within 2x).
+    scale_rows = []
+    ratios = []
+    reps = 1 if quick else 3
+    for n_frames in ((250,) if quick else (250, frames)):
+        t_c = median_time(lambda: build_scene("solar_system", frame_end=n_frames, textures=False), reps)
+        try:
+            t_t = median_time(lambda: build_scene("solar_system", frame_end=n_frames, textures=False, scale="true",
+                                                  focus="Earth"), reps)
+            t_s = median_time(lambda: build_scene("solar_system", frame_end=n_frames, textures=False,
+                                                  scale="true"), reps)
+        except ValueError as exc:                # the builder's own key cap refused this range
+            scale_rows.append((f"true scale, {n_frames:,} frames", f"refused: {exc}", ""))
+            continue
+        ratios.append(t_t / t_c)
+        scale_rows += [(f"compressed, {n_frames:,} frames (baseline)", f"{t_c:.3f}", "1.00"),
+                       (f"true scale, focus Sun, {n_frames:,} frames", f"{t_s:.3f}", f"{t_s / t_c:.2f}"),
+                       (f"true scale, focus Earth, {n_frames:,} frames", f"{t_t:.3f}", f"{t_t / t_c:.2f}")]
     rep.headline["build_seconds"] = t_build
     rep.headline["build_speedup"] = t_naive / t_build
     rep.headline["build_frames"] = frames
+    rep.headline["true_build_ratio"] = max(ratios) if ratios else float("nan")
     rep.table("Building the solar_system scene",
-              f"{frames:,} frames; the planner wrote {key_count:,} key values.  Baselines in the same run: the "
-              "same keys written with obj.keyframe_insert, and the naive way (keyframe_insert on every frame of "
-              "every animated channel).",
+              f"{frames:,} frames; build_scene wrote {key_count:,} keys (sum over F-curves) with whatever planner the "
+              "builder uses now.  Baselines in the same run: the same keys written with obj.keyframe_insert, and "
+              "the naive way (keyframe_insert on every frame of every animated channel).",
               ["what", "seconds", "vs build_scene"],
               [("build_scene (planner + bulk keyframe_points.add/foreach_set, meshes, materials)", f"{t_build:.3f}", "1"),
                ("only writing its keys in bulk", f"{t_bulk:.3f}", f"{t_bulk / t_build:.2f}"),
@@ -326,12 +474,11 @@ def bench_keyframes(rep, quick, plot):
               "planned keys written in bulk: keyframe_insert costs per call, and keying every frame multiplies "
               f"the calls; bulk writes of planned keys are {t_same / max(t_bulk, 1e-9):.0f}x faster than "
               "keyframe_insert for the same keys.")
-    if plot:
-        ax = rep.figure("bench_keyframes.png", "budget (fraction of a)", "keys per orbit")
-        for e, pts in curves.items():
-            ax.loglog([p[2] for p in pts], [p[0] for p in pts], "o-", label=f"uniform in E, e={e}")
-            ax.loglog([p[2] for p in pts], [p[1] for p in pts], "s--", label=f"uniform in t, e={e}")
-        ax.legend(fontsize=6)
+    rep.table("Building: true scale against compressed",
+              f"build_scene('solar_system', textures=False) with the default and the long frame range; median of {reps}.",
+              ["build", "seconds", "vs compressed"], scale_rows,
+              f"goal: true-scale builds within 2x of the compressed build; worst ratio here "
+              f"{max(ratios, default=float('nan')):.2f}x ({'met' if ratios and max(ratios) <= 2 else 'not met'}).")
 
 
 # ----------------------------------------------------------------------------- tessellation + rendering
@@ -406,6 +553,337 @@ def bench_rendering(rep, quick, plot):
         ax.bar(list(fps), list(fps.values()))
 
 
+# ----------------------------------------------------------------------------- engine breakdown
+
+_RESULT_TIMES = {}
+
+
+def _result_engine():
+    """A bench-only render engine: writes given pixels into the render result both ways, timed."""
+    import bpy
+
+    class GLU_BENCH_result(bpy.types.RenderEngine):
+        bl_idname = "GLU_BENCH_RESULT"
+        bl_label = "GL-Universe bench"
+        bl_use_preview = False
+
+        def render(self, depsgraph):
+            scene = depsgraph.scene
+            w, h = scene.render.resolution_x, scene.render.resolution_y
+            px = _RESULT_TIMES.get("pixels")
+            if px is None or px.shape[:2] != (h, w):
+                px = np.random.default_rng(0).random((h, w, 4), dtype=np.float32)
+            result = self.begin_result(0, 0, w, h)
+            rect = result.layers[0].passes["Combined"].rect
+            t0 = time.perf_counter()
+            rect.foreach_set(px.ravel())
+            t1 = time.perf_counter()
+            if _RESULT_TIMES.get("assign", True):
+                result.layers[0].passes["Combined"].rect = px.reshape(-1, 4)
+            t2 = time.perf_counter()
+            _RESULT_TIMES.setdefault("foreach_set", []).append(t1 - t0)
+            _RESULT_TIMES.setdefault("assign_ndarray", []).append(t2 - t1)
+            self.end_result(result)
+    return GLU_BENCH_result
+
+
+def _camera(scene, depsgraph, w, h, frame):
+    cam = scene.camera.evaluated_get(depsgraph)
+    proj = np.array(cam.calc_matrix_camera(depsgraph, x=w, y=h, scale_x=1.0, scale_y=1.0), dtype=np.float64)
+    try:
+        from gluniverse_addon.draw import frame_state
+        world = frame_state.camera_world(scene, depsgraph, frame)
+    except (ImportError, AttributeError):
+        world = np.array(cam.matrix_world, dtype=np.float64)
+    return np.linalg.inv(world), proj
+
+
+def _draw_kwargs(frame):
+    import inspect
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    return {"frame": frame} if "frame" in inspect.signature(draw_scene).parameters else {}
+
+
+def _gl_steps(scene, w, h, repeat):
+    """Median seconds of the GL frame's parts: draw (until the GPU is done), float readback."""
+    import gpu
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    dg = scene.view_layers[0].depsgraph
+    frame = scene.frame_current
+    view, proj = _camera(scene, dg, w, h, frame)
+    kw = _draw_kwargs(frame)
+    draw, read, conv = [], [], []
+    for _ in range(repeat + 1):
+        off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+            t0 = time.perf_counter()
+            draw_scene(scene, dg, view, proj, encode_srgb=False, **kw)
+            fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")               # waits for the draw
+            t1 = time.perf_counter()
+            buf = fb.read_color(0, 0, w, h, 4, 0, "FLOAT")
+            t2 = time.perf_counter()
+            buf.dimensions = w * h * 4
+            px = np.asarray(buf, dtype=np.float32).reshape(h, w, 4).copy()
+            t3 = time.perf_counter()
+        off.free()
+        draw.append(t1 - t0)
+        read.append(t2 - t1)
+        conv.append(t3 - t2)
+    med = lambda v: statistics.median(v[1:])      # noqa: E731  (the first is a warm-up)
+    return med(draw), med(read), med(conv), px
+
+
+def bench_engine(rep, quick, plot):
+    import bpy
+    from gluniverse_addon import registration
+    from gluniverse_addon.scene import build_scene
+    registration.register()
+    w, h = (640, 360) if quick else (1280, 720)
+    repeat = 2 if quick else 5
+    scene = build_scene("heliocentric")
+    bpy.context.window.scene = scene
+    scene.render.resolution_x, scene.render.resolution_y = w, h
+    scene.render.resolution_percentage = 100
+    scene.render.image_settings.file_format = "PNG"
+    eevee = "BLENDER_EEVEE_NEXT" if "BLENDER_EEVEE_NEXT" in bpy.types.RenderSettings.bl_rna.properties[
+        "engine"].enum_items.keys() else "BLENDER_EEVEE"
+    t_draw, t_read, t_conv, px = _gl_steps(scene, w, h, repeat)
+    # Result write, both ways, inside a real RenderEngine.render() of the same size.
+    cls = _result_engine()
+    bpy.utils.register_class(cls)
+    try:
+        _RESULT_TIMES.clear()
+        _RESULT_TIMES["pixels"] = px
+        scene.render.engine = cls.bl_idname
+        for _ in range(2 if quick else 3):
+            bpy.ops.render.render(scene=scene.name)
+    finally:
+        scene.render.engine = "GL_UNIVERSE"
+        bpy.utils.unregister_class(cls)
+    t_fe = statistics.median(_RESULT_TIMES["foreach_set"])
+    t_as = statistics.median(_RESULT_TIMES["assign_ndarray"])
+    tmp = Path(tempfile.mkdtemp(prefix="glu-bench-"))
+    whole, save = {}, {}
+    for label, engine_id in (("GL_UNIVERSE", "GL_UNIVERSE"), ("Workbench", "BLENDER_WORKBENCH"), ("EEVEE", eevee)):
+        scene.render.engine = engine_id
+        if engine_id == eevee:
+            scene.eevee.taa_render_samples = 1
+        bpy.ops.render.render(scene=scene.name)                  # warm-up: shader compilation
+        frames = iter(range(2, 100))
+        n = (1 if quick else 3) if engine_id == eevee else repeat
+        whole[label] = median_time(lambda: (scene.frame_set(next(frames)), bpy.ops.render.render(scene=scene.name)), n)
+        image = bpy.data.images["Render Result"]
+        save[label] = median_time(lambda: image.save_render(str(tmp / f"{label}.png"), scene=scene), 2)
+    shutil.rmtree(tmp, ignore_errors=True)
+    gl = whole["GL_UNIVERSE"]
+    ms = lambda t: f"{t * 1000:.1f}"      # noqa: E731
+    rows = [("GL_UNIVERSE", ms(t_draw), ms(t_read + t_conv), f"{ms(t_fe)} (rect = ndarray: {ms(t_as)})",
+             ms(save["GL_UNIVERSE"]), ms(gl), "1.00")]
+    for label in ("Workbench", "EEVEE"):
+        rows.append((label, "inside Blender", "inside Blender", "inside Blender", ms(save[label]), ms(whole[label]),
+                     f"{whole[label] / gl:.1f}"))
+    r_wb, r_ee = whole["Workbench"] / gl, whole["EEVEE"] / gl
+    rep.headline.update(gl_render_ms=gl * 1000, gl_vs_workbench=r_wb, gl_vs_eevee=r_ee, engine_res=f"{w}x{h}")
+    rep.table(f"Render engines: where a frame's time goes ({w} x {h})",
+              f"heliocentric scene; ms, medians. GL_UNIVERSE parts measured apart: draw = draw_scene() into an RGBA32F "
+              f"offscreen until the GPU is done; readback = read_color FLOAT + ndarray ({ms(t_read)} + {ms(t_conv)}); "
+              "result write = the pixels into the render result inside a RenderEngine.render() with "
+              "rect.foreach_set (the engine's way) against assigning an ndarray to rect; file write = "
+              "Render Result save_render as PNG. Whole = bpy.ops.render.render() after one warm-up "
+              "(EEVEE at 1 sample).",
+              ["engine", "draw", "readback", "result write", "file write (PNG)", "whole render()",
+               "time vs GL_UNIVERSE"], rows,
+              f"GL_UNIVERSE: {r_wb:.1f}x faster than Workbench (goal >= 6x, aim 10x: "
+              f"{'met' if r_wb >= 6 else 'not met'}) and {r_ee:.1f}x faster than EEVEE at 1 sample (goal >= 20x, aim "
+              f"30x: {'met' if r_ee >= 20 else 'not met'}); rect.foreach_set writes the result "
+              f"{t_as / max(t_fe, 1e-9):.0f}x faster than assigning the ndarray.")
+    if plot:
+        ax = rep.figure("bench_engine.png", "engine", "ms per frame")
+        ax.bar(list(whole), [v * 1000 for v in whole.values()])
+        ax.set_yscale("log")
+
+
+# ----------------------------------------------------------------------------- draw_scene CPU, matrices
+
+def bench_draw_cpu(rep, quick, plot):
+    import gpu
+    from gluniverse_addon.scene import build_scene
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    calls = 20 if quick else 100
+    rows, cpu = [], {}
+    for label, opts in (("compressed", {}), ("true, focus Sun", {"scale": "true"}),
+                        ("true, focus Earth", {"scale": "true", "focus": "Earth"})):
+        scene = build_scene("solar_system", textures=False, **opts)
+        dg = scene.view_layers[0].depsgraph
+        n_bodies = sum(1 for ob in scene.objects if ob.type == "MESH")
+        off = gpu.types.GPUOffScreen(16, 16, format="RGBA32F")      # 256 pixels: the GPU part is negligible
+        same, moving = [], []
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            for i in range(calls + 1):
+                frame = scene.frame_current
+                view, proj = _camera(scene, dg, 16, 16, frame)
+                t0 = time.perf_counter()
+                draw_scene(scene, dg, view, proj, **_draw_kwargs(frame))
+                t1 = time.perf_counter()
+                fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
+                if i:
+                    same.append(t1 - t0)
+            for i in range(calls // 4 + 1):
+                frame = scene.frame_start + 1 + i
+                scene.frame_set(frame)
+                dg = scene.view_layers[0].depsgraph
+                view, proj = _camera(scene, dg, 16, 16, frame)
+                t0 = time.perf_counter()
+                draw_scene(scene, dg, view, proj, **_draw_kwargs(frame))
+                t1 = time.perf_counter()
+                fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
+                if i:
+                    moving.append(t1 - t0)
+        off.free()
+        a, b = statistics.median(same) * 1000, statistics.median(moving) * 1000
+        cpu[label] = max(a, b)
+        rows.append((label, n_bodies, f"{a:.2f}", f"{b:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
+    rep.headline["draw_cpu_ms"] = max(cpu.values())
+    rep.table("draw_scene(): CPU cost per call",
+              f"solar_system (textures off), draw_scene() into a 16 x 16 offscreen so the GPU's share is negligible, "
+              f"timed until it returns (the GPU is synchronised outside the timing); median of {calls} calls on one "
+              f"frame (viewport redraws) and of {calls // 4} calls each on a new frame (playback: exact positions and "
+              "per-frame caches recomputed). Goal: at most 1.5 ms per call in every scale.",
+              ["scale", "bodies", "ms, same frame", "ms, new frame each call", "goal"], rows,
+              f"worst {max(cpu.values()):.2f} ms per call; a 60 Hz viewport has 16 ms per frame.")
+
+
+def bench_matrices(rep, quick, plot):
+    """pyglm (glm.dmat4) against NumPy for the draw routine's per-frame float64 4x4 work."""
+    import glm
+    rng = np.random.default_rng(3)
+    n = 13
+    worlds = []
+    for _ in range(n):
+        q = np.linalg.qr(rng.normal(size=(3, 3)))[0] * rng.uniform(0.5, 2.0, 3)
+        m = np.eye(4)
+        m[:3, :3] = q
+        m[:3, 3] = rng.normal(size=3) * 1e3
+        worlds.append(m)
+    cam = np.eye(4)
+    cam[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    cam[:3, 3] = (5.0, -40.0, 20.0)
+    batch = np.stack(worlds)
+
+    def numpy_loop():
+        view = np.linalg.inv(cam)
+        out = []
+        for m in worlds:
+            mv = view @ m
+            out.append((mv, np.linalg.inv(mv[:3, :3]).T))
+        return out
+
+    def numpy_batched():
+        view = np.linalg.inv(cam)
+        mv = view[None] @ batch
+        return mv, np.linalg.inv(mv[:, :3, :3]).transpose(0, 2, 1)
+
+    g_worlds = [glm.dmat4(*m.T.ravel()) for m in worlds]          # glm is column-major
+    g_cam = glm.dmat4(*cam.T.ravel())
+
+    def pyglm():
+        view = glm.inverse(g_cam)
+        out = []
+        for m in g_worlds:
+            mv = view * m
+            out.append((mv, glm.transpose(glm.inverse(glm.dmat3(mv)))))
+        return out
+
+    def pyglm_with_conversion():
+        view = glm.inverse(glm.dmat4(*cam.T.ravel()))
+        out = []
+        for m in worlds:
+            mv = view * glm.dmat4(*m.T.ravel())
+            nm = glm.transpose(glm.inverse(glm.dmat3(mv)))
+            out.append((np.array(mv, dtype=np.float64), np.array(nm, dtype=np.float64)))
+        return out
+
+    ref = numpy_loop()
+    g = pyglm()
+    err_mv = max(np.abs(np.array(a[0], dtype=np.float64) - b[0]).max() for a, b in zip(g, ref))
+    err_n = max(np.abs(np.array(a[1], dtype=np.float64) - b[1]).max() for a, b in zip(g, ref))
+    reps = 200 if quick else 2000
+    timings = {}
+    for label, fn in (("NumPy, per body (baseline)", numpy_loop), ("NumPy, batched (13, 4, 4)", numpy_batched),
+                      ("pyglm dmat4, per body", pyglm),
+                      ("pyglm dmat4, incl. conversion from/to NumPy", pyglm_with_conversion)):
+        t = median_time(lambda: [fn() for _ in range(reps)], 3) / reps
+        timings[label] = t
+    base = timings["NumPy, per body (baseline)"]
+    rows = [(k, f"{v * 1e6:.1f}", f"{base / v:.1f}x") for k, v in timings.items()]
+    best = min(timings, key=timings.get)
+    rep.headline["glm_speedup"] = base / timings["pyglm dmat4, per body"]
+    rep.table("Per-frame matrices: pyglm against NumPy",
+              f"The draw routine's float64 work for {n} bodies per frame: the camera inverse, view @ world per body, "
+              "and the inverse-transpose of each model-view 3x3 (normal matrix). Agreement pyglm vs NumPy: "
+              f"model-view {err_mv:.1e}, normal matrix {err_n:.1e} (max abs).",
+              ["implementation", "us per frame", "speed vs NumPy per body"], rows,
+              f"{best} is fastest; pyglm is {base / timings['pyglm dmat4, per body']:.1f}x NumPy per body on "
+              "these 4x4 products and inverses (NumPy's per-call overhead dominates at this size); converting "
+              "each matrix from and to NumPy gives part of that back, so the gain holds only where the matrices "
+              "stay in glm between Blender's matrix_world and the uniform upload.")
+
+
+# ----------------------------------------------------------------------------- render.py
+
+def bench_render_cli(rep, quick, plot):
+    """scripts/render.py --engine gl frames/s against the floor draw + readback + PNG encoding."""
+    import importlib.util
+    import subprocess
+    import bpy
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene import build_scene
+    spec = importlib.util.spec_from_file_location("glu_render_cli", ROOT / "scripts" / "render.py")
+    cli = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cli)
+    w, h = (640, 360) if quick else (1280, 720)
+    scene = build_scene("heliocentric")
+    dg = scene.view_layers[0].depsgraph
+    engine.render_pixels(scene, dg, w, h)
+    t_px = median_time(lambda: engine.render_pixels(scene, dg, w, h), 3 if quick else 7)
+    px = engine.render_pixels(scene, dg, w, h)
+    t_srgb = median_time(lambda: cli.linear_to_srgb8(px), 5)
+    b8 = cli.linear_to_srgb8(px)
+    t_png = median_time(lambda: cli.encode_png(b8), 5)
+    floor = t_px + t_srgb + t_png
+    short, long = (2, 8) if quick else (4, 40)
+    walls = {}
+    for n in (short, long):
+        out = Path(tempfile.mkdtemp(prefix="glu-bench-render-"))
+        cmd = [sys.executable, str(ROOT / "scripts" / "render.py"), "--preset", "heliocentric", "--engine", "gl",
+               "--resolution", f"{w}x{h}", "--frames", f"1-{n}", "--out", str(out)]
+        t0 = time.perf_counter()
+        run = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+        walls[n] = time.perf_counter() - t0
+        written = len(list(out.glob("frame_*.png")))
+        shutil.rmtree(out, ignore_errors=True)
+        if run.returncode != 0 or written != n:
+            raise RuntimeError(f"render.py failed ({run.returncode}, {written} frames): {run.stderr[-2000:]}")
+    per_frame = (walls[long] - walls[short]) / (long - short)
+    ratio = per_frame / floor
+    rep.headline.update(cli_fps=1 / per_frame, cli_ratio=ratio, cli_res=f"{w}x{h}")
+    ms = lambda t: f"{t * 1000:.1f}"      # noqa: E731
+    rep.table(f"render.py --engine gl: frames per second against the floor ({w} x {h})",
+              f"heliocentric scene. Floor, measured in this process: render_pixels (draw + float readback) "
+              f"{ms(t_px)} ms + linear -> sRGB 8-bit {ms(t_srgb)} ms + PNG encoding (render.py's encoder) "
+              f"{ms(t_png)} ms. render.py per frame = (wall of {long} frames - wall of {short} frames) / "
+              f"{long - short}, so start-up and the build cancel.",
+              ["what", "ms per frame", "frames / s", "vs floor"],
+              [("floor: draw + readback + sRGB + PNG", ms(floor), f"{1 / floor:.1f}", "1.00"),
+               ("render.py --engine gl (as it is now)", ms(per_frame), f"{1 / per_frame:.1f}", f"{ratio:.2f}")],
+              f"goal: within 1.5x of the floor ({'met' if ratio <= 1.5 else 'not met'}: {ratio:.2f}x); "
+              "encoding and the atomic write can overlap the next frame's draw.")
+    return bpy
+
+
 # ----------------------------------------------------------------------------- report
 
 def machine():
@@ -425,30 +903,71 @@ def machine():
             f"NumPy {np.__version__}\n")
 
 
-def update_readme(rep, readme):
+def readme_block(rep):
     h = rep.headline
-    block = (f"- GPU lighting vs float64 reference: worst error/tolerance {h['lighting_worst_ratio']:.3f}; "
-             f"GPU path {h['lighting_speedup']:.1f}x the NumPy reference's samples/s.\n"
-             f"- Kepler solver: worst {h['kepler_worst']:.1e} rad against 40-digit mpmath, up to e = 1 - 1e-9.\n"
-             f"- Moon against DE421 (1900-2050): {h['moon_max_arcsec']:.1f} arcsec max.\n"
+    lines = [f"- GPU lighting vs float64 reference: worst error/tolerance {h['lighting_worst_ratio']:.3f}; "
+             f"GPU path {h['lighting_speedup']:.1f}x the NumPy reference's samples/s.",
+             f"- Kepler solver: worst {h['kepler_worst']:.1e} rad against 40-digit mpmath, up to e = 1 - 1e-9.",
+             f"- Moon against DE421 (1900-2050): {h['moon_max_arcsec']:.1f} arcsec max.",
              f"- `solar_system`, {h['build_frames']:,} frames: built in {h['build_seconds']:.2f} s, "
-             f"{h['build_speedup']:.0f}x faster than keyframe_insert on every frame.\n"
-             f"- GL_UNIVERSE renders the heliocentric scene at {h['gl_fps']:.1f} frames/s ({h['render_res']}).\n")
+             f"{h['build_speedup']:.0f}x faster than keyframe_insert on every frame; true scale (focus Earth) "
+             f"{h['true_build_ratio']:.1f}x the compressed build time.",
+             f"- Keys for {h['keys_frames']:,} frames: {h['keys_hermite']:,} Hermite key values against "
+             f"{h['keys_linear']:,} LINEAR, worst position {h['keys_worst']:.2f} of the budget as Blender evaluates it.",
+             f"- GL_UNIVERSE `render()` at {h['engine_res']}: {h['gl_render_ms']:.0f} ms, {h['gl_vs_workbench']:.1f}x "
+             f"faster than Workbench and {h['gl_vs_eevee']:.1f}x faster than EEVEE (1 sample); "
+             f"`draw_scene()` at most {h['draw_cpu_ms']:.2f} ms of CPU per call.",
+             f"- `render.py --engine gl` at {h['cli_res']}: {h['cli_fps']:.1f} frames/s, {h['cli_ratio']:.2f}x the "
+             "draw + readback + PNG floor.",
+             f"- GL_UNIVERSE renders the heliocentric scene at {h['gl_fps']:.1f} frames/s ({h['render_res']})."]
+    return "\n".join(lines) + "\n"
+
+
+def update_readme(rep, readme):
+    """Rewrite README's block between the bench markers (the only README edit the benchmark makes)."""
     text = readme.read_text()
     start, end = "<!-- bench:start -->", "<!-- bench:end -->"
     if start in text and end in text:
         head, rest = text.split(start, 1)
         _, tail = rest.split(end, 1)
-        readme.write_text(f"{head}{start}\n{block}{end}{tail}")
+        readme.write_text(f"{head}{start}\n{readme_block(rep)}{end}{tail}")
+
+
+BENCHES = ("bench_lighting", "bench_kepler", "bench_positions", "bench_keys_per_orbit", "bench_keys_solar",
+           "bench_build", "bench_tessellation", "bench_rendering", "bench_engine", "bench_draw_cpu",
+           "bench_matrices", "bench_render_cli")
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="smaller sizes, fewer repetitions (a few minutes)")
+    p.add_argument("--write-docs", action="store_true",
+                   help="write docs/benchmarks.md and docs/bench_*.png; with a full run also README's numbers")
+    p.add_argument("--out", type=Path, default=None,
+                   help="where benchmarks.md and the plots go (default: docs/ with --write-docs, "
+                        "else a new scratch directory)")
+    p.add_argument("--no-readme", action="store_true", help="never rewrite the README's numbers block")
+    p.add_argument("--no-plots", action="store_true")
+    p.add_argument("--only", default=None, help="comma list of benchmarks to run (names from BENCHES)")
+    return p.parse_args(argv)
+
+
+def output_plan(args):
+    """(output directory, whether README's block is rewritten): docs/ and README only on request,
+    README only from a full run."""
+    if args.out is not None:
+        out = args.out
+    elif args.write_docs:
+        out = ROOT / "docs"
+    else:
+        out = Path(tempfile.mkdtemp(prefix="gl-universe-bench-"))
+    readme = args.write_docs and not args.quick and not args.no_readme and args.only is None
+    return out, readme
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="smaller sizes, fewer repetitions (< 2 min)")
-    p.add_argument("--out", type=Path, default=ROOT / "docs", help="where benchmarks.md and the plots go")
-    p.add_argument("--no-readme", action="store_true", help="do not rewrite the README's numbers block")
-    p.add_argument("--no-plots", action="store_true")
-    args = p.parse_args(argv)
+    args = parse_args(argv)
+    out, readme = output_plan(args)
     import bpy  # noqa: F401
     import matplotlib
     matplotlib.use("Agg")
@@ -456,23 +975,26 @@ def main(argv=None):
     gpu_context.ensure()
     rep = Report()
     t0 = time.perf_counter()
-    for bench in (bench_lighting, bench_kepler, bench_positions, bench_keyframes, bench_tessellation, bench_rendering):
+    names = BENCHES if args.only is None else tuple(args.only.split(","))
+    for name in names:
         t = time.perf_counter()
-        bench(rep, args.quick, not args.no_plots)
-        print(f"{bench.__name__}: {time.perf_counter() - t:.1f} s", flush=True)
-    args.out.mkdir(parents=True, exist_ok=True)
+        globals()[name](rep, args.quick, not args.no_plots)
+        print(f"{name}: {time.perf_counter() - t:.1f} s", flush=True)
+    out.mkdir(parents=True, exist_ok=True)
     for name, fig in rep.plots:
         fig.tight_layout()
-        fig.savefig(args.out / name, dpi=110)
+        fig.savefig(out / name, dpi=110)
     plots = "\n".join(f"![{n}]({n})" for n, _ in rep.plots)
     mode = "quick" if args.quick else "full"
-    doc = (f"# Benchmarks: speed against error\n\nWritten by `python scripts/bench.py{' --quick' if args.quick else ''}` "
-           f"({mode} run, {time.perf_counter() - t0:.0f} s). Ratios are against a baseline measured in the same run; "
-           f"times are medians.\n\n{machine()}\n" + "\n".join(rep.sections) + f"\n## Plots\n\n{plots}\n")
-    (args.out / "benchmarks.md").write_text(doc)
-    if not args.no_readme:
+    doc = (f"# Benchmarks: speed against error\n\nWritten by `python scripts/bench.py{' --quick' if args.quick else ''}"
+           f"{' --write-docs' if args.write_docs else ''}` ({mode} run, {time.perf_counter() - t0:.0f} s). Ratios are "
+           "against a baseline measured in the same run; times are medians. The machine is shared (2 cores, "
+           "other work running), so absolute times move between runs; the ratios within one run are the result."
+           f"\n\n{machine()}\n" + "\n".join(rep.sections) + f"\n## Plots\n\n{plots}\n")
+    (out / "benchmarks.md").write_text(doc)
+    if readme:
         update_readme(rep, ROOT / "README.md")
-    print(f"wrote {args.out / 'benchmarks.md'} in {time.perf_counter() - t0:.0f} s")
+    print(f"wrote {out / 'benchmarks.md'}{' and README.md' if readme else ''} in {time.perf_counter() - t0:.0f} s")
     return 0
 
 

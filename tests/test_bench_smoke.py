@@ -1,18 +1,56 @@
-"""scripts/bench.py --quick runs end to end and writes its report (no timing assertions)."""
+"""scripts/bench.py --quick runs end to end, writes its report where it is told and nowhere else
+(no timing assertions: the numbers are the benchmark's business)."""
+import hashlib
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
+SECTIONS = ("Lighting", "Kepler solvers", "Positions against JPL DE421", "Keyframes: keys per orbit",
+            "Keyframes: the solar_system preset", "Building the solar_system", "Building: true scale against compressed",
+            "Tessellation", "Rendering", "Render engines: where a frame's time goes", "draw_scene(): CPU cost per call",
+            "Per-frame matrices: pyglm against NumPy", "render.py --engine gl: frames per second")
+PLOTS = {"bench_lighting.png", "bench_kepler.png", "bench_positions.png", "bench_keyframes.png", "bench_keys_solar.png",
+         "bench_tessellation.png", "bench_rendering.png", "bench_engine.png"}
 
 
-def test_bench_quick_writes_report_and_plots(tmp_path):
-    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench.py"), "--quick", "--out", str(tmp_path),
-                          "--no-readme"], capture_output=True, text=True, timeout=600)
+def _bench_module():
+    spec = importlib.util.spec_from_file_location("glu_bench", ROOT / "scripts" / "bench.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _fingerprint():
+    """Hashes of what a run with --write-docs would write: README.md, docs/benchmarks.md, docs/bench_*.png."""
+    files = [ROOT / "README.md", ROOT / "docs" / "benchmarks.md", *sorted((ROOT / "docs").glob("bench_*.png"))]
+    return {str(p): hashlib.sha256(p.read_bytes()).hexdigest() for p in files if p.is_file()}
+
+
+def test_outputs_go_to_docs_and_readme_only_on_request():
+    bench = _bench_module()
+    out, readme = bench.output_plan(bench.parse_args(["--quick"]))
+    assert ROOT / "docs" not in (out, *out.parents) and not readme        # a fresh scratch directory
+    assert out.is_dir() and not any(out.iterdir())
+    out.rmdir()
+    assert bench.output_plan(bench.parse_args(["--quick", "--write-docs"])) == (ROOT / "docs", False)
+    assert bench.output_plan(bench.parse_args(["--write-docs"])) == (ROOT / "docs", True)
+    assert bench.output_plan(bench.parse_args(["--write-docs", "--no-readme"]))[1] is False
+    assert bench.output_plan(bench.parse_args(["--write-docs", "--only", "bench_kepler"]))[1] is False
+
+
+@pytest.mark.slow
+def test_bench_quick_writes_every_section_into_its_out_dir_only(tmp_path):
+    before = _fingerprint()
+    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench.py"), "--quick", "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=1200)
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-4000:]
     report = (tmp_path / "benchmarks.md").read_text()
-    for title in ("Lighting", "Kepler solvers", "Positions against JPL DE421", "Keyframes", "Building the solar_system",
-                  "Tessellation", "Rendering"):
-        assert f"## {title}" in report
+    for title in SECTIONS:
+        assert f"## {title}" in report, title
     assert "**Default and why:**" in report and "OpenGL:" in report
-    assert len(list(tmp_path.glob("bench_*.png"))) == 6
+    assert {p.name for p in tmp_path.glob("bench_*.png")} == PLOTS
+    assert _fingerprint() == before                                        # README.md and docs/ untouched
