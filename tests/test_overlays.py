@@ -283,3 +283,112 @@ def test_labels_are_drawn_next_to_their_bodies(system):
         nx, ny = min(max(cx, x), x + bw), min(max(cy, y), y + bh)
         assert math.hypot(cx - nx, cy - ny) <= max(r, overlays.MARKER_RADIUS_PX) + overlays.LABEL_GAP_PX + 0.5
     assert not (lit & ~mask).any(), "text drawn outside the label boxes"
+
+
+# ----------------------------------------------------------------------------- antialiasing
+
+def test_supersampling_averages_jittered_passes_into_pixel_coverage():
+    from gluniverse_addon.draw import antialias
+    w, h, edge = 16, 4, 7.3                       # a vertical edge at x = 7.3 px (pixel 7 covers 0.7)
+    seen = []
+
+    def draw_once(jitter):
+        seen.append(jitter)
+        dx = jitter[0] * w / 2                    # the image moves by dx px: pixel x shows x - dx
+        x = np.arange(w) + 0.5 - dx
+        img = np.zeros((h, w, 4))
+        img[..., :] = (x > edge)[None, :, None]
+        return img
+    one = antialias.render_supersampled(draw_once, w, h, 1)
+    assert seen == [(0.0, 0.0)] and one[0, 7, 0] == 1.0          # its centre 7.5 is past the edge
+    seen.clear()
+    avg = antialias.render_supersampled(draw_once, w, h, 16)
+    assert len(seen) == 16 and avg.dtype == np.float32 and avg.shape == (h, w, 4)
+    assert avg[0, 7, 0] == pytest.approx(0.7, abs=0.13)          # stratified 4 x 4: within 1/8
+    assert np.all(avg[:, :7] == 0) and np.all(avg[:, 8:] == 1)
+    offs = antialias.offsets_px(16)
+    assert np.all(np.abs(offs) < 0.5) and np.allclose(offs.mean(axis=0), 0.0)
+    for bad in (0, 65, 2.5, True):
+        with pytest.raises(ValueError, match="samples"):
+            antialias.render_supersampled(draw_once, w, h, bad)
+
+
+def test_jitter_projection_moves_the_image_by_the_jitter():
+    from gluniverse_addon.draw import antialias
+    p = perspective(40, 200, 100)
+    q = antialias.jitter_projection(p, (0.01, -0.02))
+    for point in ([1.0, 2.0, -10.0, 1.0], [0.3, -0.2, -3.0, 1.0], [0.1, 0.2, -1.0, 0.0]):
+        a, b = p @ point, q @ point
+        np.testing.assert_allclose(b[:2] / b[3] - a[:2] / a[3], (0.01, -0.02), atol=1e-12)
+
+
+@pytest.mark.gpu
+def test_supersampled_frame_matches_the_ray_traced_reference_at_the_same_offsets(gpu_ready, monkeypatch):
+    """The exact reference, cast through the same sub-pixel offsets and averaged, against the GL
+    frame supersampled with jitter_projection: interior pixels within 1 level as unjittered."""
+    from support import frames
+    from gluniverse_addon.draw import antialias
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    from gluniverse_addon.scene import build_scene
+    w, h, n = 240, 135, 8
+    scene = build_scene("heliocentric", textures=False, segments=128, rings=64)
+    scene.camera.location, scene.camera.rotation_euler = (0, -120, 90), (0.93, 0, 0)
+    scene.frame_set(30)
+    dg = scene.view_layers[0].depsgraph
+    dg.update()
+    view, proj = frames.camera(scene, dg, w, h)
+
+    def draw_once(jitter):
+        def draw():
+            draw_scene(scene, dg, view, antialias.jitter_projection(proj, jitter), encode_srgb=False)
+        return offscreen_frame(w, h, draw)
+    gl = antialias.render_supersampled(draw_once, w, h, n)[..., :3]
+    ref = np.zeros((h, w, 3))
+    ok = np.ones((h, w), dtype=bool)
+    on_body = np.ones((h, w), dtype=bool)
+    for dx, dy in antialias.offsets_px(n):
+        jittered = antialias.jitter_projection(proj, (2 * dx / w, 2 * dy / h))
+        monkeypatch.setattr(frames, "camera", lambda *_a, p=jittered: (view, p))
+        colour, index = frames.reference_frame(scene, w, h)
+        ref += colour[::-1] / n                  # the reference starts at the bottom row, these frames at the top
+        ok &= frames.interior(index)[::-1]
+        on_body &= index[::-1] >= 0
+    diff = np.abs(frames.levels(gl) - frames.levels(ref)).max(axis=-1)[ok]
+    assert ok.sum() > 0.5 * w * h and (ok & on_body).sum() > 500
+    assert np.mean(diff <= 1) >= 0.999, f"{100 * np.mean(diff <= 1):.3f} % of interior pixels within 1 level"
+    body = np.abs(frames.levels(gl) - frames.levels(ref)).max(axis=-1)[ok & on_body]
+    assert np.mean(body <= 1) >= 0.999
+
+
+# ----------------------------------------------------------------------------- curves for EEVEE / Cycles
+
+@pytest.mark.bpy
+@pytest.mark.parametrize("scale_mode, focus", [("compressed", "Sun"), ("true", "Earth")])
+def test_orbit_curves_pass_through_the_bodies(scale_mode, focus):
+    from gluniverse_addon.scene import body_objects, build_scene
+    from gluniverse_addon.scene.builder import Builder
+    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.scene.orbit_curves import add_orbit_curves
+    opts = {"scale": scale_mode, "focus": focus, "textures": False, "frame_end": 10}
+    scene = build_scene("solar_system", **opts)
+    b = Builder(scene, scene.gl_universe.collection, validate("solar_system", opts))
+    curves = add_orbit_curves(b)
+    assert set(curves) == {"Mercury", "Venus", "Earth", "Moon", "Mars", "Jupiter", "Saturn", "Uranus",
+                           "Neptune", "Pluto"}
+    scene.frame_set(scene.gl_universe.epoch_frame)
+    dg = scene.view_layers[0].depsgraph
+    dg.update()
+    bodies = body_objects(scene)
+    for name, ob in curves.items():
+        ev = ob.evaluated_get(dg)
+        m = np.array(ev.matrix_world, dtype=np.float64)
+        co = np.empty(len(ob.data.splines[0].points) * 4, dtype=np.float32)
+        ob.data.splines[0].points.foreach_get("co", co)
+        world = co.reshape(-1, 4)[:, :3] @ m[:3, :3].T + m[:3, 3]
+        body = np.array(bodies[name].evaluated_get(dg).matrix_world.translation, dtype=np.float64)
+        # Point 0 is the body (float32 storage: relative 1e-6 of the coordinates).
+        tol = 2e-6 * max(1.0, np.abs(world[0]).max()) + 1e-4 * bodies[name].gl_universe.radius
+        assert np.linalg.norm(world[0] - body) < max(tol, 1e-3 * bodies[name].gl_universe.radius), name
+        assert ob.data.bevel_depth > 0 and ob in b.made
+    with pytest.raises(ValueError, match="radius"):
+        add_orbit_curves(b, ["Mars"], radius=-1.0)
