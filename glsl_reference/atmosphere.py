@@ -1,10 +1,11 @@
 """The single-scattering atmosphere in float64, written from docs/phenomena.md.
 
 I/F = pi * int [bR exp(-h/HR) PR + bMs exp(-h/HM) PM] exp(-tau_eye - tau_sun) dt along the view ray
-inside the shell (stopping at the ground), tau_sun infinite where the planet hides the Sun.
+inside the shell (stopping at the ground), tau_sun infinite where the planet hides the Sun; the
+medium ends at the top of the shell.
 
-- march(): the shader's scheme (midpoint samples, Schueler's Chapman approximation for tau_sun),
-  for checking the GPU in float32.
+- march(): the shader's scheme (midpoint samples, tau_sun read from the optical-depth table with
+  bilinear interpolation), for checking the GPU in float32.
 - exact(): the same integral by fine quadrature (a fine Simpson grid along the view ray, Gauss-
   Legendre panels along each ray to the Sun), for measuring the cheap scheme's discretisation error.
 The atmosphere is a dict with radius, top, rayleigh (3,), rayleigh_height, mie_scattering,
@@ -41,20 +42,23 @@ def _segment(o, d, atm):
     return (t0, t1) if t1 > t0 else None
 
 
-def _chapman_up(X, mu):
-    c = np.sqrt(np.pi * X / 2.0)
-    return c / ((c - 1.0) * mu + 1.0)
-
-
-def chapman_column(r, mu, R, H):
-    """Column density (km x ground density) toward cos(zenith) mu, Schueler's approximation."""
-    r, mu = np.asarray(r, dtype=np.float64), np.asarray(mu, dtype=np.float64)
-    up = H * np.exp(-(r - R) / H) * _chapman_up(r / H, np.maximum(mu, 0.0))
-    rt = r * np.sqrt(np.maximum(0.0, 1.0 - mu * mu))
-    with np.errstate(over="ignore", invalid="ignore"):     # the branch not taken may overflow
-        down = H * (2.0 * np.exp(-(rt - R) / H) * _chapman_up(rt / H, 0.0)
-                    - np.exp(-(r - R) / H) * _chapman_up(r / H, np.maximum(-mu, 0.0)))
-    return np.where(mu >= 0, up, down)
+def lut_columns(lut, r, mu, atm):
+    """Column densities (n, 2) read from the optical-depth table (rows x_r, columns v = 1 - sqrt(1 - x_mu)
+    with Bruneton's x_mu), texel i at i/(n - 1), bilinear between texels."""
+    lut = np.asarray(lut, dtype=np.float64)
+    R, top = atm["radius"], atm["top"]
+    H = np.sqrt(top ** 2 - R ** 2)
+    rho = np.sqrt(np.maximum(0.0, r * r - R * R))
+    d = np.maximum(0.0, -r * mu + np.sqrt(np.maximum(0.0, top * top - r * r * (1 - mu * mu))))
+    x_mu = np.clip((d - (top - r)) / np.maximum(rho + H - (top - r), 1e-30), 0.0, 1.0)
+    n_r, n_mu = lut.shape[:2]
+    fx = np.clip((1.0 - np.sqrt(1.0 - x_mu)) * (n_mu - 1), 0, n_mu - 1)
+    fy = np.clip(rho / H * (n_r - 1), 0, n_r - 1)
+    x0, y0 = np.floor(fx).astype(int), np.floor(fy).astype(int)
+    x1, y1 = np.minimum(x0 + 1, n_mu - 1), np.minimum(y0 + 1, n_r - 1)
+    ax, ay = (fx - x0)[:, None], (fy - y0)[:, None]
+    c = lut[..., :2]
+    return (c[y0, x0] * (1 - ax) + c[y0, x1] * ax) * (1 - ay) + (c[y1, x0] * (1 - ax) + c[y1, x1] * ax) * ay
 
 
 def _lit(x, sun, R):
@@ -64,8 +68,8 @@ def _lit(x, sun, R):
     return ~((mu < 0) & (r * np.sqrt(np.maximum(0.0, 1 - mu * mu)) < R))
 
 
-def march(o, d, sun, atm, samples):
-    """The shader's estimate, (n, 3), for rows of o, d (sun: (3,) or (n, 3))."""
+def march(o, d, sun, atm, samples, lut):
+    """The shader's estimate, (n, 3), for rows of o, d (sun: (3,) or (n, 3)); lut: the table."""
     o, d = np.atleast_2d(o).astype(float), np.atleast_2d(d).astype(float)
     sun = np.broadcast_to(np.atleast_2d(sun).astype(float), o.shape)
     bR = np.asarray(atm["rayleigh"], dtype=np.float64)
@@ -83,8 +87,8 @@ def march(o, d, sun, atm, samples):
         dtau = (bR[None] * rhoR[:, None] + atm["mie_extinction"] * rhoM[:, None]) * h
         tau_eye = np.cumsum(dtau, axis=0) - 0.5 * dtau
         mu = (x @ sun[k]) / r
-        tau_sun = (bR[None] * chapman_column(r, mu, atm["radius"], atm["rayleigh_height"])[:, None]
-                   + atm["mie_extinction"] * chapman_column(r, mu, atm["radius"], atm["mie_height"])[:, None])
+        col = lut_columns(lut, r, mu, atm)
+        tau_sun = bR[None] * col[:, :1] + atm["mie_extinction"] * col[:, 1:2]
         pr, pm = _phases(d[k] @ sun[k], atm["mie_g"])
         lit = _lit(x, sun[k], atm["radius"])
         f = (bR[None] * rhoR[:, None] * pr + atm["mie_scattering"] * rhoM[:, None] * pm) * \
@@ -97,22 +101,24 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 
 
 def _exact_column(x, sun, atm):
-    """Exact optical depth (m, 3) from points x (m, 3) toward the Sun, to 50 Rayleigh scale heights
-    above the ground (the medium, not the drawn shell: the Chapman form integrates to infinity);
-    Gauss-Legendre on geometric panels, 16 nodes each."""
+    """Optical depth (m, 3) from points x (m, 3) toward the Sun to the top of the shell: Gauss-
+    Legendre (16 nodes) on geometric panels from the start and, for rays going down, on both sides
+    of the ray's lowest point."""
     bR = np.asarray(atm["rayleigh"], dtype=np.float64)
     b = x @ sun
-    c = np.einsum("ij,ij->i", x, x) - (atm["radius"] + 50.0 * atm["rayleigh_height"]) ** 2
+    c = np.einsum("ij,ij->i", x, x) - atm["top"] ** 2
     s_max = -b + np.sqrt(np.maximum(0.0, b * b - c))
-    edges = np.concatenate([[0.0], np.geomspace(1e-4, 1.0, 30)])
+    s_low = np.clip(-b, 0.0, s_max)
+    grade = np.concatenate([[0.0], np.geomspace(1e-6, 1.0, 30)])
     tau = np.zeros((x.shape[0], 3))
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        s = (lo + (hi - lo) * (_GL_X + 1) / 2)[None, :] * s_max[:, None]   # (m, 16)
-        w = (hi - lo) / 2 * _GL_W[None, :] * s_max[:, None]
-        p = x[:, None, :] + s[..., None] * sun
-        h = np.linalg.norm(p, axis=-1) - atm["radius"]
-        tau += (np.sum(w * np.exp(-h / atm["rayleigh_height"]), axis=1)[:, None] * bR[None]
-                + atm["mie_extinction"] * np.sum(w * np.exp(-h / atm["mie_height"]), axis=1)[:, None])
+    for start, length in ((s_low, -s_low), (s_low, s_max - s_low)):
+        for lo, hi in zip(grade[:-1], grade[1:]):
+            s = start[:, None] + length[:, None] * (lo + (hi - lo) * (_GL_X + 1) / 2)[None, :]
+            w = np.abs(length)[:, None] * ((hi - lo) / 2 * _GL_W)[None, :]
+            p = x[:, None, :] + s[..., None] * sun
+            h = np.linalg.norm(p, axis=-1) - atm["radius"]
+            tau += (np.sum(w * np.exp(-h / atm["rayleigh_height"]), axis=1)[:, None] * bR[None]
+                    + atm["mie_extinction"] * np.sum(w * np.exp(-h / atm["mie_height"]), axis=1)[:, None])
     return tau
 
 

@@ -29,24 +29,42 @@ def test_constants_are_the_cited_ones():
     assert np.allclose(np.array(ATM["rayleigh"]) / ATM["rayleigh"][0], (lam[0] / lam) ** 4, rtol=0.03)
 
 
-@pytest.mark.parametrize("band, bound", [((0, 80), 0.10), ((80, 90), 0.18), ((90, 95), 0.07)])
-def test_chapman_approximation_against_quadrature(band, bound):
-    """Column density toward the Sun from 0-60 km against Gauss-Legendre quadrature, both scale
-    heights.  Measured worst |approx/exact - 1|: 0.083 (zenith 0-80), 0.151 (80-90), 0.055 (90-95):
-    Schueler's form is exact at the zenith and good at the horizon, crude in between (docs/phenomena.md)."""
+def test_column_quadrature_against_closed_forms():
+    """The table builder's columns: a vertical ray has H (1 - exp(-70/H)); a horizontal and a
+    descending grazing ray match a 2-million-point trapezoid."""
+    top = ATM["top"]
+    col = atmosphere.columns(np.array([R]), np.array([1.0]), np.array([top - R]), R, (8.0, 1.2))[0]
+    assert np.allclose(col, [8 * -np.expm1(-70 / 8), 1.2 * -np.expm1(-70 / 1.2)], rtol=1e-12)
+    for h, mu in ((10.0, 0.0), (10.0, -0.05), (0.5, 0.02)):
+        r0 = R + h
+        d = -r0 * mu + np.sqrt(r0 ** 2 * (mu ** 2 - 1) + top ** 2)
+        s = np.linspace(0, d, 2_000_001)
+        alt = np.sqrt(r0 ** 2 + s * s + 2 * r0 * mu * s) - R
+        brute = [np.trapz(np.exp(-alt / H), s) for H in (8.0, 1.2)]
+        assert np.allclose(atmosphere.columns(np.array([r0]), np.array([mu]), np.array([d]), R, (8.0, 1.2))[0],
+                           brute, rtol=1e-6)
+
+
+@pytest.mark.parametrize("band, bound", [((0, 80), 5e-4), ((80, 90), 5e-4), ((90, 98), 1e-3)])
+def test_table_against_exact_columns(band, bound):
+    """Transmittance toward the Sun, exp(-beta column), with the column read from the 256 x 64 table
+    (bilinear) against the reference's own quadrature, for the blue Rayleigh (0.0331/km) and the Mie
+    (0.00444/km) extinction, from 0-69 km.  Measured worst: 3.4e-5 (zenith 0-80), 9.0e-5 (80-90), 1.2e-4 (90-98)."""
+    lut = atmosphere.transmittance_lut(ATM)
     rng = np.random.default_rng(4)
     worst = 0.0
-    for _ in range(150):
-        h, z = rng.uniform(0, 60), np.radians(rng.uniform(*band))
+    for _ in range(300):
+        h, z = rng.uniform(0, 69), np.radians(rng.uniform(*band))
         if (R + h) * np.sin(z) < R and z > np.pi / 2:
             continue                                          # the planet hides the Sun
         x, sun = np.array([[R + h, 0.0, 0.0]]), np.array([np.cos(z), np.sin(z), 0.0])
-        for H, atm in ((ATM["rayleigh_height"], dict(ATM, rayleigh=(1.0, 0, 0), mie_extinction=0.0)),
-                       (ATM["mie_height"], dict(ATM, rayleigh=(0.0, 0, 0), mie_extinction=1.0))):
-            exact = ref._exact_column(x, sun, atm)[0, 0]
-            worst = max(worst, abs(ref.chapman_column(R + h, np.cos(z), R, H) / exact - 1))
+        col = ref.lut_columns(lut, np.array([R + h]), np.array([np.cos(z)]), ATM)[0]
+        exact_r = ref._exact_column(x, sun, dict(ATM, rayleigh=(1.0, 0, 0), mie_extinction=0.0))[0, 0]
+        exact_m = ref._exact_column(x, sun, dict(ATM, rayleigh=(0.0, 0, 0), mie_extinction=1.0))[0, 0]
+        worst = max(worst, abs(np.exp(-0.0331 * col[0]) - np.exp(-0.0331 * exact_r)),
+                    abs(np.exp(-ATM["mie_extinction"] * col[1]) - np.exp(-ATM["mie_extinction"] * exact_m)))
+    print(f"worst transmittance difference {worst:.2e}")
     assert worst < bound, worst
-    assert ref.chapman_column(R, 1.0, R, 8.0) == pytest.approx(8.0)      # zenith: H exactly
 
 
 def test_fine_quadrature_has_converged():
@@ -58,13 +76,14 @@ def test_fine_quadrature_has_converged():
 
 def test_march_against_fine_quadrature():
     """The shader's scheme against the fine quadrature, as a fraction of the brightest value:
-    measured 0.66 (4 samples), 0.149 (8), 0.043 (16, the default), 0.043 (32), 0.045 (64): from
-    16 samples on the Chapman approximation, not the march, sets the error."""
+    measured 0.66 (4 samples), 0.149 (8), 0.043 (16, the default), 0.011 (32), 0.0027 (64): the
+    march sets the error (rays ending on the ground); the table adds ~1e-4 transmittance."""
     o, d = limb_rays([0.0, 3.0, 8.0, 15.0, 25.0, 40.0], [0.0, 45.0, 80.0, 88.0, 92.0])
     exact = ref.exact(o, d, SUN, ATM, steps=4000)
-    cheap = ref.march(o, d, SUN, ATM, atmosphere.DEFAULT_SAMPLES)
-    assert np.max(np.abs(cheap - exact)) < 0.05 * np.max(exact)
-    assert np.max(np.abs(ref.march(o, d, SUN, ATM, 8) - exact)) < 0.18 * np.max(exact)
+    lut = atmosphere.transmittance_lut(ATM)
+    cheap = ref.march(o, d, SUN, ATM, atmosphere.DEFAULT_SAMPLES, lut)
+    assert np.max(np.abs(cheap - exact)) < 0.06 * np.max(exact)
+    assert np.max(np.abs(ref.march(o, d, SUN, ATM, 64, lut) - exact)) < 0.004 * np.max(exact)
 
 
 def test_day_limb_is_blue_terminator_red_night_dark():
@@ -73,9 +92,10 @@ def test_day_limb_is_blue_terminator_red_night_dark():
     dusk = ref.exact(*limb_rays([2.0, 10.0, 20.0], [95.0]), SUN, ATM, steps=4000)
     assert np.all(dusk[:, 0] > dusk[:, 2])                                          # red beyond the terminator
     assert np.all(dusk[:, 0] / dusk[:, 2] > 1.5 * day[:3, 0] / day[:3, 2])
-    night = ref.march(*limb_rays([0.0, 10.0, 30.0, 60.0], [120.0, 180.0]), SUN, ATM, 16)
+    lut = atmosphere.transmittance_lut(ATM)
+    night = ref.march(*limb_rays([0.0, 10.0, 30.0, 60.0], [120.0, 180.0]), SUN, ATM, 16, lut)
     assert np.all(night == 0.0)
-    assert np.all(ref.march(*limb_rays([75.0], [0.0]), SUN, ATM, 16) == 0.0)         # above the shell
+    assert np.all(ref.march(*limb_rays([75.0], [0.0]), SUN, ATM, 16, lut) == 0.0)    # above the shell
 
 
 def test_bad_parameters_name_the_field():

@@ -260,8 +260,9 @@ def test_atmosphere_random(gpu_ready, samples):
     o, d = _atm_rays(rng, 3000)
     sun = _units(rng, 1)[0]
     block = atmosphere.pack(atmosphere.EARTH, samples)
-    g = terms().atmosphere(o, d, sun, block)
-    r = ref_atm.march(o, d, sun, atmosphere.EARTH, samples)
+    lut = atmosphere.transmittance_lut(atmosphere.EARTH)
+    g = terms().atmosphere(o, d, sun, block, lut)
+    r = ref_atm.march(o, d, sun, atmosphere.EARTH, samples, lut)
     assert np.all(np.isfinite(g))
     ratio = np.max(np.abs(g - r) / _atm_tol(o, r))
     assert ratio <= 1.0, ratio
@@ -283,8 +284,9 @@ def test_atmosphere_hard_cases(gpu_ready):
                   [-1.0, -0.2, 0.0]])
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     block = atmosphere.pack(atmosphere.EARTH, 16)
-    g = terms().atmosphere(o, d, sun, block)
-    r = ref_atm.march(o, d, sun, atmosphere.EARTH, 16)
+    lut = atmosphere.transmittance_lut(atmosphere.EARTH)
+    g = terms().atmosphere(o, d, sun, block, lut)
+    r = ref_atm.march(o, d, sun, atmosphere.EARTH, 16, lut)
     assert np.all(np.isfinite(g))
     assert np.all(np.abs(g - r) <= _atm_tol(o, r)), (g, r)
     assert np.all(g[3] == 0) and np.all(g[4] == 0)

@@ -65,22 +65,26 @@ def check(params):
     return out
 
 
-LUT_SIZE = (256, 64)          # (x_mu, x_r) texels, the transmittance-LUT size of Bruneton 2017 / Hillaire 2020
+LUT_SIZE = (256, 128)         # (v, x_r) texels: twice the rows of the 256 x 64 transmittance LUT of Hillaire 2020 ports
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
 
 
 def lut_coordinates(r, mu, radius, top):
-    """Bruneton's (2017) transmittance-LUT coordinates (x_mu, x_r) in [0, 1] of a ray from radius r
-    toward cos(zenith) mu that reaches the top of the shell without meeting the ground."""
+    """Table coordinates (v, x_r) in [0, 1] of a ray from radius r toward cos(zenith) mu that reaches
+    the top of the shell without meeting the ground: Bruneton's (2017) x_mu (distance to the top,
+    0 at the zenith, 1 grazing the ground) and x_r, with v = 1 - sqrt(1 - x_mu), because the column
+    grows like sqrt(1 - x_mu) toward the grazing ray and is smooth in v."""
     H = np.sqrt(top * top - radius * radius)
     rho = np.sqrt(np.maximum(0.0, (r - radius) * (r + radius)))
     d = np.maximum(0.0, -r * mu + np.sqrt(np.maximum(0.0, r * r * (mu * mu - 1.0) + top * top)))
     d_min, d_max = top - r, rho + H
-    return (d - d_min) / np.maximum(d_max - d_min, 1e-30), rho / H
+    x_mu = np.clip((d - d_min) / np.maximum(d_max - d_min, 1e-30), 0.0, 1.0)
+    return 1.0 - np.sqrt(1.0 - x_mu), rho / H
 
 
-def _ray_from_coordinates(x_mu, x_r, radius, top):
+def _ray_from_coordinates(v, x_r, radius, top):
     """The inverse of lut_coordinates: (r, mu, d = distance to the top)."""
+    x_mu = 1.0 - (1.0 - v) ** 2
     H = np.sqrt(top * top - radius * radius)
     rho = H * x_r
     r = np.sqrt(rho * rho + radius * radius)
@@ -111,14 +115,14 @@ def columns(r, mu, d, radius, heights):
 
 
 def transmittance_lut(params, size=LUT_SIZE):
-    """The optical-depth table (size[1], size[0], 4) float64, built once: per texel centre (x_mu, x_r),
-    the column densities to the top of the shell for the Rayleigh (channel 0) and Mie (channel 1)
+    """The optical-depth table (size[1], size[0], 4) float64, built once: per texel (v, x_r) = (i, j)/(n - 1)
+    (Bruneton's unit-range mapping, so the zenith, the ground and the top are texels), the column densities to the top of the shell for the Rayleigh (channel 0) and Mie (channel 1)
     scale heights; the shader multiplies by the extinction coefficients."""
     p = check(params)
     nm, nr = size
     if not (8 <= nm <= 1024 and 4 <= nr <= 1024):
         raise ValueError(f"size: need 8..1024 x 4..1024 texels, got {size!r}")
-    xm, xr = np.meshgrid((np.arange(nm) + 0.5) / nm, (np.arange(nr) + 0.5) / nr)
+    xm, xr = np.meshgrid(np.arange(nm) / (nm - 1), np.arange(nr) / (nr - 1))   # texel i at i/(n-1): ends exact
     r, mu, d = _ray_from_coordinates(xm.ravel(), xr.ravel(), p["radius"], p["top"])
     table = np.zeros((nr * nm, 4))
     table[:, :2] = columns(r, mu, d, p["radius"], (p["rayleigh_height"], p["mie_height"]))

@@ -10,8 +10,8 @@ struct GluAtmosphere {
 /* glu: functions */
 
 /* Column densities (Rayleigh, Mie) from radius r toward cos(zenith) mu to the top of the shell, from
- * the table core/atmosphere.py builds once (Bruneton 2017's coordinates; bilinear between texel
- * centres, clamped at the edges).  The caller excludes rays that meet the ground. */
+ * the table core/atmosphere.py builds once (Bruneton 2017's coordinates with x_mu read as
+ * 1 - sqrt(1 - x_mu); texel i holds i/(n - 1); bilinear).  The caller excludes rays that meet the ground. */
 vec2 glu_atm_columns(sampler2D lut, float r, float mu, GluAtmosphere atm)
 {
   float R = atm.radii.x, top = atm.radii.y;
@@ -19,9 +19,9 @@ vec2 glu_atm_columns(sampler2D lut, float r, float mu, GluAtmosphere atm)
   float rho = sqrt(max(0.0, (r - R) * (r + R)));
   float d = max(0.0, -r * mu + sqrt(max(0.0, top * top - r * r * (1.0 - mu * mu))));
   float d_min = top - r, d_max = rho + H;
-  float x_mu = (d - d_min) / max(d_max - d_min, 1e-30);
+  float x_mu = clamp((d - d_min) / max(d_max - d_min, 1e-30), 0.0, 1.0);
   vec2 n = atm.scale.yz;
-  vec2 x = clamp(vec2(x_mu, rho / H) * n - 0.5, vec2(0.0), n - 1.0);
+  vec2 x = clamp(vec2(1.0 - sqrt(1.0 - x_mu), rho / H) * (n - 1.0), vec2(0.0), n - 1.0);
   vec2 i0 = floor(x);
   vec2 i1 = min(i0 + 1.0, n - 1.0);
   vec2 f = x - i0;
