@@ -38,13 +38,14 @@ def star_shader():
 
 @cache
 def sky_background_shader():
-    """The diffuse unresolved sky: a full-screen triangle sampling an ecliptic map."""
+    """The diffuse unresolved sky: a UV sphere of directions sampling an ecliptic map."""
     import gpu
     info = _sky_info()
     info.sampler(0, "FLOAT_2D", "diffuse_map")
-    info.vertex_in(0, "VEC2", "pos")
+    info.vertex_in(0, "VEC3", "dir")
+    info.vertex_in(1, "VEC2", "uv")
     iface = gpu.types.GPUStageInterfaceInfo("glu_skybg_iface")
-    iface.smooth("VEC2", "v_ndc")
+    iface.smooth("VEC2", "v_uv")
     info.vertex_out(iface)
     info.vertex_source(source("skybg_vert.glsl"))
     info.fragment_source(source("skybg_frag.glsl"))

@@ -25,9 +25,9 @@ MAX_RADIUS_PX = 48.0
 # The catalogue stops at G = 10, so most of the Milky Way's real surface brightness (fainter stars)
 # is missing; the faint stars it holds trace where that light is, with less contrast than the
 # unresolved light has (the fainter the stars, the more they crowd to the galactic plane).  So the
-# map is normalised to its 99th percentile, squared, and put at 0.008 linear (about 24 sRGB levels)
+# map is normalised to its 99th percentile, squared, and put at 0.015 linear (about 32 sRGB levels)
 # at brightness 1: the Milky Way is there, the galactic poles stay dark.
-BACKGROUND_LEVEL = 0.008
+BACKGROUND_LEVEL = 0.015
 BACKGROUND_PERCENTILE = 99.0
 BACKGROUND_CONTRAST = 2.0
 BACKGROUND_BV = 0.8          # integrated old-disc starlight is yellowish
@@ -100,8 +100,7 @@ def _background_texture():
         img = starfield.blur(starfield.diffuse_map(starfield.load()), 4)
         ref = np.percentile(img, BACKGROUND_PERCENTILE)
         tint = starfield.blackbody_rgb(starfield.bv_temperature(BACKGROUND_BV))
-        level = ((img / ref) ** BACKGROUND_CONTRAST * BACKGROUND_LEVEL)[::-1]                      # row 0 = south for the GPU
-        level = np.roll(level, level.shape[1] // 2, axis=1)              # column 0 = longitude 180
+        level = ((img / ref) ** BACKGROUND_CONTRAST * BACKGROUND_LEVEL)[::-1]   # row 0 = south for the GPU
         rgba = np.concatenate([level[..., None] * tint, np.zeros(level.shape + (1,))], axis=-1)
         h, w = level.shape
         buf = gpu.types.Buffer("FLOAT", w * h * 4, rgba.astype(np.float32).ravel())
@@ -110,11 +109,23 @@ def _background_texture():
     return _state[key]
 
 
-def _fullscreen_batch(shader):
+def _sphere_batch(shader, segments=96, rings=48):
+    """A UV sphere of unit directions with map coordinates (u = longitude / 360, v = 0 at the
+    south pole), the seam column doubled so u runs 0..1."""
     from gpu_extras.batch import batch_for_shader
-    key = ("fullscreen", id(shader))
+    key = ("sphere", id(shader))
     if key not in _state:
-        _state[key] = batch_for_shader(shader, "TRIS", {"pos": np.array([[-1, -1], [3, -1], [-1, 3]], np.float32)})
+        u = np.linspace(0.0, 1.0, segments + 1)
+        v = np.linspace(0.0, 1.0, rings + 1)
+        uu, vv = np.meshgrid(u, v)
+        lon, lat = uu * 2 * np.pi, (vv - 0.5) * np.pi
+        d = np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1)
+        i = np.arange((rings + 1) * (segments + 1)).reshape(rings + 1, segments + 1)
+        a, b, c, e = i[:-1, :-1], i[:-1, 1:], i[1:, 1:], i[1:, :-1]
+        tris = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, e], -1).reshape(-1, 3)])
+        _state[key] = batch_for_shader(shader, "TRIS", {
+            "dir": d.reshape(-1, 3).astype(np.float32), "uv": np.stack([uu, vv], -1).reshape(-1, 2).astype(np.float32)},
+            indices=tris.astype(np.int32))
     return _state[key]
 
 
@@ -123,9 +134,8 @@ def sky_block(rotation, projection, size, brightness, encode_srgb):
     rot = np.eye(4)
     rot[:3, :3] = rotation
     proj = np.asarray(projection, dtype=np.float64)
-    inv_clip = np.linalg.inv(proj @ rot)
     w, h = size
-    block = np.concatenate([rot.T.ravel(), proj.T.ravel(), inv_clip.T.ravel(),
+    block = np.concatenate([rot.T.ravel(), proj.T.ravel(),
                             [w, h, 1.0 / w, 1.0 / h],
                             [energy_scale(brightness), CORE_SIGMA_PX, HALO_SIGMA_PX, HALO_FRACTION],
                             [1.0 if encode_srgb else 0.0, FOOTPRINT_THRESHOLD, MAX_RADIUS_PX, brightness]])
@@ -165,7 +175,7 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
         bg.bind()
         bg.uniform_block("sky", ubo)
         bg.uniform_sampler("diffuse_map", _background_texture())
-        _fullscreen_batch(bg).draw(bg)
+        _sphere_batch(bg).draw(bg)
         if n:
             stars.bind()
             stars.uniform_block("sky", ubo)
