@@ -100,10 +100,15 @@ def _camera_only(ob):
     ob.visible_volume_scatter = False
 
 
-def _sharp_shadows(data):
-    """EEVEE filters shadow maps by default (soft eclipse edges); the report's light is a point."""
+SHADOW_TEXELS_PER_RADIUS = 1000   # EEVEE's default 0.001 scene units is coarse for compressed-scale bodies
+
+
+def _sharp_shadows(data, radius):
+    """EEVEE: unfiltered shadow maps fine enough for a body of `radius` (the report's light is a point)."""
     if hasattr(data, "shadow_filter_radius"):
         data.shadow_filter_radius = 0.0
+    if hasattr(data, "shadow_maximum_resolution"):
+        data.shadow_maximum_resolution = min(data.shadow_maximum_resolution, radius / SHADOW_TEXELS_PER_RADIUS)
 
 
 def _receivers(b, name, body):
@@ -120,7 +125,7 @@ def _sun_lamps(b, sun, bodies):
         data = b.own(bpy.data.lights.new(f"GL-Universe {name} lamp", "SUN"))
         data.angle = 0.0                   # a point source, as in the report: hard terminator
         data.use_shadow = True
-        _sharp_shadows(data)
+        _sharp_shadows(data, body.gl_universe.radius)
         _drive_colour(data, b.scene)
         _add_driver(data, "energy", _att_expression(repr(math.pi)), _att_variables(b.scene, sun, body))
         lamp = b.obj(f"{name} Sun lamp", data, parent=sun, role="LIGHT", body=name)
@@ -139,7 +144,7 @@ def _point_light(b, sun, bodies):
     ref = _reference(bodies)
     data = b.own(bpy.data.lights.new("GL-Universe Sun light", "POINT"))
     data.shadow_soft_size = 0.0
-    _sharp_shadows(data)
+    _sharp_shadows(data, min(ob.gl_universe.radius for ob in bodies.values()))
     if hasattr(data, "use_custom_distance"):       # EEVEE would cut the light off by its threshold
         data.use_custom_distance = True
         data.cutoff_distance = 1e30
@@ -148,6 +153,7 @@ def _point_light(b, sun, bodies):
     _add_driver(data, "energy", f"{4.0 * math.pi ** 2!r}*D*D", {"D": ("LOC_DIFF", sun, ref)})
     b.obj("Sun Light", data, parent=sun, role="LIGHT", body="Sun")
     for body in bodies.values():
+        body.data.materials[0].node_tree.nodes[materials.NODE_POINT].outputs[0].default_value = 1.0
         variables = _att_variables(b.scene, sun, body)
         variables["D"] = ("LOC_DIFF", sun, ref)
         _add_driver(body.data.materials[0].node_tree, _node_value(materials.NODE_FACTOR),

@@ -66,6 +66,7 @@ NODE_MS_RAW = "GLU specular Ms"   # RGB: Ms itself (EEVEE's Blinn-Phong/Phong te
 NODE_SHININESS = "GLU shininess"  # Value: alpha
 NODE_PHONG = "GLU phong"          # Value: 0 = Blinn-Phong (N.H), 1 = Phong (R.V)
 NODE_SUN = "GLU sun position"     # Combine XYZ: the Sun's world position (driven by lights.py)
+NODE_POINT = "GLU point light"    # Value: 1 = L from the shading point (point light), 0 = from the centre
 
 
 def _node(nodes, kind, name, location):
@@ -177,7 +178,7 @@ def _eevee_surface(nodes, links, md_t, emit_t, factor):
 
     D = Shader-to-RGB(white Lambert) * factor = Lc*att*max(N.L, 0)*shadow; colour =
     T*(Me + Ga*Ma + att*La*Ma) + Md*T*D + Ms*D*x^alpha / N.L, x = N.H (Blinn-Phong) or R.V (Phong),
-    L from the shading point to the Sun, as in the GLSL.
+    L toward the Sun as the lamp sees it (see NODE_POINT).
     """
     y = -1400
     geo = _node(nodes, "ShaderNodeNewGeometry", "GLU geometry", (-1200, y))
@@ -190,7 +191,16 @@ def _eevee_surface(nodes, links, md_t, emit_t, factor):
     links.new(factor, irradiance.node.inputs["Scale"])
     n = geo.outputs["Normal"]
     v = geo.outputs["Incoming"]
-    light = _math(nodes, links, "NORMALIZE", _math(nodes, links, "SUBTRACT", sun.outputs[0], geo.outputs["Position"],
+    # L toward the Sun from the body's centre (sun lamps: the lamp's own direction, so that D / N.L
+    # is the shadow factor) or from the shading point (the point-light fallback, as in the GLSL).
+    info = _node(nodes, "ShaderNodeObjectInfo", "GLU object info", (-1500, y - 500))
+    point = _node(nodes, "ShaderNodeValue", NODE_POINT, (-1500, y - 700))
+    origin = _node(nodes, "ShaderNodeMix", "GLU light origin", (-1200, y - 550))
+    origin.data_type = "VECTOR"
+    links.new(point.outputs[0], origin.inputs["Factor"])
+    links.new(info.outputs["Location"], origin.inputs[4])
+    links.new(geo.outputs["Position"], origin.inputs[5])
+    light = _math(nodes, links, "NORMALIZE", _math(nodes, links, "SUBTRACT", sun.outputs[0], origin.outputs[1],
                                                     vector=True, location=(-900, y - 200)),
                   vector=True, location=(-600, y - 200))
     half = _math(nodes, links, "NORMALIZE", _math(nodes, links, "ADD", light, v, vector=True, location=(-300, y - 100)),
