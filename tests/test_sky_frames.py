@@ -181,3 +181,14 @@ def test_bad_settings_raise(j2000_scene):
     Fake.gl_universe.star_brightness, Fake.gl_universe.limiting_magnitude = 1.0, float("nan")
     with pytest.raises(ValueError, match="limiting_magnitude"):
         sky.settings(Fake)
+
+
+def test_display_frames_are_the_srgb_encoding_of_the_linear_ones(j2000_scene):
+    """encode_srgb=True (the viewport): the background, where no star adds, is sRGB of linear."""
+    view, proj = look(ecliptic_vector((18, 0, 0), (-1, 25, 0, 0))), perspective(40.0, W, H)
+    linear = sky_frame(j2000_scene, view, proj, W, H)[..., :3]
+    display = sky_frame(j2000_scene, view, proj, W, H, encode_srgb=True)[..., :3]
+    k = np.unravel_index(np.argmin(luminance(linear)), linear.shape[:2])
+    c = linear[k]
+    srgb = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
+    np.testing.assert_allclose(display[k], srgb, atol=2e-3)

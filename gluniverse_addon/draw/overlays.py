@@ -210,6 +210,12 @@ def body_radii(scene):
     return out
 
 
+def _hidden(scene, for_render):
+    """Names of the bodies hidden in this kind of drawing (hide_render / hide_viewport)."""
+    from ..scene import body_objects
+    return {n for n, ob in body_objects(scene).items() if (ob.hide_render if for_render else ob.hide_viewport)}
+
+
 def _orbit_paths(scene, positions):
     """{name: (age, points)} for the bodies in `positions`, shifted so point 0 is the body."""
     g = getattr(scene, "gl_universe", None)
@@ -272,7 +278,8 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
         return
     view = np.asarray(view, dtype=np.float64)
     proj = np.asarray(projection, dtype=np.float64)
-    positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars"}
+    hidden = _hidden(scene, for_render)
+    positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars" and n not in hidden}
     radii = body_radii(scene)
     projected = project_bodies(positions, radii, view, proj, (w, h))
     parts = []
