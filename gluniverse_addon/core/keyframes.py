@@ -14,9 +14,13 @@ float64 mix as the C code, so a plan's `max_error` is the error on screen.
   the trajectory on a canonical window around the anchor (one period), never from frame_start /
   frame_end; the keys cover the requested range by whole grid steps.  So frame f evaluates to
   the same bits whichever range was built (a farm rendering frames 3-4 alone matches a 1-4 run).
-  h / 3 is a float with at most 4 significant bits (m 2^j, 8 <= m <= 15), so with an integer
+  h / 3 is a float with at most 5 significant bits (m 2^j, 16 <= m <= 31), so with an integer
   anchor every key and handle time is exact in float32 and Blender's time cubic has c3 = c2 = 0
   exactly (the linear branch of its root solver, no cubic formula).
+- Step rule: the largest h on that ladder whose error on the canonical window (over four
+  alignments of the grid with the orbit when a period holds fewer than 16 keys) is within MARGIN x budget (or 8 half-ulps of the float32
+  values where the budget lies below what float32 can hold); found from the error law e ~ h^4
+  and bracketed on the ladder.  The plan is then checked on the requested range.
 - Spins (`linear_cycle`): two LINEAR keys one period apart from the anchor, repeated by a
   Cycles modifier, exact.
 - `plan` (LINEAR, keys uniform in time or in eccentric anomaly) stays for comparison.
@@ -33,7 +37,9 @@ from .kepler import solve
 SAMPLES_PER_SEGMENT = 5   # LINEAR planner: the error of a segment on a smooth arc peaks mid-segment
 MAX_KEYS = 1_000_000      # LINEAR planner's own limit
 
-MAX_KEYS_PER_CHANNEL = 200_000   # Hermite: refuse plans above this (issue 13); 10x the largest sane orbit plan
+# Hermite plans above this are refused (issue 13): the Moon over Blender's whole frame range
+# (1,048,574 frames at one day per frame) at the default budget needs about 165,000 per channel.
+MAX_KEYS_PER_CHANNEL = 200_000
 MARGIN = 0.9                     # the window error must be within MARGIN x budget
 FLOOR_ULPS = 8                   # never aim below 8 half-ulps of float32 values: their rounding floor
 HOSTILE = 1e-3                   # budget below HOSTILE x that floor: refuse (nothing can show it)
