@@ -53,7 +53,8 @@ def _lighting(b):
 def _add_driver(idblock, path, expression, variables, index=-1):
     """A Simple-Expression driver on idblock.path.
 
-    variables: {name: ("LOC_DIFF", a, b) | ("PROP", scene, path) | ("LOC", object, axis 0-2)}.
+    variables: {name: ("LOC_DIFF", a, b) | ("PROP", scene, path) | ("LOC", object, axis 0-2)
+    | ("RADIUS", object)}.
     """
     fcurve = idblock.driver_add(path, index) if index >= 0 else idblock.driver_add(path)
     drv = fcurve.driver
@@ -65,6 +66,11 @@ def _add_driver(idblock, path, expression, variables, index=-1):
         if spec[0] == "LOC_DIFF":
             var.type = "LOC_DIFF"
             var.targets[0].id, var.targets[1].id = spec[1], spec[2]
+        elif spec[0] == "RADIUS":
+            var.type = "SINGLE_PROP"
+            var.targets[0].id_type = "OBJECT"
+            var.targets[0].id = spec[1]
+            var.targets[0].data_path = "gl_universe.radii[0]"
         elif spec[0] == "LOC":
             var.type = "TRANSFORMS"
             var.targets[0].id = spec[1]
@@ -120,7 +126,7 @@ def _receivers(b, name, body):
     return coll
 
 
-def _sun_lamps(b, sun, bodies):
+def _sun_lamps(b, sun, bodies, true_scale):
     for name, body in bodies.items():
         data = b.own(bpy.data.lights.new(f"GL-Universe {name} lamp", "SUN"))
         data.angle = 0.0                   # a point source, as in the report: hard terminator
@@ -132,7 +138,18 @@ def _sun_lamps(b, sun, bodies):
         track = lamp.constraints.new("DAMPED_TRACK")
         track.target = body
         track.track_axis = "TRACK_NEGATIVE_Z"
-        lamp.light_linking.receiver_collection = _receivers(b, name, body)
+        receivers = _receivers(b, name, body)
+        lamp.light_linking.receiver_collection = receivers
+        if true_scale:
+            # Real eclipses: every sphere may block, and the Sun's disc (its angular diameter seen
+            # from the body, driven) gives the penumbra.
+            _add_driver(data, "angle", "2*asin(min(R/d, 1))",
+                        {"R": ("RADIUS", sun), "d": ("LOC_DIFF", sun, body)})
+        else:
+            # Compressed and 2016 scales put the Moon a few Earth radii away: its shadow would be a
+            # monthly fake eclipse. Only the body and its children (rings) shadow this lamp; the GL
+            # frame draws eclipses from the true geometry instead.
+            lamp.light_linking.blocker_collection = receivers
 
 
 def _reference(bodies):
@@ -140,10 +157,13 @@ def _reference(bodies):
     return bodies.get("Earth") or next(iter(bodies.values()))
 
 
-def _point_light(b, sun, bodies):
+def _point_light(b, sun, bodies, true_scale):
     ref = _reference(bodies)
     data = b.own(bpy.data.lights.new("GL-Universe Sun light", "POINT"))
-    data.shadow_soft_size = 0.0
+    # True scale: spheres shadow each other, the Sun's radius gives the penumbra. Other scales
+    # would show fake eclipses (see _sun_lamps), and EEVEE < 4.3 has no shadow linking: no shadows.
+    data.use_shadow = true_scale
+    data.shadow_soft_size = sun.gl_universe.radius if true_scale else 0.0
     _sharp_shadows(data, min(ob.gl_universe.radius for ob in bodies.values()))
     if hasattr(data, "use_custom_distance"):       # EEVEE would cut the light off by its threshold
         data.use_custom_distance = True
@@ -186,6 +206,6 @@ def add_sun_lights(b, sun, bodies):
             _add_driver(tree, f'nodes["{materials.NODE_SUN}"].inputs[{axis}].default_value', "s",
                         {"s": ("LOC", sun, axis)})
     if design() == SUN_LAMPS:
-        _sun_lamps(b, sun, bodies)
+        _sun_lamps(b, sun, bodies, b.o.get("scale") == "true")
     else:
-        _point_light(b, sun, bodies)
+        _point_light(b, sun, bodies, b.o.get("scale") == "true")
