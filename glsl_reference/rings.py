@@ -1,7 +1,8 @@
 """Saturn's rings in float64, written from docs/phenomena.md (not from the GLSL).
 
-Lit side I/F = w/4 mu0/(mu + mu0) (1 - exp(-tau (1/mu + 1/mu0))); unlit side
-w/4 mu0/(mu - mu0) (exp(-tau/mu) - exp(-tau/mu0)), its mu = mu0 limit w/4 (tau/mu) exp(-tau/mu);
+Lit side I/F = w P/4 mu0/(mu + mu0) (1 - exp(-tau (1/mu + 1/mu0))); unlit side
+w P/4 mu0/(mu - mu0) (exp(-tau/mu) - exp(-tau/mu0)), its mu = mu0 limit w P/4 (tau/mu) exp(-tau/mu);
+P = 8/(3 pi) (sin a + (pi - a) cos a), the Lambert sphere's phase function at phase angle a;
 opacity 1 - exp(-tau/mu); mu = max(|n.V|, 1e-6), mu0 = |n.L| (1/mu0 floored the same way).
 Planet shadow: overlap of the Sun's disc and the ellipsoid's disc in the space where the
 ellipsoid is a unit sphere (MathWorld's circle-circle area).  Ring shadow: exp(-tau(r)/mu0) at the
@@ -56,6 +57,14 @@ def reflectance(albedo, tau, mu_v, mu_s):
         f_idx = np.flatnonzero(back)[near]
         f[f_idx] = x[near] * np.exp(-x[near]) * (1 - d / 2 + d * d / 6)
     return 0.25 * albedo * f[:, None]
+
+
+def lambert_sphere_phase(L, V):
+    """8/(3 pi) (sin a + (pi - a) cos a), a the angle between L and V (rows)."""
+    L, V = _rows(L), _rows(V)
+    cos_a = np.einsum("ij,ij->i", L, V) / (np.linalg.norm(L, axis=1) * np.linalg.norm(V, axis=1))
+    a = np.arctan2(np.linalg.norm(np.cross(L, V), axis=1), np.einsum("ij,ij->i", L, V))
+    return 8.0 / (3.0 * np.pi) * (np.sin(a) + (np.pi - a) * cos_a)
 
 
 def opacity(tau, mu_v):
@@ -124,7 +133,7 @@ def ring_shadow(P, L, rg, table):
 
 
 def shade(P, V, L, rg, table):
-    """(n, 4): rgb I/F times the planet shadow, a opacity, for ring-plane points P."""
+    """(n, 4): rgb I/F (phase included) times the planet shadow, a opacity, for ring-plane points P."""
     P, V = _rows(P), _rows(V)
     L = np.broadcast_to(_rows(L), P.shape)
     n = np.asarray(rg["pole"], dtype=np.float64)
@@ -133,6 +142,7 @@ def shade(P, V, L, rg, table):
     s = table_lookup(table, r, rg["r_in"], rg["r_out"])
     mu_v, mu_s = V @ n, L @ n
     out = np.empty((P.shape[0], 4))
-    out[:, :3] = reflectance(s[:, :3], s[:, 3], mu_v, mu_s) * planet_shadow(P, L, rg)[:, None]
+    out[:, :3] = reflectance(s[:, :3], s[:, 3], mu_v, mu_s) * \
+        (lambert_sphere_phase(L, V) * planet_shadow(P, L, rg))[:, None]
     out[:, 3] = opacity(s[:, 3], mu_v)
     return out

@@ -217,3 +217,15 @@ def test_saturn_rings_object_for_eevee_and_cycles():
     assert np.allclose(px[:, 3], 1 - np.exp(-table[:, 3]), atol=1e-6)
     with pytest.raises(ValueError, match="radius_scale"):
         add_saturn_rings(b, axis, -1.0)
+
+
+def test_lambert_sphere_phase():
+    """Normalised to the isotropic scatterer: its mean over the sphere of directions is 1;
+    P(0) = 8/3 (full phase), P(180 deg) = 0."""
+    c = np.linspace(-1, 1, 200_001)
+    assert np.trapz(rings.phase(c), c) / 2 == pytest.approx(1.0, abs=1e-6)
+    assert rings.phase(1.0)[()] == pytest.approx(8 / 3) and rings.phase(-1.0)[()] == pytest.approx(0.0, abs=1e-15)
+    L = np.random.default_rng(2).normal(size=(100, 3))
+    V = np.random.default_rng(3).normal(size=(100, 3))
+    cos_a = np.einsum("ij,ij->i", L, V) / np.linalg.norm(L, axis=1) / np.linalg.norm(V, axis=1)
+    assert np.allclose(ref.lambert_sphere_phase(L, V), rings.phase(cos_a), rtol=1e-12)

@@ -11,6 +11,7 @@ from gluniverse_addon.core import atmosphere, limb, rings
 pytestmark = pytest.mark.gpu
 EPS = 2.0 ** -23
 SUN_RADIUS_AT_SATURN = 4.65e-3 / 9.58           # rad
+RING_REL = 2e-5      # exp, atan (the phase angle) and the 1-D table on llvmpipe: ~1e-5 relative
 
 
 def terms():
@@ -98,12 +99,13 @@ def _units(rng, n):
 
 
 def _ring_check(P, V, L, rg, block, table):
-    """Worst excess over the tolerance (0 = inside) and the worst |gpu - ref| / tol.
+    """(gpu, ref, worst distance of the GPU value from the reference's envelope / tolerance).
 
     Tolerance: the reference's envelope over float32 input errors - positions 8 eps (|P| + |centre|)
     along the radius, V and L tilted by 4 eps across the ring plane (either side of the plane is
-    accepted within it) - widened by 1e-6 + 16 eps |ref| + 16 eps / R_sun |ref| (the planet's
-    penumbra, ~1e-3 rad wide, turns angle errors of ~eps into fraction errors of eps / R_sun)."""
+    accepted within it) - widened by 1e-6 + RING_REL |ref| and, in the planet's penumbra, by
+    16 eps / R_sun |ref| (the penumbra is ~1e-3 rad wide: angle errors of ~eps become fraction
+    errors of eps / R_sun)."""
     g = terms().ring_shade(P, V, L, block, table)
     pole = rg["pole"]
     radial = P - rg["centre"]
@@ -121,10 +123,14 @@ def _ring_check(P, V, L, rg, block, table):
     vals = np.stack(vals)
     r = vals[13]                                     # the unperturbed reference
     lo, hi = vals.min(axis=0), vals.max(axis=0)
-    tol = 1e-6 + 16 * EPS * np.abs(r) + 16 * EPS / rg["sun_radius"] * np.abs(r)
+    shadow = ref_rings.planet_shadow(P, L, rg)
+    penumbra = (shadow > 0) & (shadow < 1)
+    tol = 1e-6 + RING_REL * np.abs(r) + np.where(penumbra, 16 * EPS / rg["sun_radius"], 0.0)[:, None] * np.abs(r)
     assert np.all(np.isfinite(g))
-    excess = np.maximum(np.maximum(lo - tol - g, g - hi - tol), 0.0)
-    return g, r, float(np.max(excess / tol))
+    outside = np.maximum(np.maximum(lo - g, g - hi), 0.0)        # distance from the envelope
+    ratio = float(np.max(outside / tol))
+    print(f"ring shade: worst distance from the reference envelope / tolerance {ratio:.3f}")
+    return g, r, ratio
 
 
 def test_ring_shade_random(gpu_ready):
@@ -172,7 +178,7 @@ def test_ring_shade_hard_cases(gpu_ready, case):
     if "umbra" in flags:
         L = -(P - rg["centre"]) / np.linalg.norm(P - rg["centre"], axis=1, keepdims=True)
     g, ref, over = _ring_check(P, V, L, rg, block, table)
-    assert over <= 1.0, (case, over)          # measured worst 0.86 (outer edge), 0 elsewhere
+    assert over <= 1.0, (case, over)
     if "umbra" in flags:
         assert np.all(g[:, :3] == 0.0)
     if "plane_l" in flags and "plane_v" not in flags:

@@ -4,11 +4,14 @@ Frame: the ring plane is Saturn's equatorial plane, its normal Saturn's IAU pole
 (rotation.orientation, J2000 ecliptic).  Ring and planet functions take points relative to
 Saturn's centre in any frame and length unit, together with the pole in that frame.
 
-Optics (single scattering in a thin classical layer, isotropic phase function; Chandrasekhar
-1960, as used for the rings by Cuzzi et al. 1984 and Dones et al. 1993):
-    lit side:   I/F = w/4 mu0/(mu + mu0) (1 - exp(-tau (1/mu + 1/mu0)))
-    unlit side: I/F = w/4 mu0/(mu - mu0) (exp(-tau/mu) - exp(-tau/mu0))
-with mu = |n.V|, mu0 = |n.L|, tau the normal optical depth and w the particle albedo.
+Optics (single scattering in a thin classical layer; Chandrasekhar 1960, as used for the rings by
+Cuzzi et al. 1984 and Dones et al. 1993):
+    lit side:   I/F = w P(a)/4 mu0/(mu + mu0) (1 - exp(-tau (1/mu + 1/mu0)))
+    unlit side: I/F = w P(a)/4 mu0/(mu - mu0) (exp(-tau/mu) - exp(-tau/mu0))
+with mu = |n.V|, mu0 = |n.L|, tau the normal optical depth, w the particle albedo and P the phase
+function of a Lambert sphere at phase angle a (cos a = L.V), P = 8/(3 pi) (sin a + (pi - a) cos a),
+normalised so that an isotropic scatterer has P = 1: macroscopic icy particles back-scatter
+(P(0) = 8/3) and the unlit side, seen at high phase, is dim.
 Direct transmission along a slant path: exp(-tau/mu).
 """
 from __future__ import annotations
@@ -113,8 +116,9 @@ def transmission(tau, mu):
 
 
 def reflectance(albedo, tau, mu_v, mu_s):
-    """Single-scattering I/F (n, 3) of the ring layer; mu_v = n.V and mu_s = n.L with signs
-    (same sign: the lit side is seen; opposite: the unlit side, light transmitted)."""
+    """Single-scattering I/F (n, 3) of the ring layer for an isotropic phase function (multiply by
+    phase()); mu_v = n.V and mu_s = n.L with signs (same sign: the lit side is seen; opposite:
+    the unlit side, light transmitted)."""
     albedo = np.atleast_2d(np.asarray(albedo, dtype=np.float64))
     tau = np.atleast_1d(np.asarray(tau, dtype=np.float64))
     mv, ms = np.atleast_1d(mu_v).astype(np.float64), np.atleast_1d(mu_s).astype(np.float64)
@@ -132,6 +136,13 @@ def reflectance(albedo, tau, mu_v, mu_s):
     out = np.where(lit, front, back)
     out = np.where(mu0 > 0, out, 0.0)
     return 0.25 * albedo * out[..., None]
+
+
+def phase(cos_alpha):
+    """Lambert-sphere phase function (n,) at phase angle alpha (cos_alpha = L.V)."""
+    c = np.clip(np.asarray(cos_alpha, dtype=np.float64), -1.0, 1.0)
+    a = np.arccos(c)
+    return 8.0 / (3.0 * np.pi) * (np.sqrt(1.0 - c * c) + (np.pi - a) * c)
 
 
 def ring_shadow_on_planet(P, L, n, table, r_in=R_IN_KM, r_out=R_OUT_KM):

@@ -33,7 +33,24 @@ float glu_ring_transmission(float tau, float mu)
   return exp(-tau / max(abs(mu), GLU_RING_MU_MIN));
 }
 
-/* Single-scattering I/F of the layer, mu_v = n.V and mu_s = n.L with their signs. */
+/* Lambert-sphere phase function at the angle between L and V (unit), 1 for an isotropic scatterer. */
+float glu_ring_phase(vec3 L, vec3 V)
+{
+  float c = dot(L, V);
+  float a = atan(length(cross(L, V)), c);
+  return 0.84882636 * (sin(a) + (3.14159265 - a) * c);             /* 8/(3 pi) */
+}
+
+/* (1 - exp(-d)) / d for d >= 0 without cancellation: a series below 0.05 (error < 1e-9). */
+float glu_ring_expm1_ratio(float d)
+{
+  if (d < 0.05) {
+    return 1.0 - d * (0.5 - d * (0.16666667 - d * (0.041666668 - d * 0.0083333333)));
+  }
+  return (1.0 - exp(-d)) / d;
+}
+
+/* Single-scattering I/F of the layer (isotropic phase), mu_v = n.V and mu_s = n.L with their signs. */
 vec3 glu_ring_reflectance(vec3 albedo, float tau, float mu_v, float mu_s)
 {
   float mu = max(abs(mu_v), GLU_RING_MU_MIN);
@@ -44,17 +61,15 @@ vec3 glu_ring_reflectance(vec3 albedo, float tau, float mu_v, float mu_s)
   float m0 = max(mu0, GLU_RING_MU_MIN);
   float f;
   if (mu_v * mu_s >= 0.0) {
-    /* 1 - exp(-s) without cancellation for small s */
     float s = tau * (1.0 / mu + 1.0 / m0);
-    float one_minus = (s < 1e-3) ? s * (1.0 - 0.5 * s) : 1.0 - exp(-s);
+    float one_minus = s * glu_ring_expm1_ratio(s);
     f = mu0 / (mu + mu0) * one_minus;
   }
   else {
     float x = tau / mu;
     float y = tau / m0;
     float d = abs(y - x);
-    float g = (d < 1e-3) ? 1.0 - 0.5 * d + d * d / 6.0 : (1.0 - exp(-d)) / d;
-    f = x * exp(-min(x, y)) * g;
+    f = x * exp(-min(x, y)) * glu_ring_expm1_ratio(d);
   }
   return 0.25 * albedo * f;
 }
@@ -137,7 +152,7 @@ float glu_ring_shadow_on_planet(sampler2D table, vec3 P, vec3 L, GluRings rg)
 }
 
 /* A point P of the ring plane seen along V (unit, toward the eye) lit from L (unit, toward the Sun):
- * rgb = I/F times the planet's shadow (multiply by the light colour), a = opacity
+ * rgb = I/F (Lambert-sphere phase) times the planet's shadow (multiply by the light colour), a = opacity
  * 1 - exp(-tau/|n.V|) (blend ALPHA_PREMULT: colour + (1 - a) * behind). */
 vec4 glu_ring_shade(sampler2D table, vec3 P, vec3 V, vec3 L, GluRings rg)
 {
@@ -146,6 +161,6 @@ vec4 glu_ring_shade(sampler2D table, vec3 P, vec3 V, vec3 L, GluRings rg)
   vec4 s = glu_ring_sample(table, r, rg);
   float mu_v = dot(rg.pole.xyz, V);
   float mu_s = dot(rg.pole.xyz, L);
-  vec3 c = glu_ring_reflectance(s.rgb, s.a, mu_v, mu_s) * glu_planet_shadow_on_ring(P, L, rg);
+  vec3 c = glu_ring_reflectance(s.rgb, s.a, mu_v, mu_s) * (glu_ring_phase(L, V) * glu_planet_shadow_on_ring(P, L, rg));
   return vec4(c, 1.0 - glu_ring_transmission(s.a, mu_v));
 }
