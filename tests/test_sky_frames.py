@@ -192,3 +192,17 @@ def test_display_frames_are_the_srgb_encoding_of_the_linear_ones(j2000_scene):
     c = linear[k]
     srgb = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
     np.testing.assert_allclose(display[k], srgb, atol=2e-3)
+
+
+def test_missing_star_file_warns_once_and_draws_nothing(j2000_scene, monkeypatch):
+    from gluniverse_addon.core import starfield
+    from gluniverse_addon.draw import sky
+
+    def missing(path=None):
+        raise FileNotFoundError("textures/stars.npz is missing")
+    monkeypatch.setattr(starfield, "load", missing)
+    monkeypatch.setattr(sky, "_state", {})
+    view, proj = look((1.0, 0.0, 0.0)), perspective(40.0, W, H)
+    with pytest.warns(UserWarning, match="no star sky"):
+        img = sky_frame(j2000_scene, view, proj, W, H)
+    assert np.all(img[..., :3] == 0)

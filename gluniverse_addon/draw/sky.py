@@ -11,6 +11,7 @@ blackbody RGB at luminance 1 (starfield.blackbody_rgb).
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
@@ -146,7 +147,8 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
     """Draw the diffuse background and the stars into the bound framebuffer.
 
     view, projection: float64 4x4 (world -> camera, camera -> clip); size: (width, height) px.
-    Additive blending, no depth test or writes; Blender's GPU state is restored.
+    Additive blending, no depth test or writes; Blender's GPU state is restored.  Without a
+    readable textures/stars.npz it warns once and draws nothing.
     """
     import gpu
     from .overlay_shaders import sky_background_shader, star_shader
@@ -154,12 +156,19 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
     if w < 1 or h < 1:
         raise ValueError(f"size: width and height must be >= 1, got {size!r}")
     brightness, limit = settings(scene)
+    try:
+        data = starfield.load()
+    except (OSError, ValueError, KeyError) as exc:       # missing or unreadable: warn once, no sky
+        if not _state.get("warned"):
+            _state["warned"] = True
+            warnings.warn(f"GL-Universe: no star sky ({exc})")
+        return
     view = np.asarray(view, dtype=np.float64)
     rotation = view[:3, :3] @ _sky_rotation(scene)
     epoch_year = round(2000.0 + (_epoch(scene) - starfield.JD_J2000) / 365.25)
     stars = star_shader()
     batch = _star_batch(stars, epoch_year)
-    n = starfield.count_brighter(starfield.load(), limit)
+    n = starfield.count_brighter(data, limit)
     block = sky_block(rotation, projection, (w, h), brightness, encode_srgb)
     ubo = _state.get("ubo")
     if ubo is None:
