@@ -168,6 +168,19 @@ def test_time_scales_that_cannot_be_keyed_name_days_per_frame():
     assert np.all(np.isfinite(slow.frames)) and np.all(np.isfinite(slow.left)) and slow.count <= 3
 
 
+def test_a_step_in_the_trajectory_is_reported_not_chased_with_keys():
+    """A trajectory that jumps (an ephemeris switching models mid-range) cannot be met by any key
+    spacing: the planner must stop refining, keep a sane count and report the error honestly."""
+    f = circle(1.0, 100.0)
+    jumpy = lambda t: f(t) + 0.05 * (np.asarray(t)[:, None] > 123.4)        # noqa: E731
+    plan = keyframes.plan_hermite(jumpy, 1.0, 1000.0, 1e-3, anchor_frame=1.0, period_frames=100.0)
+    smooth = keyframes.plan_hermite(f, 1.0, 1000.0, 1e-3, anchor_frame=1.0, period_frames=100.0)
+    t = np.linspace(1.0, 1000.0, 100_001)
+    shown = np.linalg.norm(keyframes.interpolate(plan, t) - jumpy(np.float32(t).astype(np.float64)), axis=1).max()
+    assert plan.count <= 8 * smooth.count
+    assert plan.max_error > 1e-3 and plan.max_error <= shown * 1.01
+
+
 def test_linear_cycle_is_anchored_at_the_anchor_frame():
     plan = keyframes.linear_cycle(100.0, 24.0, 0.25, 0.25 + 2 * np.pi)
     got = keyframes.interpolate(plan, [100.0, 112.0, 4.0, 1.0])[:, 0]

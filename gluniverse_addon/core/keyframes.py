@@ -473,16 +473,18 @@ def _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor, p
         raise ValueError(f"days_per_frame: the motion needs keys every {3 * pred_third:.3g} frames, finer than "
                          f"float32 frames resolve (h / 3 >= {MIN_THIRD:g})")
     index = max(_MIN_INDEX, min(top, _index_at_most(pred_third)))
-    good, bad, bad_err = None, None, math.inf
+    good, bad, ref = None, None, None
     for _ in range(64):
         err = window_error(index)[0]
         if err <= target:
             good = index if good is None else max(good, index)
         else:
-            if good is None and bad is not None and index <= bad - LADDER and err > 0.5 * bad_err:
-                break                                   # halving h stopped helping: the float32 floor
+            if good is None and (ref is None or index <= ref[0] - LADDER):
+                if ref is not None and err > 0.5 * ref[1]:
+                    break      # halving h stopped helping: the float32 floor, or a step in the trajectory
+                ref = (index, err)
             if bad is None or index < bad:
-                bad, bad_err = index, err
+                bad = index
         if good is not None and (good == top or (bad is not None and bad <= good + 1)):
             break
         if good is None and bad == _MIN_INDEX:
@@ -547,7 +549,7 @@ def plan_hermite(trajectory, frame_start, frame_end, budget, *, anchor_frame, pe
 def _plan_hermite(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity):
     step = _choose_step(trajectory, velocity, frame_start, frame_end, budget, anchor_frame, period_frames)
     third = step.third
-    first = None
+    ref = None
     for _ in range(64):
         h = 3 * third
         i0, i1 = _grid(frame_start, frame_end, anchor_frame, h)
@@ -557,10 +559,10 @@ def _plan_hermite(trajectory, frame_start, frame_end, budget, anchor_frame, peri
         index = _index_at_most(third)
         if err <= max(budget, step.target) or index <= _MIN_INDEX:
             break
-        if first is None:
-            first = (third, err)
-        elif third <= first[0] / 2 and err > first[1] / 2:
-            break                                  # halving h stopped helping: the float32 floor
+        if ref is None or third <= ref[0] / 2:
+            if ref is not None and err > ref[1] / 2:
+                break            # halving h stopped helping: the float32 floor or a step in the trajectory
+            ref = (third, err)
         # e ~ h^4: the rung the law asks for, at least one rung down.
         want = third * (max(budget, step.target) / err) ** 0.25
         third = _third(max(_MIN_INDEX, min(index - 1, _index_at_most(want))))
