@@ -1,0 +1,242 @@
+"""EEVEE and Cycles lit like the GL_UNIVERSE frame (issue 18).
+
+Fast tests check the lamps, drivers and node materials against values computed here from the
+scene's inputs (positions, kc/kl/kq, obj.gl_universe); slow tests render 160 x 90 frames in every
+engine and compare which pixels of each body are lit (IoU >= 0.9) and how bright (factor 1.5).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from support.engine_frames import blender_frame, compare, eevee_engine, gl_frames
+
+IOU_MIN = 0.9
+BRIGHTNESS_FACTOR = 1.5
+
+
+def _build(preset, **options):
+    from gluniverse_addon.scene import build_scene
+    return build_scene(preset, **options)
+
+
+def _pos(ob, dg):
+    return np.array(ob.evaluated_get(dg).matrix_world.translation, dtype=np.float64)
+
+
+def _lamps(scene):
+    return {o.gl_universe.body: o for o in scene.objects if o.type == "LIGHT"}
+
+
+def _bodies(scene):
+    from gluniverse_addon.scene import body_objects
+    return {n: o for n, o in body_objects(scene).items() if o.gl_universe.role == "BODY"}
+
+
+def _att(kc, kl, kq, d):
+    return 1.0 / (kc + kl * d + kq * d * d)
+
+
+def _sun_lamps_only():
+    from gluniverse_addon.scene import lights
+    if lights.design() != lights.SUN_LAMPS:
+        pytest.skip("this Blender uses the point-light fallback (EEVEE < 4.3)")
+
+
+@pytest.mark.bpy
+def test_a_lamp_per_body_aims_from_the_sun_and_lights_only_that_body():
+    _sun_lamps_only()
+    scene = _build("heliocentric")
+    g = scene.gl_universe
+    g.kc, g.kl, g.kq = 0.5, 0.01, 0.002
+    g.light_color = (1.0, 0.8, 0.6)
+    bodies, lamps = _bodies(scene), _lamps(scene)
+    assert set(lamps) == set(bodies)
+    sun = scene.objects["Sun"]
+    for frame in (1, 97):
+        scene.frame_set(frame)
+        dg = scene.view_layers[0].depsgraph
+        for name, body in bodies.items():
+            lamp = lamps[name].evaluated_get(dg)
+            to_body = _pos(body, dg) - _pos(sun, dg)
+            d = float(np.linalg.norm(to_body))
+            shine = -np.array(lamp.matrix_world.to_3x3().col[2], dtype=np.float64)   # lights shine along -Z
+            assert np.allclose(shine / np.linalg.norm(shine), to_body / d, atol=1e-5), (name, frame)
+            assert lamp.data.energy == pytest.approx(math.pi * _att(0.5, 0.01, 0.002, d), rel=1e-5)
+            assert tuple(lamp.data.color) == pytest.approx((1.0, 0.8, 0.6), abs=1e-6)
+            receivers = lamps[name].light_linking.receiver_collection
+            assert set(receivers.objects) == {body} | {c for c in body.children_recursive if c.type == "MESH"}
+
+
+@pytest.mark.bpy
+def test_every_driver_is_a_simple_expression():
+    """No driver needs Auto Run Python Scripts (Simple Expressions only)."""
+    import bpy
+    scene = _build("solar_system")
+    scene.frame_set(scene.frame_start)
+    drivers = []
+    for idblock in list(bpy.data.lights) + [m.node_tree for m in bpy.data.materials if m.node_tree]:
+        ad = idblock.animation_data
+        drivers += list(ad.drivers) if ad else []
+    assert len(drivers) >= 10
+    for fc in drivers:
+        assert fc.driver.is_simple_expression and fc.driver.is_valid, (fc.id_data.name, fc.data_path)
+
+
+@pytest.mark.bpy
+def test_sun_and_sky_neither_shadow_nor_light_the_bodies():
+    scene = _build("heliocentric")
+    for name in ("Sun", "Stars"):
+        ob = scene.objects[name]
+        assert not ob.visible_shadow and not ob.visible_diffuse and not ob.visible_glossy
+        strength = next(n for n in ob.data.materials[0].node_tree.nodes if n.bl_idname == "ShaderNodeEmission")
+        link = strength.inputs["Strength"].links[0]
+        assert link.from_socket.name == "Is Camera Ray"
+
+
+@pytest.mark.bpy
+def test_material_nodes_carry_the_report_terms():
+    from gluniverse_addon.scene import materials as M
+    scene = _build("heliocentric")
+    g = scene.gl_universe
+    earth = scene.objects["Earth"]
+    m = earth.gl_universe
+    nodes = earth.data.materials[0].node_tree.nodes
+    want_emit = np.array(m.emissive) + np.array(g.global_ambient) * np.array(m.ambient)
+    assert tuple(nodes[M.NODE_EMIT].outputs[0].default_value)[:3] == pytest.approx(tuple(want_emit), abs=1e-6)
+    assert tuple(nodes[M.NODE_MD].outputs[0].default_value)[:3] == pytest.approx(tuple(m.diffuse), abs=1e-6)
+    assert tuple(nodes[M.NODE_MS_RAW].outputs[0].default_value)[:3] == pytest.approx(tuple(m.specular), abs=1e-6)
+    assert nodes[M.NODE_SHININESS].outputs[0].default_value == pytest.approx(m.shininess)
+    assert nodes[M.NODE_T].image == m.image
+
+
+@pytest.mark.parametrize("n", [5.0, 50.0, 400.0])
+def test_beckmann_highlight_matches_blinn_phong(n):
+    """Peak Ms exactly and half-maximum width within 10 % of (N.H)^n, from the Beckmann density."""
+    from gluniverse_addon.scene.materials import highlight
+    roughness, colour = highlight((0.6, 0.6, 0.6), n)
+    alpha = roughness ** 2
+    theta = np.linspace(0.0, 1.2, 20001)
+    beckmann = np.exp(-np.tan(theta) ** 2 / alpha ** 2) / (math.pi * alpha ** 2 * np.cos(theta) ** 4)
+    radiance = beckmann * math.pi * colour[0] / 4.0        # lamp irradiance pi, 1/(N.V) taken out
+    assert radiance[0] == pytest.approx(0.6, rel=1e-9)
+    phong = np.cos(theta) ** n
+    half_b = theta[np.argmax(radiance < 0.3)]
+    half_p = theta[np.argmax(phong < 0.5)]
+    assert half_b == pytest.approx(half_p, rel=0.10)
+
+
+def test_bad_lighting_inputs_raise():
+    from gluniverse_addon.scene import lights
+    from gluniverse_addon.scene.materials import highlight
+    with pytest.raises(ValueError, match="kc, kl, kq"):
+        lights.attenuation(0.0, 0.0, 0.0, 1.0)
+    with pytest.raises(ValueError, match="kl"):
+        lights.attenuation(1.0, -1.0, 0.0, 1.0)
+    with pytest.raises(ValueError, match="shininess"):
+        highlight((1, 1, 1), -1.0)
+    with pytest.raises(ValueError, match="specular"):
+        highlight((1, float("nan"), 1), 10.0)
+    assert lights.attenuation(1.0, 0.5, 0.25, 2.0) == pytest.approx(1.0 / 3.0)
+
+
+@pytest.mark.bpy
+def test_rebuild_with_zero_attenuation_raises_and_keeps_the_scene():
+    scene = _build("heliocentric")
+    before = sorted(o.name for o in scene.objects)
+    g = scene.gl_universe
+    g.kc = g.kl = g.kq = 0.0
+    with pytest.raises(ValueError, match="kc"):
+        _build("heliocentric")
+    assert sorted(o.name for o in scene.objects) == before
+
+
+@pytest.mark.bpy
+def test_point_light_fallback_cancels_the_inverse_square(monkeypatch):
+    from gluniverse_addon.scene import lights, materials as M
+    monkeypatch.setattr(lights, "design", lambda version=None: lights.POINT_LIGHT)
+    scene = _build("heliocentric")
+    g = scene.gl_universe
+    g.kc, g.kl, g.kq = 1.0, 0.02, 0.001
+    scene.frame_set(40)
+    dg = scene.view_layers[0].depsgraph
+    lamps = [o for o in scene.objects if o.type == "LIGHT"]
+    assert len(lamps) == 1 and lamps[0].data.type == "POINT"
+    sun, bodies = scene.objects["Sun"], _bodies(scene)
+    ref = float(np.linalg.norm(_pos(bodies["Earth"], dg) - _pos(sun, dg)))
+    assert lamps[0].evaluated_get(dg).data.energy == pytest.approx(4 * math.pi ** 2 * ref ** 2, rel=1e-5)
+    for name, body in bodies.items():
+        d = float(np.linalg.norm(_pos(body, dg) - _pos(sun, dg)))
+        mat = body.data.materials[0].evaluated_get(dg)
+        factor = mat.node_tree.nodes[M.NODE_FACTOR].outputs[0].default_value
+        # Blender's point light gives irradiance P / (4 pi d^2) / pi; times factor: pi * att(d)
+        irradiance = 4 * math.pi ** 2 * ref ** 2 / (4 * math.pi * d * d) / math.pi * factor
+        assert irradiance == pytest.approx(_att(1.0, 0.02, 0.001, d), rel=1e-4), name
+
+
+@pytest.mark.bpy
+@pytest.mark.parametrize("scale", ["true", "compressed"])
+def test_shadow_casters_follow_the_scale(scale):
+    """True scale: every sphere may shadow a lamp, through the Sun's disc; otherwise only the body itself."""
+    _sun_lamps_only()
+    scene = _build("solar_system", scale=scale, focus="Earth" if scale == "true" else "Sun")
+    scene.frame_set(scene.frame_start)
+    dg = scene.view_layers[0].depsgraph
+    sun = scene.objects["Sun"]
+    lamp = _lamps(scene)["Earth"]
+    link = lamp.light_linking
+    if scale == "true":
+        assert link.blocker_collection is None
+        d = float(np.linalg.norm(_pos(scene.objects["Earth"], dg) - _pos(sun, dg)))
+        want = 2 * math.asin(sun.gl_universe.radius / d)
+        assert lamp.evaluated_get(dg).data.angle == pytest.approx(want, rel=1e-4)
+        assert math.degrees(want) == pytest.approx(0.53, abs=0.02)     # the Sun's disc from the Earth
+    else:
+        assert set(link.blocker_collection.objects) == set(link.receiver_collection.objects)
+
+
+# ---- frames --------------------------------------------------------------------------------------
+
+def _aim(scene, body, turn_deg):
+    """Camera 6 radii from `body`, turned `turn_deg` about +Z from the body's sunward direction."""
+    from mathutils import Matrix, Vector
+    dg = scene.view_layers[0].depsgraph
+    ob = scene.objects[body].evaluated_get(dg)
+    centre = ob.matrix_world.translation.copy()
+    to_sun = (scene.objects["Sun"].evaluated_get(dg).matrix_world.translation - centre).normalized()
+    offset = (Matrix.Rotation(math.radians(turn_deg), 3, "Z") @ to_sun + Vector((0, 0, 0.3))).normalized()
+    offset *= ob.gl_universe.radius * 6.0
+    cam = scene.camera
+    cam.parent = None
+    cam.location = centre + offset
+    cam.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
+    cam.data.clip_start = ob.gl_universe.radius * 0.01
+
+
+FRAMES = [("heliocentric", 150, ("Earth", 50.0)),      # Earth gibbous, the Moon and Jupiter beside it
+          ("geocentric", 100, None),                   # the preset's camera: Earth and Moon
+          ("solar_system", 1, ("Earth", 50.0))]        # --camera Earth-like framing, day side
+
+
+@pytest.mark.slow
+@pytest.mark.bpy
+@pytest.mark.gpu
+@pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
+@pytest.mark.parametrize("preset,frame,aim", FRAMES, ids=[f[0] for f in FRAMES])
+def test_engine_frames_light_the_same_pixels(gpu_ready, preset, frame, aim, engine):
+    scene = _build(preset)
+    scene.frame_set(frame)
+    if aim is not None:
+        _aim(scene, *aim)
+    scene.frame_set(frame)
+    names = [n for n in _bodies(scene)] + ["Sun"]
+    gl, ambient = gl_frames(scene, 160, 90)
+    engine_id = eevee_engine() if engine == "EEVEE" else "CYCLES"
+    other = blender_frame(scene, engine_id, 160, 90, samples=4 if engine == "EEVEE" else 16)
+    result = compare(gl, ambient, other, scene, names)
+    lit = {n: r for n, r in result.items() if r[0] is not None}
+    assert lit and max(r[2] for r in lit.values()) >= 100, result      # something sizeable to compare
+    for name, (iou, ratio, pixels) in result.items():
+        if iou is not None:
+            assert iou >= IOU_MIN, (name, result)
+        assert 1 / BRIGHTNESS_FACTOR <= ratio <= BRIGHTNESS_FACTOR, (name, result)
