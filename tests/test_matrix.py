@@ -1,0 +1,44 @@
+"""scripts/matrix.py: the pins it installs and the pytest summaries it tabulates."""
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _matrix():
+    spec = importlib.util.spec_from_file_location("matrix", ROOT / "scripts" / "matrix.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_only_the_bpy_pin_changes():
+    m = _matrix()
+    base = (ROOT / "requirements.txt").read_text().splitlines()
+    got = m.requirements_for("4.2.23").splitlines()
+    assert "bpy==4.2.23" in got
+    assert [a for a, b in zip(base, got) if a != b] == [next(x for x in base if x.startswith("bpy=="))]
+    with pytest.raises(ValueError, match="version"):
+        m.requirements_for("4.2; rm -rf /")
+
+
+@pytest.mark.parametrize("line,want", [
+    ("12 passed, 3 skipped, 6 deselected in 11.33s", (12, 0, 0, 3)),
+    ("1 failed, 40 passed, 2 errors in 3.0s", (40, 1, 2, 0)),
+    ("==== 5 passed in 0.1s ====", (5, 0, 0, 0)),
+    ("no tests ran in 0.01s", (0, 0, 0, 0)),
+])
+def test_summary_line_counts(line, want):
+    counts = _matrix().parse_summary("collected ...\n" + line + "\n")
+    assert tuple(counts[k] for k in ("passed", "failed", "errors", "skipped")) == want
+
+
+def test_table_has_a_row_per_version():
+    m = _matrix()
+    table = m.format_table([("4.2.23", {"passed": 3, "failed": 1, "errors": 0, "skipped": 2}, 12.4),
+                            ("4.5.15", None, 0.0)])
+    lines = table.splitlines()
+    assert lines[2] == "| 4.2.23 | 3 | 1 | 0 | 2 | 12 |"
+    assert "install failed" in lines[3]
