@@ -359,6 +359,7 @@ def bench_keys_solar(rep, quick, plot):
               f"Hermite keys: {tot_her:,} key values against {tot_lin:,} LINEAR, every checked position within "
               f"{worst_her:.2f} of the budget as Blender evaluates it; the planner's model of Blender's evaluation "
               "agrees with fcurve.evaluate to the bit, so the planner's error is the error on screen.")
+    _keys_true_scale(rep, quick)
     if plot:
         ax = rep.figure("bench_keys_solar.png", "body", "key values")
         names = [r[0] for r in rows[:-1]]
@@ -368,6 +369,46 @@ def bench_keys_solar(rep, quick, plot):
         ax.set_xticks(x, names, rotation=45, fontsize=6)
         ax.set_yscale("log")
         ax.legend(fontsize=6)
+
+
+def _keys_true_scale(rep, quick):
+    """Planning cost in true scale, focus Earth, default frames: where LINEAR keys made builds slow."""
+    from gluniverse_addon.core import bodies, keyframes, positions
+    from gluniverse_addon.scene import solar_scene
+    from gluniverse_addon.scene.options import validate
+    o = validate("solar_system", dict(scale="true", focus="Earth", textures=False))
+    budget = o["key_budget"]
+    f0, f1, anchor = float(o["frame_start"]), float(o["frame_end"]), float(o["epoch_frame"])
+    rows, tl, th, nl, nh, el, eh = [], 0.0, 0.0, 0, 0, 0.0, 0.0
+    for name in bodies.BODY_NAMES:
+        if name == "Earth":
+            continue                                  # the focus: at rest
+        traj = solar_scene.trajectory(o, name)
+        # The fastest periodic part of the motion: the body's orbit or the focus' (the Moon: its own).
+        period = positions.period_days("Moon") if name == "Moon" else min(
+            positions.period_days(n) for n in {name, "Earth"} - {"Sun"})
+        t = time.perf_counter()
+        lin = keyframes.plan(traj, f0, f1, budget)
+        tl += time.perf_counter() - t
+        t = time.perf_counter()
+        her = keyframes.plan_hermite_channels(traj, f0, f1, budget, anchor_frame=anchor,
+                                              period_frames=period / o["days_per_frame"])
+        th += time.perf_counter() - t
+        nl, nh = nl + lin.values.size, nh + her.values_count
+        el, eh = max(el, lin.max_error / budget), max(eh, her.max_error / budget)
+    rows.append(("LINEAR (previous planner)", f"{tl:.2f}", f"{nl:,}", f"{el:.1f}"))
+    rows.append(("Hermite, anchored grid", f"{th:.2f}", f"{nh:,}", f"{eh:.1f}"))
+    rep.table("Keyframes: true scale, focus Earth, default frames",
+              f"Frames {f0:g}-{f1:g}, the builder's budget {budget:.3g} scene units (26 km at the default camera "
+              "next to the Earth). Far bodies sit where float32 spacing exceeds that budget (0.5 units = 500 km "
+              "at 30 AU), so both planners stop at the float32 floor and report it (error / budget > 1): LINEAR "
+              "keeps adding keys until they stop helping (about 1 ulp), Hermite aims at 8 half-ulps of the values "
+              "by design (4 ulps, 2 units at 30 AU) since more keys cannot buy accuracy that float32 positions can "
+              "show. The draw routine uses exact float64 positions in true scale anyway.",
+              ["planner", "planning seconds (10 bodies)", "key values", "worst error / budget"], rows,
+              f"Hermite keys: {nl / max(nh, 1):.0f}x fewer key values and {tl / max(th, 1e-9):.0f}x less planning "
+              "time at the float32 floor; a budget that grows with the body's distance from the camera (an angular "
+              "budget) would take the far bodies off the floor altogether.")
 
 
 def _read_back(scene):
@@ -612,7 +653,7 @@ def _gl_steps(scene, w, h, repeat):
     frame = scene.frame_current
     view, proj = _camera(scene, dg, w, h, frame)
     kw = _draw_kwargs(frame)
-    draw, read, conv = [], [], []
+    cpu, draw, read, conv = [], [], [], []
     for _ in range(repeat + 1):
         off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
         with off.bind():
@@ -620,6 +661,7 @@ def _gl_steps(scene, w, h, repeat):
             fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
             t0 = time.perf_counter()
             draw_scene(scene, dg, view, proj, encode_srgb=False, **kw)
+            tc = time.perf_counter()
             fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")               # waits for the draw
             t1 = time.perf_counter()
             buf = fb.read_color(0, 0, w, h, 4, 0, "FLOAT")
@@ -628,11 +670,12 @@ def _gl_steps(scene, w, h, repeat):
             px = np.asarray(buf, dtype=np.float32).reshape(h, w, 4).copy()
             t3 = time.perf_counter()
         off.free()
+        cpu.append(tc - t0)
         draw.append(t1 - t0)
         read.append(t2 - t1)
         conv.append(t3 - t2)
     med = lambda v: statistics.median(v[1:])      # noqa: E731  (the first is a warm-up)
-    return med(draw), med(read), med(conv), px
+    return med(cpu), med(draw), med(read), med(conv), px
 
 
 def bench_engine(rep, quick, plot):
@@ -649,7 +692,7 @@ def bench_engine(rep, quick, plot):
     scene.render.image_settings.file_format = "PNG"
     eevee = "BLENDER_EEVEE_NEXT" if "BLENDER_EEVEE_NEXT" in bpy.types.RenderSettings.bl_rna.properties[
         "engine"].enum_items.keys() else "BLENDER_EEVEE"
-    t_draw, t_read, t_conv, px = _gl_steps(scene, w, h, repeat)
+    t_cpu, t_draw, t_read, t_conv, px = _gl_steps(scene, w, h, repeat)
     # Result write, both ways, inside a real RenderEngine.render() of the same size.
     cls = _result_engine()
     bpy.utils.register_class(cls)
@@ -679,7 +722,7 @@ def bench_engine(rep, quick, plot):
     shutil.rmtree(tmp, ignore_errors=True)
     gl = whole["GL_UNIVERSE"]
     ms = lambda t: f"{t * 1000:.1f}"      # noqa: E731
-    rows = [("GL_UNIVERSE", ms(t_draw), ms(t_read + t_conv), f"{ms(t_fe)} (rect = ndarray: {ms(t_as)})",
+    rows = [("GL_UNIVERSE", f"{ms(t_draw)} (CPU {ms(t_cpu)})", ms(t_read + t_conv), f"{ms(t_fe)} (rect = ndarray: {ms(t_as)})",
              ms(save["GL_UNIVERSE"]), ms(gl), "1.00")]
     for label in ("Workbench", "EEVEE"):
         rows.append((label, "inside Blender", "inside Blender", "inside Blender", ms(save[label]), ms(whole[label]),
@@ -688,7 +731,7 @@ def bench_engine(rep, quick, plot):
     rep.headline.update(gl_render_ms=gl * 1000, gl_vs_workbench=r_wb, gl_vs_eevee=r_ee, engine_res=f"{w}x{h}")
     rep.table(f"Render engines: where a frame's time goes ({w} x {h})",
               f"heliocentric scene; ms, medians. GL_UNIVERSE parts measured apart: draw = draw_scene() into an RGBA32F "
-              f"offscreen until the GPU is done; readback = read_color FLOAT + ndarray ({ms(t_read)} + {ms(t_conv)}); "
+              f"offscreen until the GPU is done (CPU = until draw_scene returns); readback = read_color FLOAT + ndarray ({ms(t_read)} + {ms(t_conv)}); "
               "result write = the pixels into the render result inside a RenderEngine.render() with "
               "rect.foreach_set (the engine's way) against assigning an ndarray to rect; file write = "
               "Render Result save_render as PNG. Whole = bpy.ops.render.render() after one warm-up "
