@@ -286,7 +286,7 @@ def check_gpu(args):
 
 def blender_dither(width, height, intensity):
     """Blender's float-to-byte dither for a width x height frame, in 8-bit levels, rows top-down,
-    shape (h, w, 1); None when intensity is 0.
+    shape (h, w, 4) with 0 on alpha; None when intensity is 0.
 
     What imbuf adds before rounding (float_to_byte_dither_v4): a triangle-distributed value in
     [-1, 1) from the iqint3 hash of the integer pixel position (Jarzynski & Olano, "Hash Functions
@@ -303,31 +303,41 @@ def blender_dither(width, height, intensity):
         n = k * (qx ^ (qy >> np.uint32(3)))
     v = n.astype(np.float32) * np.float32(2.0 / 4294967295.0) - np.float32(1.0)
     tri = np.sign(v) * (np.float32(1.0) - np.sqrt(np.float32(1.0) - np.abs(v)))
-    return (tri[::-1] * np.float32(0.0033 * 255.0 * intensity))[..., None].astype(np.float32)
+    out = np.zeros((height, width, 4), np.float32)
+    out[..., :3] = (tri[::-1] * np.float32(0.0033 * 255.0 * intensity))[..., None]
+    return out
 
 
-def linear_to_srgb8(px, dither=None):
+_SRGB_T = np.float32(0.0031308)                                  # where the sRGB curve turns linear
+_SRGB_B_T = np.power(_SRGB_T, np.float32(1.0 / 2.4)) * np.float32(1.055 * 255.0)
+
+
+def linear_to_srgb8(px, dither=None, scratch=None):
     """Linear float RGBA (h, w, 4), row 0 at the bottom -> 8-bit sRGB (h, w, 4), row 0 at the top.
 
     The piecewise sRGB curve (IEC 61966-2-1) that Blender's Standard view transform applies,
-    clamped to [0, 1] (NaN -> 0), plus `dither` (blender_dither()) on RGB, rounded half up and
-    clamped like Blender's float-to-byte conversion; alpha stays linear.  float32 throughout.
+    clamped to [0, 1] (NaN -> 0), plus `dither` (blender_dither()), rounded half up and clamped
+    like Blender's float-to-byte conversion; alpha stays linear.  Branch-free in float32:
+    f(x) = 12.92 min(x, t) + (1.055 max(x, t)^(1/2.4) - 0.055) - f(t), both pieces meeting at t.
+    `scratch`: two float32 arrays of px's shape to reuse between frames.
     """
-    x = np.fmax(px[::-1], np.float32(0.0))          # fmax maps NaN to 0
+    x, lin = scratch if scratch is not None else (np.empty(px.shape, np.float32), np.empty(px.shape, np.float32))
+    np.fmax(px[::-1], np.float32(0.0), out=x)       # fmax maps NaN to 0
     np.minimum(x, np.float32(1.0), out=x)
     alpha = x[..., 3] * np.float32(255.0) + np.float32(0.5)
-    enc = np.power(x, np.float32(1.0 / 2.4))
-    enc *= np.float32(1.055 * 255.0)
-    enc += np.float32(0.5 - 0.055 * 255.0)
-    low = x <= np.float32(0.0031308)
-    x *= np.float32(12.92 * 255.0)
-    x += np.float32(0.5)
-    np.copyto(enc, x, where=low)
+    np.minimum(x, _SRGB_T, out=lin)
+    lin *= np.float32(12.92 * 255.0)
+    np.maximum(x, _SRGB_T, out=x)
+    np.power(x, np.float32(1.0 / 2.4), out=x)
+    x *= np.float32(1.055 * 255.0)
+    x += lin
+    x += np.float32(0.5) - _SRGB_B_T
     if dither is not None:
-        enc[..., :3] += dither
-        np.clip(enc, np.float32(0.0), np.float32(255.5), out=enc)
-    enc[..., 3] = alpha
-    return enc.astype(np.uint8)                     # truncation: floor(255 v + 0.5)
+        x += dither
+        np.maximum(x, np.float32(0.0), out=x)
+        np.minimum(x, np.float32(255.5), out=x)
+    x[..., 3] = alpha
+    return x.astype(np.uint8)                       # truncation: floor(255 v + 0.5)
 
 
 def _chunk(kind, data):
@@ -734,6 +744,7 @@ def render_frames(bpy, scene, args, stop):
         from gluniverse_addon.draw.engine import render_pixels
         depsgraph = scene.view_layers[0].depsgraph
         dither = blender_dither(w, h, scene.render.dither_intensity)
+        scratch = (np.empty((h, w, 4), np.float32), np.empty((h, w, 4), np.float32))
     stages = {"draw": 0.0, "srgb": 0.0, "encode": 0.0, "write": 0.0}
     done, pending = 0, None
 
@@ -771,7 +782,7 @@ def render_frames(bpy, scene, args, stop):
             t1 = time.perf_counter()
             stages["draw"] += t1 - t0
             stop.check(frame)
-            pixels = linear_to_srgb8(px, dither)        # here: ten NumPy calls would each wait for the GIL there
+            pixels = linear_to_srgb8(px, dither, scratch)    # here: in the PNG thread each NumPy call waits for the GIL
             stages["srgb"] += time.perf_counter() - t1
             if pending is not None:
                 job, pending = pending, None

@@ -169,7 +169,10 @@ def test_stale_temporary_frames_of_dead_runs_are_removed_and_nothing_else(tmp_pa
 
 def test_dither_is_blenders_triangle_noise_of_under_one_level():
     assert R.blender_dither(8, 4, 0.0) is None
-    d = R.blender_dither(640, 360, 1.0)[..., 0]
+    d4 = R.blender_dither(640, 360, 1.0)
+    assert d4.shape == (360, 640, 4) and np.all(d4[..., 3] == 0)
+    assert np.array_equal(d4[..., 0], d4[..., 2])                  # one value for R, G and B
+    d = d4[..., 0]
     top = 0.0033 * 255
     assert d.shape == (360, 640) and np.abs(d).max() <= top
     assert abs(d.mean()) < 0.01 * top
