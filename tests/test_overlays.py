@@ -392,3 +392,18 @@ def test_orbit_curves_pass_through_the_bodies(scale_mode, focus):
         assert ob.data.bevel_depth > 0 and ob in b.made
     with pytest.raises(ValueError, match="radius"):
         add_orbit_curves(b, ["Mars"], radius=-1.0)
+
+
+def test_path_cache_gives_the_same_curve_frame_after_frame():
+    cache = orbits.PathCache()
+    for jd in (JD, JD + 1.0, JD + 2.5, JD + 400.0, JD - 3000.0):
+        for name in ("Mercury", "Earth", "Moon", "Neptune"):
+            age, pts = cache.path(name, jd, mode="compressed")
+            span = orbits.period_days(name)
+            direct = orbits._relative(name, jd - age * span, "compressed", "Sun") + \
+                orbits._anchor(name, jd, "compressed", "Sun")
+            np.testing.assert_allclose(pts, direct, rtol=0, atol=1e-9)
+            np.testing.assert_allclose(pts[0], orbits.path(name, jd)[1][0], atol=1e-12)
+            assert age[0] == 0 and np.all(np.diff(age) >= 0) and age[-1] > 1 - 2.0 / cache.samples
+    age, pts = cache.path("Sun", JD, mode="true", focus="Earth", span_days=50.0)
+    np.testing.assert_allclose(pts[0], -ephemeris.position("Earth", JD) / scale.TRUE_KM_PER_UNIT, atol=1e-6)

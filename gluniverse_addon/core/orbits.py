@@ -42,17 +42,44 @@ def ages(samples: int = DEFAULT_SAMPLES) -> np.ndarray:
     return np.unique(np.concatenate([[0.0], near, np.linspace(0.0, 1.0, samples + 1)]))
 
 
-def _world(name, jd, mode, focus, jd_now):
-    """Scene world positions (n, 3) of `name` on dates `jd` (see the module docstring)."""
+def _relative(name, jd, mode, focus):
+    """Positions (n, 3) on dates `jd` relative to the path's anchor (see _anchor): scaled
+    heliocentric for planets, scaled geocentric for the Moon, minus the focus for the Sun."""
     if name == "Moon":
         geo = ephemeris.position("Moon", jd, center="earth")
-        earth_now = _world("Earth", np.array([jd_now]), mode, focus, jd_now)[0]
-        return earth_now + scale.satellite(geo, bodies.get("Earth").radius_equatorial_km, mode)
-    helio = ephemeris.position(name, jd)
-    if mode == "true":
-        origin = ephemeris.position(focus, np.array([jd_now]))[0] if focus != "Sun" else np.zeros(3)
-        return (helio - origin) / scale.TRUE_KM_PER_UNIT
-    return scale.heliocentric(helio, mode)
+        return scale.satellite(geo, bodies.get("Earth").radius_equatorial_km, mode)
+    if name == "Sun":
+        return -ephemeris.relative_to(focus, "Sun", jd) / scale.TRUE_KM_PER_UNIT
+    return scale.heliocentric(ephemeris.position(name, jd), mode)
+
+
+def _anchor(name, jd_now, mode, focus):
+    """World offset (3,) of the path at jd_now: the Earth's place for the Moon, minus the
+    focus body's heliocentric place for planets in true scale, else zero."""
+    if name == "Moon":
+        return _relative("Earth", np.array([jd_now]), mode, focus)[0] + _anchor("Earth", jd_now, mode, focus)
+    if mode == "true" and focus != "Sun" and name != "Sun":
+        return -ephemeris.position(focus, np.array([jd_now]))[0] / scale.TRUE_KM_PER_UNIT
+    return np.zeros(3)
+
+
+def _check(name, jd_tdb, mode, focus, span_days):
+    name = bodies.canonical(name)
+    focus = bodies.canonical(focus, "focus")
+    scale.check_mode(mode)
+    if mode == "classic":
+        raise ValueError("mode: orbit paths exist for 'compressed' and 'true' scale")
+    if not math.isfinite(jd_tdb):
+        raise ValueError(f"jd_tdb: must be finite, got {jd_tdb!r}")
+    if span_days is not None and not (math.isfinite(span_days) and span_days > 0):
+        raise ValueError(f"span_days: must be > 0, got {span_days!r}")
+    if name == "Sun":
+        if mode != "true" or focus == "Sun":
+            return name, focus, None
+        return name, focus, max(span_days or 0.0, period_days(focus) if focus != "Moon" else 365.25)
+    if name == "Moon":
+        return name, focus, max(span_days or 0.0, MOON_SIDEREAL_DAYS)
+    return name, focus, period_days(name)
 
 
 def path(name, jd_tdb, *, mode="compressed", focus="Sun", span_days=None, samples=DEFAULT_SAMPLES):
@@ -63,25 +90,47 @@ def path(name, jd_tdb, *, mode="compressed", focus="Sun", span_days=None, sample
     another focus) use it as given, at least one period (a month; a year of the focus).
     The Sun in a Sun-centred scene has no path: (empty, empty).
     """
-    name = bodies.canonical(name)
-    focus = bodies.canonical(focus, "focus")
-    scale.check_mode(mode)
-    if mode == "classic":
-        raise ValueError("mode: orbit paths exist for 'compressed' and 'true' scale")
-    if not math.isfinite(jd_tdb):
-        raise ValueError(f"jd_tdb: must be finite, got {jd_tdb!r}")
-    if span_days is not None and not (math.isfinite(span_days) and span_days > 0):
-        raise ValueError(f"span_days: must be > 0, got {span_days!r}")
+    name, focus, span = _check(name, jd_tdb, mode, focus, span_days)
     age = ages(samples)
-    if name == "Sun":
-        if mode != "true" or focus == "Sun":
+    if span is None:
+        return np.zeros(0), np.zeros((0, 3))
+    return age, _relative(name, jd_tdb - age * span, mode, focus) + _anchor(name, jd_tdb, mode, focus)
+
+
+class PathCache:
+    """path() for frame after frame at little cost: the samples older than the near run sit on a
+    date grid (span / samples apart) computed once for a window of dates and reused while the
+    date moves inside it; the body's place and the near run are computed fresh each call.
+    Same curve as path(), sampled at grid dates instead of at fixed ages."""
+
+    def __init__(self, samples=DEFAULT_SAMPLES, margin=0.25):
+        ages(samples)                                   # validates
+        self.samples, self.margin = int(samples), float(margin)
+        self._grids = {}
+
+    def path(self, name, jd_tdb, *, mode="compressed", focus="Sun", span_days=None):
+        name, focus, span = _check(name, jd_tdb, mode, focus, span_days)
+        if span is None:
             return np.zeros(0), np.zeros((0, 3))
-        span = max(span_days or 0.0, period_days(focus) if focus != "Moon" else 365.25)
-        jd = jd_tdb - age * span
-        return age, -ephemeris.relative_to(focus, "Sun", jd) / scale.TRUE_KM_PER_UNIT
-    if name == "Moon":
-        span = max(span_days or 0.0, MOON_SIDEREAL_DAYS)
-    else:
-        span = period_days(name)
-    jd = jd_tdb - age * span
-    return age, _world(name, jd, mode, focus, jd_tdb)
+        step = span / self.samples
+        near = np.geomspace(1e-7, 1.0 / self.samples, NEAR_SAMPLES)
+        k_lo = math.ceil((jd_tdb - span) / step)
+        k_hi = math.floor((jd_tdb - near[-1] * span) / step)
+        key = (name, mode, focus, span)
+        grid = self._grids.get(key)
+        if grid is None or k_lo < grid[0] or k_hi >= grid[0] + len(grid[1]):
+            pad = int(self.margin * self.samples)
+            first = k_lo - pad
+            count = k_hi - k_lo + 1 + 2 * pad
+            dates = (first + np.arange(count)) * step
+            if len(self._grids) > 64:
+                self._grids.clear()
+            grid = self._grids[key] = (first, _relative(name, dates, mode, focus))
+        old = grid[1][k_lo - grid[0]:k_hi - grid[0] + 1][::-1]          # newest first
+        old_age = (jd_tdb - np.arange(k_hi, k_lo - 1, -1) * step) / span
+        fresh_age = np.concatenate([[0.0], near])
+        fresh = _relative(name, jd_tdb - fresh_age * span, mode, focus)
+        age = np.concatenate([fresh_age, old_age])
+        pts = np.concatenate([fresh, old]) + _anchor(name, jd_tdb, mode, focus)
+        order = np.argsort(age, kind="stable")
+        return age[order], pts[order]

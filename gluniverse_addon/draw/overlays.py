@@ -232,19 +232,14 @@ def _orbit_paths(scene, positions):
             continue
         # The Sun about a true-scale focus is no ellipse: its path over the animation.  The Moon
         # gets one sidereal month (over a long animation its precessing loops become a rope).
-        key = (name, jd, mode, focus, span if name == "Sun" else None)
-        cached = _path_cache.get(key)
-        if cached is None:
-            if len(_path_cache) > 256:
-                _path_cache.clear()
-            cached = _path_cache[key] = orbits.path(name, jd, mode=mode, focus=focus, span_days=key[4])
+        cached = _paths.path(name, jd, mode=mode, focus=focus, span_days=span if name == "Sun" else None)
         age, pts = cached
         if len(pts):
             out[name] = (age, pts + (np.asarray(p, dtype=np.float64) - pts[0]))
     return out
 
 
-_path_cache: dict = {}
+_paths = orbits.PathCache()
 _font = {"id": 0}
 
 
