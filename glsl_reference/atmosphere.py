@@ -4,8 +4,9 @@ I/F = pi * int [bR exp(-h/HR) PR + bMs exp(-h/HM) PM] exp(-tau_eye - tau_sun) dt
 inside the shell (stopping at the ground), tau_sun infinite where the planet hides the Sun; the
 medium ends at the top of the shell.
 
-- march(): the shader's scheme (midpoint samples, tau_sun read from the optical-depth table with
-  bilinear interpolation), for checking the GPU in float32.
+- march(): the shader's scheme (midpoint samples; each step's source times exp(-tau) integrated
+  across the step with its extinction constant, exp(-tau_before) (1 - exp(-dtau))/dtau; tau_sun
+  read from the optical-depth table with bilinear interpolation), for checking the GPU in float32.
 - exact(): the same integral by fine quadrature (a fine Simpson grid along the view ray, Gauss-
   Legendre panels along each ray to the Sun), for measuring the cheap scheme's discretisation error.
 The atmosphere is a dict with radius, top, rayleigh (3,), rayleigh_height, mie_scattering,
@@ -85,14 +86,16 @@ def march(o, d, sun, atm, samples, lut):
         rhoR = np.exp(-(r - atm["radius"]) / atm["rayleigh_height"])
         rhoM = np.exp(-(r - atm["radius"]) / atm["mie_height"])
         dtau = (bR[None] * rhoR[:, None] + atm["mie_extinction"] * rhoM[:, None]) * h
-        tau_eye = np.cumsum(dtau, axis=0) - 0.5 * dtau
+        tau_before = np.cumsum(dtau, axis=0) - dtau
+        # exp(-tau) integrated over the step with the step's extinction held constant
+        through = np.where(dtau > 1e-4, -np.expm1(-dtau) / np.where(dtau > 1e-4, dtau, 1.0), 1.0 - 0.5 * dtau)
         mu = (x @ sun[k]) / r
         col = lut_columns(lut, r, mu, atm)
         tau_sun = bR[None] * col[:, :1] + atm["mie_extinction"] * col[:, 1:2]
         pr, pm = _phases(d[k] @ sun[k], atm["mie_g"])
         lit = _lit(x, sun[k], atm["radius"])
         f = (bR[None] * rhoR[:, None] * pr + atm["mie_scattering"] * rhoM[:, None] * pm) * \
-            np.exp(-(tau_eye + np.where(lit[:, None], tau_sun, 0.0)))
+            np.exp(-(tau_before + np.where(lit[:, None], tau_sun, 0.0))) * through
         out[k] = np.pi * np.sum(f[lit], axis=0) * h
     return out
 

@@ -76,14 +76,14 @@ def test_fine_quadrature_has_converged():
 
 def test_march_against_fine_quadrature():
     """The shader's scheme against the fine quadrature, as a fraction of the brightest value:
-    measured 0.66 (4 samples), 0.149 (8), 0.043 (16, the default), 0.011 (32), 0.0027 (64): the
-    march sets the error (rays ending on the ground); the table adds ~1e-4 transmittance."""
+    measured 0.234 (4 samples), 0.030 (8), 0.0070 (16, the default), 0.0018 (32), 0.0007 (64); the
+    table adds ~1e-4 in transmittance."""
     o, d = limb_rays([0.0, 3.0, 8.0, 15.0, 25.0, 40.0], [0.0, 45.0, 80.0, 88.0, 92.0])
     exact = ref.exact(o, d, SUN, ATM, steps=4000)
     lut = atmosphere.transmittance_lut(ATM)
     cheap = ref.march(o, d, SUN, ATM, atmosphere.DEFAULT_SAMPLES, lut)
-    assert np.max(np.abs(cheap - exact)) < 0.06 * np.max(exact)
-    assert np.max(np.abs(ref.march(o, d, SUN, ATM, 64, lut) - exact)) < 0.004 * np.max(exact)
+    assert np.max(np.abs(cheap - exact)) < 0.01 * np.max(exact)
+    assert np.max(np.abs(ref.march(o, d, SUN, ATM, 64, lut) - exact)) < 0.0015 * np.max(exact)
 
 
 def test_day_limb_is_blue_terminator_red_night_dark():

@@ -9,7 +9,9 @@ rho(h) = exp(-h/H); tau_v from the eye to the point; tau_s from the point toward
 (infinite where the planet blocks the Sun: the night side gets nothing); c = cos(angle between
 the view direction and the Sun direction).  PR = 3/(16 pi) (1 + c^2); PM the Cornette-Shanks
 phase function with asymmetry g.  The medium ends at the top of the shell.  The shader
-(shaders/atmosphere.glsl) marches `samples` midpoints and takes tau_s from a 256 x 64 table of
+(shaders/atmosphere.glsl) marches `samples` midpoints (each step's source times exp(-tau) integrated
+across the step: exp(-tau_before) (1 - exp(-dtau))/dtau, as in Hillaire 2015, "Towards Unified and
+Physically-Based Volumetric Lighting in Frostbite") and takes tau_s from a 256 x 128 table of
 column densities built once here (transmittance_lut, Bruneton 2017's parameterisation), read with
 bilinear interpolation between texel centres.
 glsl_reference/atmosphere.py integrates the same equation finely and measures the difference.

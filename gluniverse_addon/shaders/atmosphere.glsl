@@ -30,6 +30,14 @@ vec2 glu_atm_columns(sampler2D lut, float r, float mu, GluAtmosphere atm)
   return mix(a, b, f.y);
 }
 
+/* (1 - exp(-d)) / d per channel, d >= 0, without cancellation (a series below 0.05). */
+vec3 glu_atm_expm1_ratio(vec3 d)
+{
+  vec3 series = 1.0 - d * (0.5 - d * (0.16666667 - d * (0.041666668 - d * 0.0083333333)));
+  vec3 direct = (1.0 - exp(-d)) / max(d, vec3(1e-30));
+  return mix(direct, series, lessThan(d, vec3(0.05)));
+}
+
 /* Both roots of |o + t d| = R for unit d (stable forms); false when the line misses. */
 bool glu_atm_sphere(vec3 o, vec3 d, float R, out float t0, out float t1)
 {
@@ -50,7 +58,8 @@ bool glu_atm_sphere(vec3 o, vec3 d, float R, out float t0, out float t1)
 }
 
 /* In-scattered I/F (rgb) along the ray o + t d, t > 0 (o: eye relative to the planet's centre, km;
- * d, sun: unit).  The ray stops at the ground.  Midpoint march, optical depth to the Sun from the table. */
+ * d, sun: unit).  The ray stops at the ground.  Midpoint march (each step's source times exp(-tau)
+ * integrated across the step), optical depth to the Sun from the table. */
 vec3 glu_atmosphere(sampler2D lut, vec3 o, vec3 d, vec3 sun, GluAtmosphere atm)
 {
   float R = atm.radii.x;
@@ -88,7 +97,8 @@ vec3 glu_atmosphere(sampler2D lut, vec3 o, vec3 d, vec3 sun, GluAtmosphere atm)
     float rhoR = exp((R - r) / HR);
     float rhoM = exp((R - r) / HM);
     vec3 dtau = (bR * rhoR + bMe * rhoM) * step;
-    vec3 tau_here = tau_cam + 0.5 * dtau;
+    vec3 tau_before = tau_cam;
+    vec3 through = glu_atm_expm1_ratio(dtau);   /* exp(-tau) across the step, extinction held constant */
     tau_cam += dtau;
     float mu = (fs + u * ds_) / r;
     if (mu < 0.0 && r * r * (1.0 - mu * mu) < R * R) {
@@ -96,7 +106,7 @@ vec3 glu_atmosphere(sampler2D lut, vec3 o, vec3 d, vec3 sun, GluAtmosphere atm)
     }
     vec2 col = glu_atm_columns(lut, r, mu, atm);
     vec3 tau_sun = bR * col.x + bMe * col.y;
-    sum += (bR * rhoR * pR + bMs * rhoM * pM) * exp(-(tau_here + tau_sun)) * step;
+    sum += (bR * rhoR * pR + bMs * rhoM * pM) * exp(-(tau_before + tau_sun)) * through * step;
   }
   return 3.14159265 * sum;
 }
