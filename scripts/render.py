@@ -341,7 +341,8 @@ def linear_to_srgb8(px, dither=None, scratch=None):
 
 
 def _chunk(kind, data):
-    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    """One PNG chunk as a list of byte strings (length, type, data, CRC of type and data)."""
+    return [struct.pack(">I", len(data)), kind, data, struct.pack(">I", zlib.crc32(data, zlib.crc32(kind)))]
 
 
 def encode_png(pixels, level=1):
@@ -357,8 +358,8 @@ def encode_png(pixels, level=1):
     raw[0, 1:] = rows[0]
     np.subtract(rows[1:], rows[:-1], out=raw[1:, 1:])    # mod 256 in uint8
     ihdr = struct.pack(">IIBBBBB", w, h, 8, 6 if c == 4 else 2, 0, 0, 0)
-    return (PNG_SIGNATURE + _chunk(b"IHDR", ihdr) + _chunk(b"IDAT", zlib.compress(raw.tobytes(), level))
-            + _chunk(b"IEND", b""))
+    idat = zlib.compress(memoryview(raw).cast("B"), level)
+    return b"".join([PNG_SIGNATURE, *_chunk(b"IHDR", ihdr), *_chunk(b"IDAT", idat), *_chunk(b"IEND", b"")])
 
 
 def png_problem(path, size=None):

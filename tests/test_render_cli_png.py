@@ -77,7 +77,7 @@ def test_png_check_rejects_every_truncation_and_any_damage(tmp_path):
     raw = zlib.compress(b"\x00" + b"\x00" * 12, 9)[:-4]
     import struct
     ihdr = struct.pack(">IIBBBBB", 3, 1, 8, 6, 0, 0, 0)
-    p.write_bytes(R.PNG_SIGNATURE + R._chunk(b"IHDR", ihdr) + R._chunk(b"IDAT", raw) + R._chunk(b"IEND", b""))
+    p.write_bytes(b"".join([R.PNG_SIGNATURE, *R._chunk(b"IHDR", ihdr), *R._chunk(b"IDAT", raw), *R._chunk(b"IEND", b"")]))
     assert R.png_problem(p) is not None
     assert R.png_problem(tmp_path / "nothing.png") == "missing"
     assert R.png_problem(tmp_path) is not None
