@@ -29,7 +29,8 @@ def test_limb_factor_random_and_hard(gpu_ready):
     tol = 16 * EPS * np.abs(limb.COEFFICIENTS / limb.disc_mean()[:, None]).sum(axis=1)   # Horner bound
     assert np.all(np.isfinite(g))
     ratio = np.max(np.abs(g - r) / tol)
-    assert ratio <= 1.0, ratio                   # measured worst 0.02
+    print(f"limb: worst error / tolerance {ratio:.3f}, max abs {np.max(np.abs(g - r)):.1e}")
+    assert ratio <= 1.0, ratio
 
 
 def test_glare_off_in_the_reference_checks_and_on(gpu_ready):
@@ -187,7 +188,8 @@ def test_ring_shade_hard_cases(gpu_ready, case):
 
 def test_edge_on_sweep_has_no_flicker(gpu_ready):
     """The camera crossing the ring plane in 2001 steps of 1e-6 rad: finite everywhere, and what
-    a pixel collects (I/F x |mu_v|) never exceeds w/4 |mu_v| (it fades to 0 at the crossing)."""
+    a pixel collects (I/F x |mu_v|) never exceeds w P(0)/4 |mu_v| = 0.6 (8/3)/4 |mu_v| (it fades to
+    0 at the crossing)."""
     _, rg, block, basis = _ring_setup(3)
     table = rings.profile()
     e1, e2 = basis
@@ -198,7 +200,7 @@ def test_edge_on_sweep_has_no_flicker(gpu_ready):
     g = terms().ring_shade(P, V, L, block, table)
     assert np.all(np.isfinite(g))
     mu = np.abs(np.sin(k))
-    assert np.all(g[:, 0] * mu <= 0.25 * 0.6 * mu + 1e-7)
+    assert np.all(g[:, 0] * mu <= 0.25 * 0.6 * 8 / 3 * mu + 1e-7)
 
 
 def test_ring_shadow_on_planet(gpu_ready):
@@ -222,7 +224,9 @@ def test_ring_shadow_on_planet(gpu_ready):
     vals = np.stack([ref_rings.ring_shadow(P + k * dr[:, None] * radial, L, rg, table) for k in (-1, 0, 1)])
     tau_slant = -np.log(np.maximum(r, 1e-300))
     tol = 1e-6 + 16 * EPS * (1 + tau_slant) * r
-    assert np.all((g >= vals.min(0) - tol) & (g <= vals.max(0) + tol))
+    outside = np.maximum(np.maximum(vals.min(0) - g, g - vals.max(0)), 0.0)
+    print(f"ring shadow on Saturn: worst distance from the envelope / tolerance {np.max(outside / tol):.3f}")
+    assert np.all(outside <= tol)
     assert np.mean(r < 0.99) > 0.05                                         # the test sees shadows
 
 
@@ -241,7 +245,8 @@ def test_planet_shadow_on_ring(gpu_ready):
     tol = 1e-5 + 16 * EPS / rg["sun_radius"]
     assert np.all(np.isfinite(g))
     ratio = np.max(np.abs(g - r) / tol)
-    assert ratio <= 1.0, ratio                       # measured worst about 0.06
+    print(f"planet shadow on the rings: worst error / tolerance {ratio:.3f}, max abs {np.max(np.abs(g - r)):.1e}")
+    assert ratio <= 1.0, ratio
     assert np.sum((r > 0.01) & (r < 0.99)) > 20      # penumbra samples exist (43 here)
 
 
@@ -271,6 +276,7 @@ def test_atmosphere_random(gpu_ready, samples):
     r = ref_atm.march(o, d, sun, atmosphere.EARTH, samples, lut)
     assert np.all(np.isfinite(g))
     ratio = np.max(np.abs(g - r) / _atm_tol(o, r))
+    print(f"atmosphere {samples} samples: worst error / tolerance {ratio:.3f}, max abs {np.max(np.abs(g - r)):.1e}")
     assert ratio <= 1.0, ratio
     assert np.mean(r.max(axis=1) > 1e-3) > 0.2          # the sample set sees the atmosphere
 
