@@ -305,3 +305,120 @@ def test_atmosphere_hard_cases(gpu_ready):
     assert g[1, 2] > g[1, 1] > g[1, 0]            # the day limb is blue
     t = terms().atmosphere_transmittance(o, d, block)
     assert np.all((t > 0) & (t <= 1)) and np.all(t[3] == 1.0) and t[1, 0] > t[1, 2]
+
+
+# ---------------------------------------------------------------- a GL frame of the rings against the ray tracer
+
+def _look_at(eye, target, up):
+    f = target - eye
+    f /= np.linalg.norm(f)
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def _perspective(fovy_deg, aspect, near, far):
+    f = 1 / np.tan(np.radians(fovy_deg) / 2)
+    p = np.zeros((4, 4))
+    p[0, 0], p[1, 1] = f / aspect, f
+    p[2, 2], p[2, 3], p[3, 2] = (far + near) / (near - far), 2 * far * near / (near - far), -1
+    return p
+
+
+def _gl_rings(width, height, view, projection, rg, sun_world, table):
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+
+    from gluniverse_addon import gpu_eval_terms
+    from gluniverse_addon.core import lighting
+    from gluniverse_addon.draw import term_shaders
+    n = rg["pole"]
+    e1 = np.cross(n, [1.0, 0, 0])
+    e1 /= np.linalg.norm(e1)
+    world = np.eye(4)
+    world[:3, :3] = np.stack([e1, np.cross(n, e1), n], axis=1)
+    world[:3, 3] = rg["centre"]
+    mv = view @ world                                                 # float64, then cast
+    rot = view[:3, :3]
+    block = rings.pack((view @ np.append(rg["centre"], 1.0))[:3], rot @ n, rg["a"], rg["c"], rg["r_in"],
+                       rg["r_out"], rg["sun_radius"])
+    light = dict(position=rot @ sun_world, ambient=(0, 0, 0), color=(1, 1, 1), kc=1.0, kl=0.0, kq=0.0,
+                 directional=True)
+    shader = term_shaders.ring_draw_shader()
+    batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.annulus_vertices(rg["r_in"], rg["r_out"])})
+    ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.ring_view_block(mv, projection, False),
+                                                  block.tobytes(),
+                                                  lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes())]
+    tex = gpu_eval_terms.table_texture(table)
+    off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    try:
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
+            with gpu.matrix.push_pop():
+                gpu.state.blend_set("ALPHA_PREMULT")
+                gpu.state.depth_test_set("NONE")
+                gpu.state.face_culling_set("NONE")
+                shader.bind()
+                for name, ubo in zip(("rv", "u_rings", "lgt_block"), ubos):
+                    shader.uniform_block(name, ubo)
+                shader.uniform_sampler("ring_table", tex)
+                batch.draw(shader)
+                gpu.state.blend_set("NONE")
+            px = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+    finally:
+        off.free()
+    px.dimensions = width * height * 4
+    return np.asarray(px, dtype=np.float32).reshape(height, width, 4)[..., :3].astype(np.float64)
+
+
+def _srgb8(c):
+    c = np.clip(c, 0, 1)
+    return np.round(np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055) * 255).astype(int)
+
+
+@pytest.mark.parametrize("view_name, elevation_deg, fov_deg", [("2017 from above", 20.0, 36.0),
+                                                               ("near edge-on", 3.0, 10.0),
+                                                               ("from below (unlit side)", -15.0, 36.0)])
+def test_gl_rings_frame_matches_the_ray_tracer(gpu_ready, view_name, elevation_deg, fov_deg):
+    """The ring draw shader's frame against glsl_reference.raytrace_rings (rings only, Saturn's shadow
+    on them included): within 1 sRGB level on >= 99.9 % of interior ring pixels (2 px from the edges
+    of the ring's coverage)."""
+    from glsl_reference import raytrace_rings
+    from gluniverse_addon.core import ephemeris, timescale
+    jd = timescale.utc_to_tdb(timescale.parse_utc("2017-10-16T00:00:00Z"))
+    n = rings.pole(jd)
+    sun = -ephemeris.position("Saturn", jd).reshape(3)
+    sun /= np.linalg.norm(sun)
+    a, c, r_in, r_out = rings.radii_km()
+    centre = np.array([1.2e5, -0.7e5, 0.4e5])
+    rg = dict(centre=centre, pole=n, a=a, c=c, r_in=r_in, r_out=r_out, sun_radius=SUN_RADIUS_AT_SATURN)
+    side = np.cross(n, sun)
+    side /= np.linalg.norm(side)
+    look = np.cos(np.radians(160)) * sun + np.sin(np.radians(160)) * side       # the planet's shadow in view
+    look -= (look @ n) * n
+    look /= np.linalg.norm(look)
+    el = np.radians(elevation_deg)
+    eye = centre + (np.cos(el) * look + np.sin(el) * n) * 500_000.0
+    W, H = 384, 216
+    view = _look_at(eye, centre, n)
+    proj = _perspective(fov_deg, W / H, 1e3, 2e6)
+    table = rings.profile()
+    light = dict(position=sun, ambient=(0, 0, 0), color=(1, 1, 1), kc=1.0, kl=0.0, kq=0.0, directional=True)
+    ref_img, index = raytrace_rings.render(W, H, view, proj, [], -1, rg, table, light=light,
+                                           global_ambient=(0, 0, 0))
+    gl_img = _gl_rings(W, H, view, proj, rg, sun, table)
+    ring = index == -2
+    interior = ring.copy()
+    for dy in range(-2, 3):
+        for dx in range(-2, 3):
+            interior &= np.roll(np.roll(ring, dy, axis=0), dx, axis=1)
+    diff = np.abs(_srgb8(gl_img) - _srgb8(ref_img)).max(axis=-1)[interior]
+    within = np.mean(diff <= 1)
+    print(f"{view_name}: {interior.sum()} interior ring pixels, {100 * within:.3f} % within 1 level, worst {diff.max()}")
+    assert interior.sum() > 500
+    assert within >= 0.999

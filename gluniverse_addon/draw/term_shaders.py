@@ -61,3 +61,48 @@ def eval_shader(term):
     info.vertex_source(source("eval_vert.glsl"))
     info.fragment_source(functions(file_name) + source("eval_terms_frag.glsl"))
     return gpu.shader.create_from_info(info)
+
+
+@cache
+def ring_draw_shader():
+    """Draws the ring annulus (vertex `pos`, view space via GluRingView `rv`) with glu_ring_shade:
+    uniform blocks GluRingView rv (0), GluRings u_rings (1), GluLight lgt_block (2); sampler
+    ring_table (the profile, n x 1 RGBA32F).  Output premultiplied: rgb colour, a opacity."""
+    import gpu
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(types("rings.glsl") + source("lighting_types.glsl"))
+    info.uniform_buf(0, "GluRingView", "rv")
+    info.uniform_buf(1, "GluRings", "u_rings")
+    info.uniform_buf(2, "GluLight", "lgt_block")
+    info.sampler(0, "FLOAT_2D", "ring_table")
+    info.vertex_in(0, "VEC3", "pos")
+    iface = gpu.types.GPUStageInterfaceInfo("glu_ring_iface")
+    iface.smooth("VEC3", "v_position")
+    info.vertex_out(iface)
+    info.fragment_out(0, "VEC4", "fragColor")
+    info.vertex_source(source("ring_vert.glsl"))
+    info.fragment_source(functions("rings.glsl") + source("srgb.glsl") + source("ring_frag.glsl"))
+    return gpu.shader.create_from_info(info)
+
+
+def ring_view_block(model_view, projection, encode_srgb):
+    """GluRingView as float32 bytes from float64 4 x 4 matrices (column-major)."""
+    import numpy as np
+    block = np.zeros((9, 4), dtype=np.float64)
+    block[0:4] = np.asarray(model_view, dtype=np.float64).T
+    block[4:8] = np.asarray(projection, dtype=np.float64).T
+    block[8, 0] = 1.0 if encode_srgb else 0.0
+    return block.astype(np.float32).tobytes()
+
+
+def annulus_vertices(r_in, r_out, segments=512):
+    """Triangles (6 segments, 3) of an annulus in z = 0 whose outer polygon circumscribes r_out
+    and whose inner polygon lies inside r_in, so every ring point is covered (the shader returns
+    nothing outside [r_in, r_out])."""
+    import numpy as np
+    a = np.linspace(0.0, 2 * np.pi, segments + 1)
+    ro = r_out / np.cos(np.pi / segments)
+    inner = np.stack([np.cos(a) * r_in, np.sin(a) * r_in, np.zeros_like(a)], axis=1)
+    outer = np.stack([np.cos(a) * ro, np.sin(a) * ro, np.zeros_like(a)], axis=1)
+    tris = np.stack([inner[:-1], outer[:-1], outer[1:], inner[:-1], outer[1:], inner[1:]], axis=1)
+    return tris.reshape(-1, 3).astype(np.float32)
