@@ -93,7 +93,7 @@ def test_eclipse_frame_matches_the_ray_traced_reference(gpu_ready, monkeypatch):
                         focus="Earth", segments=256, rings=128)
     _, _, _ = frames(scene, "Earth", surface(*POINT_2024), 0.6)
     dg = scene.view_layers[0].depsgraph
-    gl = levels(engine.render_pixels(scene, dg, W, H)[..., :3].astype(np.float64))
+    gl = levels(engine.render_pixels(scene, dg, W, H, samples=1)[..., :3].astype(np.float64))
     objs = {n: o for n, o in body_objects(scene).items() if n != "Stars"}
     worlds = {n: np.array(w, dtype=np.float64)                # either backend -> rows (4, 4)
               for n, w in frame_state.world_matrices(scene, dg, objs, scene.frame_current).items()}

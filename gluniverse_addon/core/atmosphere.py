@@ -131,20 +131,25 @@ def transmittance_lut(params, size=LUT_SIZE):
     return table.reshape(nr, nm, 4)
 
 
-def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE):
-    """The GluAtmosphere uniform block (shaders/atmosphere.glsl), float32 (4, 4).
+def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE, eye_km=(0.0, 0.0, 0.0)):
+    """The GluAtmosphere uniform block (shaders/atmosphere.glsl), float32 (5, 4).
 
     scale: shading-space units per km (origins passed to the shader are in km after dividing by it);
-    lut_size: (x_mu, x_r) texels of the table from transmittance_lut()."""
+    lut_size: (x_mu, x_r) texels of the table from transmittance_lut(); eye_km: the eye relative to
+    the planet's centre in km, in the shading space's axes (subtracted in float64 by the caller)."""
     p = check(params)
     if not (isinstance(samples, (int, np.integer)) and 1 <= samples <= MAX_SAMPLES):
         raise ValueError(f"samples: must be an integer in [1, {MAX_SAMPLES}], got {samples!r}")
     if not (np.isfinite(scale) and scale > 0):
         raise ValueError(f"scale: must be a finite number > 0, got {scale!r}")
-    block = np.zeros((4, 4), dtype=np.float32)
+    eye = np.asarray(eye_km, dtype=np.float64)
+    if eye.shape != (3,) or not np.all(np.isfinite(eye)):
+        raise ValueError(f"eye_km: expected 3 finite numbers, got {eye_km!r}")
+    block = np.zeros((5, 4), dtype=np.float32)
     block[0] = (p["radius"], p["top"], p["rayleigh_height"], p["mie_height"])
     block[1, :3], block[1, 3] = p["rayleigh"], samples
     block[2] = (p["mie_scattering"], p["mie_extinction"], p["mie_g"], 0.0)
     block[3, 0] = 1.0 / scale
     block[3, 1:3] = lut_size
+    block[4, :3] = eye
     return block

@@ -7,11 +7,15 @@ import bpy
 import numpy as np
 
 
-def render_pixels(scene, depsgraph, width, height, *, frame=None):
-    """Linear RGBA float32 pixels (height, width, 4) of the scene's camera view (row 0 = bottom)."""
+def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
+    """Linear RGBA float32 pixels (height, width, 4) of the scene's camera view (row 0 = bottom).
+
+    samples: antialiasing passes (jittered supersampling, draw.antialias); default
+    scene.gl_universe.aa_samples.
+    """
     import gpu
     from .. import gpu_context
-    from . import frame_state
+    from . import antialias, frame_state
     from .scene_draw import draw_scene
     gpu_context.ensure()
     cam = scene.camera
@@ -19,21 +23,27 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None):
         raise RuntimeError("GL-Universe: the scene has no camera")
     if frame is None:
         frame = scene.frame_current + scene.frame_subframe
+    if samples is None:
+        samples = scene.gl_universe.aa_samples
     proj = np.array(cam.evaluated_get(depsgraph).calc_matrix_camera(
         depsgraph, x=width, y=height, scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y),
         dtype=np.float64)
     view = np.linalg.inv(frame_state.camera_world(scene, depsgraph, frame))
     offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
-    try:
+
+    def draw_once(jitter):
         with offscreen.bind():
             fb = gpu.state.active_framebuffer_get()
             fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-            draw_scene(scene, depsgraph, view, proj, encode_srgb=False, frame=frame)
+            draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
+                       frame=frame)
             buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+        buf.dimensions = width * height * 4
+        return np.asarray(buf, dtype=np.float32).reshape(height, width, 4)
+    try:
+        px = antialias.render_supersampled(draw_once, width, height, samples)
     finally:
         offscreen.free()
-    buf.dimensions = width * height * 4
-    px = np.asarray(buf, dtype=np.float32).reshape(height, width, 4).copy()
     px[..., 3] = 1.0
     return px
 

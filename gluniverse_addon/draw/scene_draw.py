@@ -11,7 +11,7 @@ import numpy as np
 
 from ..core import lighting as params
 from ..scene.ownership import body_objects
-from . import batches, frame_state, shadow_state
+from . import batches, frame_state, overlays, shadow_state, sky
 from .matrices import ops as M
 from .matrices import target_block
 from .shaders import lit_shader, unlit_shader
@@ -73,11 +73,14 @@ def _shown(ob, for_render):
 
 def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True,
                frame=None):
-    """Draw the GL-Universe bodies of `scene` into the bound framebuffer.
+    """Draw the GL-Universe scene into the bound framebuffer: the sky, the bodies, the overlays.
 
     view_matrix: world -> camera (4x4, any sequence of rows); projection_matrix: camera -> clip.
     encode_srgb: True for a display framebuffer, False to write linear light (render files).
     frame: the frame whose exact positions apply (default: the scene's current frame).
+    The sky is the catalogue's stars as points over the diffuse Milky Way (draw.sky) when the scene
+    has textures, else the Stars sphere's flat colour (the comparison mode of textures=False);
+    orbits, labels and markers (draw.overlays) follow scene.gl_universe.show_*.
     """
     import gpu
     global _ubos
@@ -99,13 +102,18 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
 
     shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
     lit, unlit = lit_shader(), unlit_shader()
+    size = tuple(gpu.state.viewport_get()[2:])
+    view_rows = np.asarray(view_matrix, dtype=np.float64)
+    proj_rows = np.asarray(projection_matrix, dtype=np.float64)
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
-    gpu.state.depth_test_set("LESS_EQUAL")
-    gpu.state.depth_mask_set(True)
-    gpu.state.blend_set("NONE")
     try:
         stars = objs.get("Stars")
-        if stars is not None:
+        if stars is not None and g.textures:
+            sky.draw_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb)
+        gpu.state.depth_test_set("LESS_EQUAL")
+        gpu.state.depth_mask_set(True)
+        gpu.state.blend_set("NONE")
+        if stars is not None and not g.textures:
             # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
             model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
             gpu.state.depth_mask_set(False)
@@ -121,10 +129,17 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
             if name == "Sun":
                 g_sun = ob.gl_universe
                 core = M.scaled(mv, g_sun.core_radius / g_sun.radius)
+                # No depth writes: the lit surface just outside it must win every pixel it covers
+                # (at the solar_system camera's clip range 0.02 R of depth would z-fight).
+                gpu.state.depth_mask_set(g_sun.unlit_only)
                 _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None)
+                gpu.state.depth_mask_set(True)
                 if g_sun.unlit_only:
                     continue
             _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name))
+        positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
+        overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
+                               for_render=for_render)
     finally:                                  # give Blender back the state it had
         gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(saved[0])

@@ -66,3 +66,16 @@ def lit_shader():
 def unlit_shader():
     """The Sun's unlit core (the 2016 'simple colour' shader)."""
     return _body_info("unlit_frag.glsl")
+
+
+@cache
+def blit_shader():
+    """Draws a linear RGBA texture over the bound framebuffer, sRGB encoded (the viewport composite)."""
+    import gpu
+    info = gpu.types.GPUShaderCreateInfo()
+    info.sampler(0, "FLOAT_2D", "linear_frame")
+    info.vertex_in(0, "VEC2", "pos")
+    info.fragment_out(0, "VEC4", "fragColor")
+    info.vertex_source(source("blit_vert.glsl"))
+    info.fragment_source(source("blit_frag.glsl"))
+    return gpu.shader.create_from_info(info)

@@ -63,30 +63,43 @@ def eval_shader(term):
     return gpu.shader.create_from_info(info)
 
 
-@cache
-def ring_draw_shader():
-    """Draws the ring annulus (vertex `pos`, view space via GluRingView `rv`) with glu_ring_shade:
-    uniform blocks GluRingView rv (0), GluRings u_rings (1), GluLight lgt_block (2); sampler
-    ring_table (the profile, n x 1 RGBA32F).  Output premultiplied: rgb colour, a opacity."""
+def _draw_info(name, file_name, struct, block, sampler, fragment_file):
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(types("rings.glsl") + source("lighting_types.glsl"))
-    info.uniform_buf(0, "GluRingView", "rv")
-    info.uniform_buf(1, "GluRings", "u_rings")
+    info.typedef_source(source("term_view_types.glsl") + types(file_name) + source("lighting_types.glsl"))
+    info.uniform_buf(0, "GluTermView", "tv")
+    info.uniform_buf(1, struct, block)
     info.uniform_buf(2, "GluLight", "lgt_block")
-    info.sampler(0, "FLOAT_2D", "ring_table")
+    info.sampler(0, "FLOAT_2D", sampler)
     info.vertex_in(0, "VEC3", "pos")
-    iface = gpu.types.GPUStageInterfaceInfo("glu_ring_iface")
+    iface = gpu.types.GPUStageInterfaceInfo(name)
     iface.smooth("VEC3", "v_position")
     info.vertex_out(iface)
     info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("ring_vert.glsl"))
-    info.fragment_source(functions("rings.glsl") + source("srgb.glsl") + source("ring_frag.glsl"))
+    info.vertex_source(source("term_vert.glsl"))
+    info.fragment_source(functions(file_name) + source("srgb.glsl") + source(fragment_file))
     return gpu.shader.create_from_info(info)
 
 
-def ring_view_block(model_view, projection, encode_srgb):
-    """GluRingView as float32 bytes from float64 4 x 4 matrices (column-major)."""
+@cache
+def ring_draw_shader():
+    """Draws the ring annulus (vertex `pos`) with glu_ring_shade: uniform blocks GluTermView tv,
+    GluRings u_rings, GluLight lgt_block; sampler ring_table (the profile, n x 1 RGBA32F).
+    Output premultiplied (blend ALPHA_PREMULT): rgb colour, a opacity."""
+    return _draw_info("glu_ring_iface", "rings.glsl", "GluRings", "u_rings", "ring_table", "ring_frag.glsl")
+
+
+@cache
+def atmosphere_draw_shader():
+    """Draws the atmosphere shell (a sphere of the top radius, vertex `pos`) with glu_atmosphere:
+    uniform blocks GluTermView tv, GluAtmosphere u_atmosphere (its eye member set), GluLight
+    lgt_block; sampler atm_lut (the optical-depth table).  Output added (blend ADDITIVE_PREMULT)."""
+    return _draw_info("glu_atm_iface", "atmosphere.glsl", "GluAtmosphere", "u_atmosphere", "atm_lut",
+                      "atmosphere_frag.glsl")
+
+
+def view_block(model_view, projection, encode_srgb):
+    """GluTermView as float32 bytes from float64 4 x 4 matrices (column-major)."""
     import numpy as np
     block = np.zeros((9, 4), dtype=np.float64)
     block[0:4] = np.asarray(model_view, dtype=np.float64).T
@@ -106,3 +119,15 @@ def annulus_vertices(r_in, r_out, segments=512):
     outer = np.stack([np.cos(a) * ro, np.sin(a) * ro, np.zeros_like(a)], axis=1)
     tris = np.stack([inner[:-1], outer[:-1], outer[1:], inner[:-1], outer[1:], inner[1:]], axis=1)
     return tris.reshape(-1, 3).astype(np.float32)
+
+
+def shell_vertices(radius, segments=128):
+    """Triangles (n, 3) of a UV sphere circumscribing `radius` (every vertex and face outside it,
+    counter-clockwise seen from outside), for the atmosphere shell."""
+    import numpy as np
+
+    from ..core import sphere
+    rings = max(sphere.MIN_RINGS, segments // 2)
+    grow = 1.0 / (np.cos(np.pi / segments) * np.cos(np.pi / (2 * rings)))     # faces stay outside
+    pos, _, _, tris = sphere.uv_sphere(segments, rings, radius * grow, radius * grow)
+    return np.asarray(pos, dtype=np.float32)[np.asarray(tris).ravel()]

@@ -48,13 +48,60 @@ def draw_callback():
         scene = context.scene
         if region_data is None or scene is None or not body_objects(scene):
             return
-        from .scene_draw import draw_scene
-        draw_scene(scene, context.evaluated_depsgraph_get(), region_data.view_matrix,
-                   region_data.window_matrix, encode_srgb=True, for_render=False)
+        _draw_composited(scene, context.evaluated_depsgraph_get(), region_data.view_matrix,
+                         region_data.window_matrix)
     except Exception as exc:                  # never raise inside Blender's draw loop
         _last_error = f"{type(exc).__name__}: {exc}"
         print(f"GL-Universe: viewport drawing failed and was turned off: {_last_error}")
         bpy.app.timers.register(_remove_later, first_interval=0.0)   # not from inside the callback
+
+
+_frame = {}
+
+
+def _draw_composited(scene, depsgraph, view, window):
+    """Draw the scene in linear light into an offscreen of the target's size, then encode it to sRGB
+    over the viewport: additive sky light then adds in linear light, exactly as in rendered frames."""
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+    from .scene_draw import draw_scene
+    from .shaders import blit_shader
+    w, h = gpu.state.viewport_get()[2:]
+    target = gpu.state.active_framebuffer_get()     # making an offscreen unbinds it: bind it back below
+    off = _frame.get("offscreen")
+    if off is None or (off.width, off.height) != (w, h):
+        if off is not None:
+            off.free()
+        off = _frame["offscreen"] = gpu.types.GPUOffScreen(w, h, format="RGBA16F")
+    with off.bind():
+        fb = gpu.state.active_framebuffer_get()
+        fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+        draw_scene(scene, depsgraph, view, window, encode_srgb=False, for_render=False)
+    shader = blit_shader()
+    batch = _frame.get("batch")
+    if batch is None:
+        batch = _frame["batch"] = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
+    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
+    try:
+        with target.bind():
+            gpu.state.depth_test_set("NONE")
+            gpu.state.depth_mask_set(False)
+            gpu.state.blend_set("NONE")
+            shader.bind()
+            shader.uniform_sampler("linear_frame", off.texture_color)
+            batch.draw(shader)
+    finally:
+        gpu.state.depth_test_set(saved[0])
+        gpu.state.depth_mask_set(saved[1])
+        gpu.state.blend_set(saved[2])
+
+
+def free():
+    """Release the viewport's offscreen (on unregister)."""
+    off = _frame.pop("offscreen", None)
+    if off is not None:
+        off.free()
+    _frame.clear()
 
 
 def _remove_later():
@@ -120,3 +167,4 @@ def unregister():
     if batches.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.remove(batches.on_depsgraph_update)
     remove()
+    free()

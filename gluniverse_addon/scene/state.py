@@ -144,7 +144,8 @@ class GLU_PG_scene(bpy.types.PropertyGroup):
     aa_samples: IntProperty(name="Samples", description="Antialiasing samples per pixel (GL_UNIVERSE frames)",
                             default=4, min=1, max=64)
     star_brightness: FloatProperty(name="Star Brightness", default=1.0, min=1e-3, max=1e3, update=_redraw)
-    limiting_magnitude: FloatProperty(name="Limiting Magnitude", default=7.0, min=-2.0, max=12.0, update=_redraw)
+    limiting_magnitude: FloatProperty(name="Limiting Magnitude", description="Faintest stars drawn (V); the "
+                                      "catalogue holds stars to V 9", default=8.0, min=-2.0, max=9.0, update=_redraw)
 
     @property
     def built(self):

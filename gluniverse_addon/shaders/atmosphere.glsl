@@ -6,6 +6,7 @@ struct GluAtmosphere {
   vec4 rayleigh; /* rgb: Rayleigh scattering (1/km); w: march samples */
   vec4 mie;      /* x: Mie scattering, y: Mie extinction (1/km), z: asymmetry g */
   vec4 scale;    /* x: km per shading-space unit (for callers converting positions); y, z: LUT texels (x_mu, x_r) */
+  vec4 eye;      /* xyz: the eye relative to the planet's centre, km, in the shading space's axes */
 };
 /* glu: functions */
 

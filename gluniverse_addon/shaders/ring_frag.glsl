@@ -17,5 +17,5 @@ void main()
     att = 1.0 / (lgt_block.attenuation.x + (lgt_block.attenuation.y + lgt_block.attenuation.z * d) * d);
   }
   vec4 s = glu_ring_shade(ring_table, P, normalize(-P), L, u_rings);
-  fragColor = vec4(glu_encode(att * lgt_block.color.rgb * s.rgb, rv.target.x), s.a);
+  fragColor = vec4(glu_encode(att * lgt_block.color.rgb * s.rgb, tv.target.x), s.a);
 }

@@ -7,19 +7,6 @@ struct GluRings {
   vec4 radii;  /* x: equatorial a, y: polar c, z: ring inner radius, w: ring outer radius */
   vec4 table;  /* x: texel count of the radial table (rgb albedo, a normal optical depth) */
 };
-/* The ring draw's matrices (ring_vert.glsl), float64 on the CPU then cast: columns of model-view
- * (ring mesh to view space, the eye at the origin) and projection; target.x: 1 = encode sRGB. */
-struct GluRingView {
-  vec4 mv0;
-  vec4 mv1;
-  vec4 mv2;
-  vec4 mv3;
-  vec4 pr0;
-  vec4 pr1;
-  vec4 pr2;
-  vec4 pr3;
-  vec4 target;
-};
 /* glu: functions */
 
 #define GLU_RING_MU_MIN 1e-6

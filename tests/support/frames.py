@@ -17,7 +17,7 @@ def camera(scene, depsgraph, width, height):
 def gl_frame(scene, width, height):
     from gluniverse_addon.draw import engine
     dg = scene.view_layers[0].depsgraph
-    return engine.render_pixels(scene, dg, width, height)[..., :3].astype(np.float64)
+    return engine.render_pixels(scene, dg, width, height, samples=1)[..., :3].astype(np.float64)   # one ray per pixel, as the reference
 
 
 def reference_frame(scene, width, height, normals_out=None):

@@ -1,0 +1,5 @@
+/* Full-screen triangle for the viewport composite. */
+void main()
+{
+  gl_Position = vec4(pos, 0.0, 1.0);
+}
