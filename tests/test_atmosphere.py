@@ -110,4 +110,6 @@ def test_bad_parameters_name_the_field():
     with pytest.raises(ValueError, match="atmosphere.mie_height: missing"):
         atmosphere.pack({k: v for k, v in ATM.items() if k != "mie_height"})
     block = atmosphere.pack(ATM, 16, scale=1e-3)
-    assert block.shape == (4, 4) and block[1, 3] == 16 and block[3, 0] == pytest.approx(1000.0)
+    assert block.shape == (5, 4) and block[1, 3] == 16 and block[3, 0] == pytest.approx(1000.0)
+    with pytest.raises(ValueError, match="eye_km"):
+        atmosphere.pack(ATM, eye_km=(0, np.inf, 0))

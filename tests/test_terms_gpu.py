@@ -350,7 +350,7 @@ def _gl_rings(width, height, view, projection, rg, sun_world, table):
                  directional=True)
     shader = term_shaders.ring_draw_shader()
     batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.annulus_vertices(rg["r_in"], rg["r_out"])})
-    ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.ring_view_block(mv, projection, False),
+    ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.view_block(mv, projection, False),
                                                   block.tobytes(),
                                                   lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes())]
     tex = gpu_eval_terms.table_texture(table)
@@ -364,7 +364,7 @@ def _gl_rings(width, height, view, projection, rg, sun_world, table):
                 gpu.state.depth_test_set("NONE")
                 gpu.state.face_culling_set("NONE")
                 shader.bind()
-                for name, ubo in zip(("rv", "u_rings", "lgt_block"), ubos):
+                for name, ubo in zip(("tv", "u_rings", "lgt_block"), ubos):
                     shader.uniform_block(name, ubo)
                 shader.uniform_sampler("ring_table", tex)
                 batch.draw(shader)
@@ -422,3 +422,84 @@ def test_gl_rings_frame_matches_the_ray_tracer(gpu_ready, view_name, elevation_d
     print(f"{view_name}: {interior.sum()} interior ring pixels, {100 * within:.3f} % within 1 level, worst {diff.max()}")
     assert interior.sum() > 500
     assert within >= 0.999
+
+
+def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samples, exposure):
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+
+    from gluniverse_addon import gpu_eval_terms
+    from gluniverse_addon.core import lighting
+    from gluniverse_addon.draw import term_shaders
+    world = np.eye(4)
+    world[:3, 3] = centre
+    mv = view @ world
+    rot = view[:3, :3]
+    eye_rel = rot @ (np.linalg.inv(view)[:3, 3] - centre)                # the eye from the centre, view axes
+    block = atmosphere.pack(atm, samples, eye_km=eye_rel)
+    light = dict(position=rot @ sun_world, ambient=(0, 0, 0), color=(exposure,) * 3, kc=1.0, kl=0.0, kq=0.0,
+                 directional=True)
+    shader = term_shaders.atmosphere_draw_shader()
+    batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.shell_vertices(atm["top"])})
+    ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.view_block(mv, projection, False), block.tobytes(),
+                                                  lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes())]
+    lut = gpu_eval_terms.table_texture(atmosphere.transmittance_lut(atm))
+    off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    try:
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
+            with gpu.matrix.push_pop():
+                gpu.state.blend_set("ADDITIVE_PREMULT")
+                gpu.state.depth_test_set("NONE")
+                gpu.state.face_culling_set("BACK")
+                shader.bind()
+                for name, ubo in zip(("tv", "u_atmosphere", "lgt_block"), ubos):
+                    shader.uniform_block(name, ubo)
+                shader.uniform_sampler("atm_lut", lut)
+                batch.draw(shader)
+                gpu.state.face_culling_set("NONE")
+                gpu.state.blend_set("NONE")
+            px = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+    finally:
+        off.free()
+    px.dimensions = width * height * 4
+    return np.asarray(px, dtype=np.float32).reshape(height, width, 4)[..., :3].astype(np.float64)
+
+
+def test_gl_atmosphere_frame_matches_the_reference(gpu_ready):
+    """The shell draw against the float64 march along each pixel-centre ray (the same 16 samples and
+    table): within 1 sRGB level (exposure 3) on >= 99.9 % of pixels 2 px inside the shell's outline;
+    a day limb, the terminator and the night side are in view."""
+    from glsl_reference import raytrace
+    atm = atmosphere.EARTH
+    R = atm["radius"]
+    centre = np.array([3.0e4, -1.0e4, 5.0e3])                            # km from the world origin
+    eye = centre + np.array([-0.3 * R, -3.2 * R, 0.4 * R])
+    sun = np.array([1.0, 0.2, 0.0])
+    sun /= np.linalg.norm(sun)
+    W, H = 160, 120
+    view = _look_at(eye, centre, np.array([0.0, 0.0, 1.0]))
+    proj = _perspective(42, W / H, 10.0, 1e6)
+    gl = _gl_atmosphere(W, H, view, proj, centre, sun, atm, 16, 3.0)
+    origin, dirs = raytrace.camera_rays(W, H, view, proj)
+    d = dirs.reshape(-1, 3)
+    o = np.broadcast_to(origin - centre, d.shape)
+    b = d @ (origin - centre)
+    miss_top = b * b - ((origin - centre) @ (origin - centre) - atm["top"] ** 2)
+    shell = (miss_top > 0).reshape(H, W)
+    ref = np.zeros((H * W, 3))
+    sel = shell.ravel()
+    ref[sel] = 3.0 * ref_atm.march(o[sel], d[sel], sun, atm, 16, atmosphere.transmittance_lut(atm))
+    ref = ref.reshape(H, W, 3)
+    interior = shell.copy()
+    for dy in range(-2, 3):
+        for dx in range(-2, 3):
+            interior &= np.roll(np.roll(shell, dy, axis=0), dx, axis=1)
+    diff = np.abs(_srgb8(gl) - _srgb8(ref)).max(axis=-1)[interior]
+    within = np.mean(diff <= 1)
+    print(f"atmosphere frame: {interior.sum()} interior pixels, {100 * within:.3f} % within 1 level, worst {diff.max()}")
+    assert within >= 0.999
+    lit = ref[interior].max(axis=-1) > 0.05
+    assert 0.05 < lit.mean() < 0.95                                      # day and night both in view
+    assert np.all(_srgb8(gl)[~shell] == 0)
