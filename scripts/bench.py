@@ -708,43 +708,68 @@ def bench_engine(rep, quick, plot):
     t_fe = statistics.median(_RESULT_TIMES["foreach_set"])
     t_as = statistics.median(_RESULT_TIMES["assign_ndarray"])
     tmp = Path(tempfile.mkdtemp(prefix="glu-bench-"))
+    g = scene.gl_universe
+    gl_default = getattr(g, "aa_samples", 1)
+    wb_default = scene.display.render_aa
+
+    def gl_samples(n):
+        if hasattr(g, "aa_samples"):
+            g.aa_samples = n
+
+    def wb_aa(mode):
+        scene.display.render_aa = mode
+
+    configs = [(f"GL_UNIVERSE, {gl_default} samples (default)", "GL_UNIVERSE", lambda: gl_samples(gl_default)),
+               ("GL_UNIVERSE, 1 sample", "GL_UNIVERSE", lambda: gl_samples(1)),
+               (f"Workbench, render_aa {wb_default} (default)", "BLENDER_WORKBENCH", lambda: wb_aa(wb_default)),
+               ("Workbench, no antialiasing", "BLENDER_WORKBENCH", lambda: wb_aa("OFF")),
+               ("EEVEE, 1 sample", eevee, lambda: setattr(scene.eevee, "taa_render_samples", 1))]
     whole, save = {}, {}
-    for label, engine_id in (("GL_UNIVERSE", "GL_UNIVERSE"), ("Workbench", "BLENDER_WORKBENCH"), ("EEVEE", eevee)):
+    for label, engine_id, setup in configs:
         scene.render.engine = engine_id
-        if engine_id == eevee:
-            scene.eevee.taa_render_samples = 1
+        setup()
         bpy.ops.render.render(scene=scene.name)                  # warm-up: shader compilation
         frames = iter(range(2, 100))
         n = (1 if quick else 3) if engine_id == eevee else repeat
         whole[label] = median_time(lambda: (scene.frame_set(next(frames)), bpy.ops.render.render(scene=scene.name)), n)
         image = bpy.data.images["Render Result"]
-        save[label] = median_time(lambda: image.save_render(str(tmp / f"{label}.png"), scene=scene), 2)
+        save[label] = median_time(lambda: image.save_render(str(tmp / "frame.png"), scene=scene), 2)
+    gl_samples(gl_default)
+    wb_aa(wb_default)
     shutil.rmtree(tmp, ignore_errors=True)
-    gl = whole["GL_UNIVERSE"]
+    labels = [c[0] for c in configs]
+    gl, gl1, wb, wb1, ee = (whole[k] for k in labels)
     ms = lambda t: f"{t * 1000:.1f}"      # noqa: E731
-    rows = [("GL_UNIVERSE", f"{ms(t_draw)} (CPU {ms(t_cpu)})", ms(t_read + t_conv), f"{ms(t_fe)} (rect = ndarray: {ms(t_as)})",
-             ms(save["GL_UNIVERSE"]), ms(gl), "1.00")]
-    for label in ("Workbench", "EEVEE"):
+    rows = [(labels[0], f"{gl_default} x ({ms(t_draw)} (CPU {ms(t_cpu)}))", f"{gl_default} x {ms(t_read + t_conv)}",
+             f"{ms(t_fe)} (rect = ndarray: {ms(t_as)})", ms(save[labels[0]]), ms(gl), "1.00"),
+            (labels[1], f"{ms(t_draw)} (CPU {ms(t_cpu)})", ms(t_read + t_conv), ms(t_fe), ms(save[labels[1]]), ms(gl1),
+             f"{gl1 / gl:.2f}")]
+    for label in labels[2:]:
         rows.append((label, "inside Blender", "inside Blender", "inside Blender", ms(save[label]), ms(whole[label]),
                      f"{whole[label] / gl:.1f}"))
-    r_wb, r_ee = whole["Workbench"] / gl, whole["EEVEE"] / gl
-    rep.headline.update(gl_render_ms=gl * 1000, gl_vs_workbench=r_wb, gl_vs_eevee=r_ee, engine_res=f"{w}x{h}")
+    r_wb, r_ee, r_wb1, r_ee1 = wb / gl, ee / gl, wb1 / gl1, ee / gl1
+    rep.headline.update(gl_render_ms=gl * 1000, gl_vs_workbench=r_wb, gl_vs_eevee=r_ee, engine_res=f"{w}x{h}",
+                        gl1_vs_workbench1=r_wb1, gl1_vs_eevee=r_ee1, gl_samples=gl_default)
+    verdict = lambda r, goal: "met" if r >= goal else "not met"     # noqa: E731
     rep.table(f"Render engines: where a frame's time goes ({w} x {h})",
-              f"heliocentric scene; ms, medians. GL_UNIVERSE parts measured apart: draw = draw_scene() into an RGBA32F "
-              f"offscreen until the GPU is done (CPU = until draw_scene returns); readback = read_color FLOAT + ndarray ({ms(t_read)} + {ms(t_conv)}); "
-              "result write = the pixels into the render result inside a RenderEngine.render() with "
-              "rect.foreach_set (the engine's way) against assigning an ndarray to rect; file write = "
-              "Render Result save_render as PNG. Whole = bpy.ops.render.render() after one warm-up "
-              "(EEVEE at 1 sample).",
+              f"heliocentric scene; ms, medians. GL_UNIVERSE parts measured apart, per antialiasing pass: draw = "
+              "draw_scene() into an RGBA32F offscreen until the GPU is done (CPU = until draw_scene returns); "
+              f"readback = read_color FLOAT + ndarray ({ms(t_read)} + {ms(t_conv)}); result write = the pixels into "
+              "the render result inside a RenderEngine.render() with rect.foreach_set (the engine's way) against "
+              "assigning an ndarray to rect; file write = Render Result save_render as PNG. Whole = "
+              "bpy.ops.render.render() (with a frame change) after one warm-up. Each engine with its default "
+              "antialiasing and with none (EEVEE at 1 sample).",
               ["engine", "draw", "readback", "result write", "file write (PNG)", "whole render()",
-               "time vs GL_UNIVERSE"], rows,
-              f"GL_UNIVERSE: {r_wb:.1f}x faster than Workbench (goal >= 6x, aim 10x: "
-              f"{'met' if r_wb >= 6 else 'not met'}) and {r_ee:.1f}x faster than EEVEE at 1 sample (goal >= 20x, aim "
-              f"30x: {'met' if r_ee >= 20 else 'not met'}); rect.foreach_set writes the result "
-              f"{t_as / max(t_fe, 1e-9):.0f}x faster than assigning the ndarray.")
+               "time vs GL_UNIVERSE default"], rows,
+              f"defaults against defaults: GL_UNIVERSE is {r_wb:.1f}x faster than Workbench (goal >= 6x, aim 10x: "
+              f"{verdict(r_wb, 6)}) and {r_ee:.1f}x faster than EEVEE at 1 sample (goal >= 20x, aim 30x: "
+              f"{verdict(r_ee, 20)}); without antialiasing on either side {r_wb1:.1f}x Workbench "
+              f"({verdict(r_wb1, 6)}) and {r_ee1:.1f}x EEVEE ({verdict(r_ee1, 20)}). rect.foreach_set writes the "
+              f"result {t_as / max(t_fe, 1e-9):.0f}x faster than assigning the ndarray.")
     if plot:
         ax = rep.figure("bench_engine.png", "engine", "ms per frame")
-        ax.bar(list(whole), [v * 1000 for v in whole.values()])
+        ax.bar(range(len(whole)), [v * 1000 for v in whole.values()])
+        ax.set_xticks(range(len(whole)), [k.split(" (")[0] for k in whole], rotation=30, fontsize=6)
         ax.set_yscale("log")
 
 
@@ -957,8 +982,10 @@ def readme_block(rep):
              f"{h['true_build_ratio']:.1f}x the compressed build time.",
              f"- Keys for {h['keys_frames']:,} frames: {h['keys_hermite']:,} Hermite key values against "
              f"{h['keys_linear']:,} LINEAR, worst position {h['keys_worst']:.2f} of the budget as Blender evaluates it.",
-             f"- GL_UNIVERSE `render()` at {h['engine_res']}: {h['gl_render_ms']:.0f} ms, {h['gl_vs_workbench']:.1f}x "
-             f"faster than Workbench and {h['gl_vs_eevee']:.1f}x faster than EEVEE (1 sample); "
+             f"- GL_UNIVERSE `render()` at {h['engine_res']} ({h['gl_samples']} antialiasing samples): "
+             f"{h['gl_render_ms']:.0f} ms, {h['gl_vs_workbench']:.1f}x faster than Workbench and "
+             f"{h['gl_vs_eevee']:.1f}x faster than EEVEE (1 sample); with no antialiasing on either side "
+             f"{h['gl1_vs_workbench1']:.1f}x Workbench and {h['gl1_vs_eevee']:.1f}x EEVEE; "
              f"`draw_scene()` at most {h['draw_cpu_ms']:.2f} ms of CPU per call.",
              f"- `render.py --engine gl` at {h['cli_res']}: {h['cli_fps']:.1f} frames/s, {h['cli_ratio']:.2f}x the "
              "draw + readback + PNG floor.",
