@@ -53,7 +53,7 @@ def test_glare_sized_in_sun_radii_and_off_by_default():
 
 def test_pack_layout_and_bad_inputs():
     block = limb.pack(4.65e-3, 0.05, 4.0)
-    assert block.shape == (7, 4) and block.dtype == np.float32
+    assert block.shape == (8, 4) and block.dtype == np.float32
     assert np.allclose(block[:6, :3].T * limb.disc_mean()[:, None], limb.COEFFICIENTS, rtol=1e-6)
     for kwargs, field in ((dict(sun_radius_rad=0.0), "sun_radius_rad"), (dict(sun_radius_rad=1.0), "sun_radius_rad"),
                           (dict(sun_radius_rad=1e-3, glare_strength=-1), "glare_strength"),

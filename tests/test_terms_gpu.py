@@ -503,3 +503,54 @@ def test_gl_atmosphere_frame_matches_the_reference(gpu_ready):
     lit = ref[interior].max(axis=-1) > 0.05
     assert 0.05 < lit.mean() < 0.95                                      # day and night both in view
     assert np.all(_srgb8(gl)[~shell] == 0)
+
+
+@pytest.mark.parametrize("strength", [0.0, 0.05])
+def test_gl_glare_frame(gpu_ready, strength):
+    """The glare quad against the float64 glare along each pixel-centre ray, within 1 sRGB level
+    (exposure 4) on every pixel; nothing inside the disc; nothing at all when it is off (the
+    reference checks' setting)."""
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+
+    from glsl_reference import raytrace
+    from gluniverse_addon.core import lighting
+    from gluniverse_addon.draw import term_shaders
+    W, H = 160, 160
+    R = 4.65e-3
+    centre = np.array([0.002, -0.001, -1.0]) * 1.496e8
+    proj = _perspective(np.degrees(12 * R), 1.0, 1e6, 1e9)
+    block = limb.pack(R, strength, 4.0, centre=centre)
+    light = dict(position=centre, ambient=(0, 0, 0), color=(4.0,) * 3, kc=1.0, kl=0.0, kq=0.0, directional=False)
+    shader = term_shaders.glare_draw_shader()
+    batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.glare_vertices(centre, R, 4.0)})
+    ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.view_block(np.eye(4), proj, False), block.tobytes(),
+                                                  lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes())]
+    off = gpu.types.GPUOffScreen(W, H, format="RGBA32F")
+    try:
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
+            with gpu.matrix.push_pop():
+                gpu.state.blend_set("ADDITIVE_PREMULT")
+                shader.bind()
+                for name, ubo in zip(("tv", "u_limb", "lgt_block"), ubos):
+                    shader.uniform_block(name, ubo)
+                batch.draw(shader)
+                gpu.state.blend_set("NONE")
+            px = fb.read_color(0, 0, W, H, 4, 0, "FLOAT")
+    finally:
+        off.free()
+    px.dimensions = W * H * 4
+    gl = np.asarray(px, dtype=np.float32).reshape(H, W, 4)[..., 0].astype(np.float64)
+    _, dirs = raytrace.camera_rays(W, H, np.eye(4), proj)
+    f = centre / np.linalg.norm(centre)
+    theta = np.arctan2(np.linalg.norm(np.cross(dirs, f), axis=-1), dirs @ f)
+    ref = 4.0 * ref_limb.glare(theta, R, strength, 4.0)
+    diff = np.abs(_srgb8(gl) - _srgb8(ref))
+    assert diff.max() <= 1, diff.max()
+    assert np.all(gl[theta < R * 0.999] == 0)
+    if strength == 0:
+        assert np.all(gl == 0)
+    else:
+        assert np.sum(gl > 0.01) > 1000

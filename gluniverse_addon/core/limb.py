@@ -39,9 +39,10 @@ def factor(mu):
     return ratio(mu) / disc_mean()[None, :]
 
 
-def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0):
-    """The GluLimb uniform block (shaders/limb.glsl), float32 (7, 4): a_k / disc mean per channel,
-    then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0)."""
+def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0, -1.0)):
+    """The GluLimb uniform block (shaders/limb.glsl), float32 (8, 4): a_k / disc mean per channel,
+    then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0), then
+    the Sun's centre in view space (for the glare draw)."""
     if not (np.isfinite(sun_radius_rad) and 0.0 < sun_radius_rad <= 0.5):
         raise ValueError(f"sun_radius_rad: must be in (0, 0.5], got {sun_radius_rad!r}")
     if not (np.isfinite(glare_strength) and 0.0 <= glare_strength <= 1.0):
@@ -50,9 +51,13 @@ def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0):
         raise ValueError(f"glare_extent: must be in [1, 1000], got {glare_extent!r}")
     if glare_strength > 0 and glare_extent <= 1.0:
         raise ValueError("glare_extent: must be > 1 when glare_strength > 0")
-    block = np.zeros((7, 4), dtype=np.float32)
+    c = np.asarray(centre, dtype=np.float64)
+    if c.shape != (3,) or not np.all(np.isfinite(c)) or not np.any(c):
+        raise ValueError(f"centre: expected 3 finite numbers, not all 0, got {centre!r}")
+    block = np.zeros((8, 4), dtype=np.float32)
     block[:6, :3] = (COEFFICIENTS / disc_mean()[:, None]).T
     block[6, :3] = (sun_radius_rad, glare_strength, glare_extent)
+    block[7, :3] = c
     return block
 
 

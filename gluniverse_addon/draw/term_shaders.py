@@ -70,7 +70,8 @@ def _draw_info(name, file_name, struct, block, sampler, fragment_file):
     info.uniform_buf(0, "GluTermView", "tv")
     info.uniform_buf(1, struct, block)
     info.uniform_buf(2, "GluLight", "lgt_block")
-    info.sampler(0, "FLOAT_2D", sampler)
+    if sampler:
+        info.sampler(0, "FLOAT_2D", sampler)
     info.vertex_in(0, "VEC3", "pos")
     iface = gpu.types.GPUStageInterfaceInfo(name)
     iface.smooth("VEC3", "v_position")
@@ -96,6 +97,30 @@ def atmosphere_draw_shader():
     lgt_block; sampler atm_lut (the optical-depth table).  Output added (blend ADDITIVE_PREMULT)."""
     return _draw_info("glu_atm_iface", "atmosphere.glsl", "GluAtmosphere", "u_atmosphere", "atm_lut",
                       "atmosphere_frag.glsl")
+
+
+@cache
+def glare_draw_shader():
+    """Draws the Sun's glare on a view-facing quad (glare_vertices, view space: model-view = identity):
+    uniform blocks GluTermView tv, GluLimb u_limb (its centre member set), GluLight lgt_block.
+    Output added (blend ADDITIVE_PREMULT)."""
+    return _draw_info("glu_glare_iface", "limb.glsl", "GluLimb", "u_limb", None, "glare_frag.glsl")
+
+
+def glare_vertices(centre_view, sun_radius_rad, extent):
+    """Two triangles (6, 3) in view space: a quad facing the eye around the Sun's centre, large
+    enough to hold the glare out to `extent` Sun radii."""
+    import numpy as np
+    c = np.asarray(centre_view, dtype=np.float64)
+    dist = np.linalg.norm(c)
+    f = c / dist
+    up = np.array([0.0, 1.0, 0.0]) if abs(f[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    half = dist * np.tan(min(1.5, sun_radius_rad * extent * 1.05))
+    corners = [c + half * (i * s + j * u) for i, j in ((-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1))]
+    return np.asarray(corners, dtype=np.float32)
 
 
 def view_block(model_view, projection, encode_srgb):

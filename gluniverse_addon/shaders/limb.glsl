@@ -8,6 +8,7 @@ struct GluLimb {
   vec4 a4;
   vec4 a5;
   vec4 glare; /* x: Sun angular radius (rad), y: glare strength at the limb, z: glare extent (Sun radii) */
+  vec4 centre; /* xyz: the Sun's centre in view space (the glare draw only) */
 };
 /* glu: functions */
 
