@@ -10,7 +10,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SECTIONS = ("Lighting", "Kepler solvers", "Positions against JPL DE421", "Keyframes: keys per orbit",
-            "Keyframes: the solar_system preset", "Building the solar_system", "Building: true scale against compressed",
+            "Keyframes: the solar_system preset", "Keyframes: true scale, focus Earth", "Building the solar_system", "Building: true scale against compressed",
             "Tessellation", "Rendering", "Render engines: where a frame's time goes", "draw_scene(): CPU cost per call",
             "Per-frame matrices: pyglm against NumPy", "render.py --engine gl: frames per second")
 PLOTS = {"bench_lighting.png", "bench_kepler.png", "bench_positions.png", "bench_keyframes.png", "bench_keys_solar.png",
