@@ -151,3 +151,22 @@ def test_batches_follow_mesh_edits_and_rebuilds(gpu_ready):
         assert all(uid in live for _, uid in batches._batches)          # the deleted mesh's batch is gone
     finally:
         bpy.app.handlers.depsgraph_update_post.remove(batches.on_depsgraph_update)
+
+
+def test_gl_frames_carry_the_overlays_and_the_catalogue_sky(gpu_ready):
+    """Through the render engine's own path: orbits and labels change thousands of pixels, and the
+    sky is the catalogue's point stars (sharp peaks), not the texture's blobs."""
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene import build_scene
+    scene = build_scene("solar_system", textures=True, frame_end=5)
+    dg = scene.view_layers[0].depsgraph
+    g = scene.gl_universe
+    g.show_orbits = g.show_labels = False
+    bare = engine.render_pixels(scene, dg, W, H, samples=1)
+    g.show_orbits = g.show_labels = True
+    full = engine.render_pixels(scene, dg, W, H, samples=1)
+    changed = np.abs(full - bare)[..., :3].max(axis=-1) > 0.05
+    assert changed.sum() > 2000
+    lum = levels(bare[..., :3].astype(np.float64)).max(axis=-1)
+    sky = lum[:, : W // 4]                                    # left of the system: sky only
+    assert np.count_nonzero(sky > 100) >= 3 and np.median(sky) < 40     # the Milky Way peaks near 32 levels

@@ -137,6 +137,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
                 if g_sun.unlit_only:
                     continue
             _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name))
+        gpu.state.face_culling_set("NONE")          # overlay quads have either winding
         positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
         overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
                                for_render=for_render)
