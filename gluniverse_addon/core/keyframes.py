@@ -519,8 +519,9 @@ def _grid(frame_start, frame_end, anchor, h):
 
 def estimate_keys(trajectory, frame_start, frame_end, budget, *, anchor_frame, period_frames=None,
                   velocity=None) -> int:
-    """Keys per channel that plan_hermite will write (the same step rule, no dense check);
-    raises the same ValueErrors.  Costs a few hundred trajectory samples."""
+    """Keys per channel that plan_hermite will write: the same step rule without the check on the
+    requested range (which adds keys only where the window was not representative: a few % at
+    most on the solar_system trajectories); raises the same ValueErrors.  A few hundred samples."""
     _check(frame_start, frame_end, budget, anchor_frame, period_frames)
     return _estimate(trajectory, frame_start, frame_end, budget, anchor_frame, period_frames, velocity)
 
