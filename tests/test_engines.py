@@ -50,6 +50,7 @@ def test_a_lamp_per_body_aims_from_the_sun_and_lights_only_that_body():
     g = scene.gl_universe
     g.kc, g.kl, g.kq = 0.5, 0.01, 0.002
     g.light_color = (1.0, 0.8, 0.6)
+    scene.update_tag()       # Blender 4.2's bpy does not tag the scene when Python sets these
     bodies, lamps = _bodies(scene), _lamps(scene)
     assert set(lamps) == set(bodies)
     sun = scene.objects["Sun"]
@@ -158,6 +159,7 @@ def test_point_light_fallback_cancels_the_inverse_square(monkeypatch):
     scene = _build("heliocentric")
     g = scene.gl_universe
     g.kc, g.kl, g.kq = 1.0, 0.02, 0.001
+    scene.update_tag()
     scene.frame_set(40)
     dg = scene.view_layers[0].depsgraph
     lamps = [o for o in scene.objects if o.type == "LIGHT"]

@@ -21,6 +21,7 @@ from . import materials
 
 LINKING_VERSION = (4, 3, 0)      # light linking in EEVEE (Cycles has it from 4.0)
 SUN_LAMPS, POINT_LIGHT = "SUN_LAMPS", "POINT_LIGHT"
+CUTOFF_DISTANCE = 1e9   # scene units (1e12 km at true scale); EEVEE 4.2 drops a light cut off at 1e15
 _DRIVEN = ("kc", "kl", "kq")
 
 
@@ -167,7 +168,7 @@ def _point_light(b, sun, bodies, true_scale):
     _sharp_shadows(data, min(ob.gl_universe.radius for ob in bodies.values()))
     if hasattr(data, "use_custom_distance"):       # EEVEE would cut the light off by its threshold
         data.use_custom_distance = True
-        data.cutoff_distance = 1e30
+        data.cutoff_distance = CUTOFF_DISTANCE
     _drive_colour(data, b.scene)
     # power 4 pi^2 D^2: Blender's point light then gives irradiance pi at distance D
     _add_driver(data, "energy", f"{4.0 * math.pi ** 2!r}*D*D", {"D": ("LOC_DIFF", sun, ref)})
