@@ -34,13 +34,12 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from gluniverse_addon.core.constants import CLASSIC_PRESETS as CLASSIC, MAX_FRAME, PRESETS  # noqa: E402
+
 ENGINES = {"gl": "GL_UNIVERSE", "eevee": None, "cycles": "CYCLES", "workbench": "BLENDER_WORKBENCH"}
-PRESETS = ("geocentric", "heliocentric", "solar_system")
-CLASSIC = ("geocentric", "heliocentric")       # the 2016 scenes: no date
-MAX_FRAME = 1_048_574                          # Blender's frame limit (MAXFRAME)
 MAX_RESOLUTION = 65536                         # Blender's resolution_x/_y limit
 DEFAULT_DATE = "2024-04-08T18:17:00Z"          # the builder's default (scene/options.py)
-MIN_DAYS_PER_FRAME = 1.0 / 86_400_000.0        # one millisecond of simulated time per frame
+MIN_DAYS_PER_FRAME = 1e-6                      # the builder's bounds (scene/options.py): 86 ms per frame
 MAX_DAYS_PER_FRAME = 3650.0
 STALE_AGE_S = 3600.0                           # a temp file this old belongs to no live write
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
