@@ -554,3 +554,9 @@ def test_gl_glare_frame(gpu_ready, strength):
         assert np.all(gl == 0)
     else:
         assert np.sum(gl > 0.01) > 1000
+
+
+def test_no_rings_block_casts_no_shadow(gpu_ready):
+    rng = np.random.default_rng(9)
+    P, L = rng.normal(size=(1000, 3)) * 6e4, _units(rng, 1000)
+    assert np.all(terms().ring_shadow_on_planet(P, L, rings.NO_RINGS, rings.profile()) == 1.0)

@@ -204,6 +204,9 @@ def planet_shadow_on_ring(P, L, n, a, c, sun_radius_rad):
     return np.where(dist > 1.0, 1.0 - hidden, 0.0)
 
 
+NO_RINGS = np.zeros((4, 4), dtype=np.float32)   # a GluRings block for bodies without rings: no shadow
+
+
 def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS):
     """The GluRings uniform block (shaders/rings.glsl), float32 (4, 4).
 

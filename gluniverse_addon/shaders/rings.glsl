@@ -138,6 +138,9 @@ float glu_planet_shadow_on_ring(vec3 P, vec3 L, GluRings rg)
 /* Sunlight fraction reaching P (on or inside the planet) through the rings; L toward the Sun. */
 float glu_ring_shadow_on_planet(sampler2D table, vec3 P, vec3 L, GluRings rg)
 {
+  if (!(rg.radii.w > 0.0)) {
+    return 1.0;                                     /* no rings (rings.NO_RINGS): bodies other than Saturn */
+  }
   vec3 p = P - rg.centre.xyz;
   float pz = dot(p, rg.pole.xyz);
   float lz = dot(L, rg.pole.xyz);
