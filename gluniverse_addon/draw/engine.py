@@ -29,23 +29,57 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
         depsgraph, x=width, y=height, scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y),
         dtype=np.float64)
     view = np.linalg.inv(frame_state.camera_world(scene, depsgraph, frame))
+    offsets = antialias.offsets_px(samples)
     offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
-
-    def draw_once(jitter):
-        with offscreen.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-            draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
-                       frame=frame)
-            buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
-        buf.dimensions = width * height * 4
-        return np.asarray(buf, dtype=np.float32).reshape(height, width, 4)
+    accumulator = gpu.types.GPUOffScreen(width, height, format="RGBA32F") if len(offsets) > 1 else None
     try:
-        px = antialias.render_supersampled(draw_once, width, height, samples)
+        if accumulator is not None:
+            with accumulator.bind():
+                gpu.state.active_framebuffer_get().clear(color=(0.0, 0.0, 0.0, 0.0))
+        for dx, dy in offsets:
+            jitter = (2.0 * dx / width, 2.0 * dy / height)
+            with offscreen.bind():
+                fb = gpu.state.active_framebuffer_get()
+                fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+                draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
+                           frame=frame)
+            if accumulator is not None:              # average on the GPU: one readback per frame
+                with accumulator.bind():
+                    _accumulate(offscreen.texture_color, 1.0 / len(offsets))
+        with (accumulator or offscreen).bind():
+            buf = gpu.state.active_framebuffer_get().read_color(0, 0, width, height, 4, 0, "FLOAT")
     finally:
         offscreen.free()
+        if accumulator is not None:
+            accumulator.free()
+    buf.dimensions = width * height * 4
+    px = np.asarray(buf, dtype=np.float32).reshape(height, width, 4).copy()
     px[..., 3] = 1.0
     return px
+
+
+_quad = {}
+
+
+def _accumulate(texture, weight):
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+    from .shaders import accumulate_shader
+    shader = accumulate_shader()
+    batch = _quad.get("batch")
+    if batch is None:
+        batch = _quad["batch"] = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
+    saved = (gpu.state.depth_test_get(), gpu.state.blend_get())
+    try:
+        gpu.state.depth_test_set("NONE")
+        gpu.state.blend_set("ADDITIVE_PREMULT")
+        shader.bind()
+        shader.uniform_sampler("pass_frame", texture)
+        shader.uniform_float("weight", weight)
+        batch.draw(shader)
+    finally:
+        gpu.state.depth_test_set(saved[0])
+        gpu.state.blend_set(saved[1])
 
 
 class GLU_RE_engine(bpy.types.RenderEngine):
