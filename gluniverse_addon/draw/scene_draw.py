@@ -126,16 +126,12 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
             if name == "Stars":
                 continue
             mv = M.mul(view, worlds[name])
-            if name == "Sun":
-                g_sun = ob.gl_universe
-                core = M.scaled(mv, g_sun.core_radius / g_sun.radius)
-                # No depth writes: the lit surface just outside it must win every pixel it covers
-                # (at the solar_system camera's clip range 0.02 R of depth would z-fight).
-                gpu.state.depth_mask_set(g_sun.unlit_only)
+            if name == "Sun" and ob.gl_universe.unlit_only:
+                # The 2016 Sun's unlit core alone; where the lit surface is drawn it hides the core
+                # entirely, so the core is not drawn under it.
+                core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
                 _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None)
-                gpu.state.depth_mask_set(True)
-                if g_sun.unlit_only:
-                    continue
+                continue
             _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name))
         gpu.state.face_culling_set("NONE")          # overlay quads have either winding
         positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
