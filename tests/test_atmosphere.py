@@ -1,4 +1,4 @@
-"""The single-scattering atmosphere: constants, the Chapman approximation, the cheap march
+"""The single-scattering atmosphere: constants, the optical-depth table, the cheap march
 against a fine quadrature, and what it looks like (blue day limb, red terminator, dark night)."""
 import numpy as np
 import pytest

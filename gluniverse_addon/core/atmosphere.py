@@ -1,4 +1,4 @@
-"""A thin single-scattering atmosphere: constants with sources, the Chapman approximation, packing.
+"""A thin single-scattering atmosphere: constants with sources, the optical-depth table, packing.
 
 In-scattered light along a view ray, per unit solar irradiance, as I/F (the lighting model's unit:
 a white Lambert surface facing the Sun gives 1):
@@ -13,7 +13,7 @@ phase function with asymmetry g.  The medium ends at the top of the shell.  The 
 across the step: exp(-tau_before) (1 - exp(-dtau))/dtau, as in Hillaire 2015, "Towards Unified and
 Physically-Based Volumetric Lighting in Frostbite") and takes tau_s from a 256 x 128 table of
 column densities built once here (transmittance_lut, Bruneton 2017's parameterisation), read with
-bilinear interpolation between texel centres.
+bilinear interpolation (texel i at i/(n - 1)).
 glsl_reference/atmosphere.py integrates the same equation finely and measures the difference.
 """
 from __future__ import annotations
