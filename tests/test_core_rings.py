@@ -229,3 +229,52 @@ def test_lambert_sphere_phase():
     V = np.random.default_rng(3).normal(size=(100, 3))
     cos_a = np.einsum("ij,ij->i", L, V) / np.linalg.norm(L, axis=1) / np.linalg.norm(V, axis=1)
     assert np.allclose(ref.lambert_sphere_phase(L, V), rings.phase(cos_a), rtol=1e-12)
+
+
+@pytest.mark.bpy
+@pytest.mark.slow
+def test_cycles_renders_the_rings_with_their_gaps():
+    """A 160 x 90 Cycles frame of the ring object alone, lit from above: the B ring is bright, the
+    Cassini Division darker, and the sky through the rings' outer edge black."""
+    import bpy
+
+    from gluniverse_addon.scene.builder import Builder
+    from gluniverse_addon.scene.rings import add_saturn_rings
+    from gluniverse_addon.scene.state import ensure_registered
+
+    ensure_registered()
+    scene = bpy.context.scene
+    coll = bpy.data.collections.new("test")
+    scene.collection.children.link(coll)
+    b = Builder(scene, coll, {"frame_start": 1, "frame_end": 2, "epoch_frame": 1})
+    add_saturn_rings(b, b.obj("Saturn Axis"), 1e-3)
+    sun = bpy.data.objects.new("sun", bpy.data.lights.new("sun", "SUN"))
+    sun.data.energy = 3.0
+    scene.collection.objects.link(sun)
+    cam = bpy.data.objects.new("cam", bpy.data.cameras.new("cam"))
+    scene.collection.objects.link(cam)
+    cam.location = (0.0, 0.0, 400.0)                      # straight down the pole: radii map to pixels
+    cam.data.type, cam.data.ortho_scale = "ORTHO", 300.0
+    cam.data.clip_end = 1000.0
+    scene.camera = cam
+    scene.render.engine = "CYCLES"
+    scene.cycles.samples, scene.cycles.device = 8, "CPU"
+    scene.render.resolution_x = scene.render.resolution_y = 150
+    scene.render.filepath = "//unused"
+    bpy.ops.render.render()
+    result = bpy.data.images["Render Result"]
+    import tempfile
+    from pathlib import Path
+    path = Path(tempfile.mkdtemp()) / "rings.exr"
+    result.save_render(str(path))
+    img = bpy.data.images.load(str(path))
+    px = np.array(img.pixels[:]).reshape(150, 150, 4)[..., :3].mean(axis=-1)
+    row = px[75, 75:]                     # from the centre to the right edge: 300 units / 150 px = 2000 km a pixel
+
+    def at(km):
+        return row[int(km / 2000.0)]
+
+    assert at(105_000) > 2 * at(119_500)  # B3 brighter than the Cassini Division
+    assert at(105_000) > 0.05
+    assert at(145_000) < 0.01             # outside the A ring: black sky
+    assert at(60_000) < 0.01              # inside the C ring (no planet here): black
