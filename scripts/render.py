@@ -612,14 +612,32 @@ def _engine_id(bpy, name):
     return "BLENDER_EEVEE_NEXT" if "BLENDER_EEVEE_NEXT" in items else "BLENDER_EEVEE"
 
 
-def _top_view(scene, frame):
-    """Look straight down on the ecliptic from above, framing every body at `frame` (the date
-    frame, so a render of part of a range frames it like the whole)."""
+def _top_extent(scene, preset, date_frame):
+    """Scene units from the origin that hold every body: at the date frame for solar_system (the
+    core's float64 positions, not keys, so part of a range frames like the whole), any frame for
+    the 2016 scenes (circular orbits: the chain of orbit radii)."""
     from gluniverse_addon.scene import body_objects
-    scene.frame_set(frame)
-    dg = scene.view_layers[0].depsgraph
-    extent = max((ob.evaluated_get(dg).matrix_world.translation.length + max(ob.dimensions) / 2
-                  for name, ob in body_objects(scene).items() if name != "Stars"), default=1.0)
+    objs = {n: o for n, o in body_objects(scene).items() if n != "Stars"}
+    if preset in CLASSIC:
+        from gluniverse_addon.core import classic
+        table = classic.scene(preset)
+
+        def reach(name):
+            b = table[name]
+            return b.orbit_radius + (reach(b.parent) if b.parent else 0.0)
+        dist = {n: reach(n) for n in objs if n in table}
+    else:
+        from gluniverse_addon.core import positions
+        from gluniverse_addon.scene import frame_to_jd
+        g = scene.gl_universe
+        at = positions.world_positions(frame_to_jd(scene, date_frame), g.scale, g.focus or "Sun")
+        dist = {n: float(np.linalg.norm(p)) for n, p in at.items()}
+    return max((dist.get(n, 0.0) + max(o.dimensions) / 2 for n, o in objs.items()), default=1.0)
+
+
+def _top_view(scene, preset, date_frame):
+    """Look straight down on the ecliptic from above, framing every body (see _top_extent)."""
+    extent = _top_extent(scene, preset, date_frame)
     cam = scene.camera
     half_height = cam.data.angle_y / 2 if cam.data.sensor_fit == "VERTICAL" else cam.data.angle / 2
     cam.parent = None
@@ -698,7 +716,7 @@ def setup_scene(bpy, args):
     if window is not None:
         window.scene = scene
     if args.camera == "top":
-        _top_view(scene, args.date_frame)
+        _top_view(scene, args.preset, args.date_frame)
     elif args.camera != "default":
         _aim_camera(scene, args.camera)
     return scene

@@ -40,10 +40,12 @@ def test_a_chunk_renders_the_same_pixels_as_the_whole_range(tmp_path, preset, en
     r = run(*common, "--frames", "3-4", "--out", part)
     assert r.returncode == 0, r.stderr[-2000:]
     assert sorted(p.name for p in part.iterdir()) == ["frame_0003.png", "frame_0004.png"]
+    differ = {}
     for name in ("frame_0003.png", "frame_0004.png"):
         a, b = pixels(whole / name), pixels(part / name)
         assert a.max() > 0                                    # something was drawn
-        assert np.array_equal(a, b), f"{name}: {np.count_nonzero(a != b)} values differ"
+        differ[name] = np.count_nonzero(a != b)
+    assert differ == {"frame_0003.png": 0, "frame_0004.png": 0}, f"values that differ: {differ}"
     assert not np.array_equal(pixels(whole / "frame_0001.png"), pixels(whole / "frame_0004.png")) \
         or preset != "solar_system"                           # the frames do move (1 day apart)
 
