@@ -111,6 +111,34 @@ def test_material_nodes_carry_the_report_terms():
     assert nodes[M.NODE_T].image == m.image
 
 
+@pytest.mark.bpy
+def test_material_nodes_follow_edits_of_the_lighting_values():
+    """Drivers carry UI edits of obj.gl_universe / scene.gl_universe into the node values."""
+    from gluniverse_addon.scene import materials as M
+    scene = _build("heliocentric")
+    earth = scene.objects["Earth"]
+    m, g = earth.gl_universe, scene.gl_universe
+    m.diffuse, m.specular, m.shininess = (0.5, 0.25, 0.125), (0.2, 0.4, 0.8), 18.0
+    m.emissive, m.ambient = (0.01, 0.02, 0.03), (0.5, 1.0, 2.0)
+    g.global_ambient, g.light_ambient, g.shading_model = (0.2, 0.3, 0.4), (0.1, 0.0, 0.05), "phong"
+    scene.update_tag()
+    earth.update_tag()
+    scene.frame_set(3)
+    dg = scene.view_layers[0].depsgraph
+    nodes = earth.data.materials[0].evaluated_get(dg).node_tree.nodes
+
+    def rgb(name):
+        return tuple(nodes[name].outputs[0].default_value)[:3]
+    assert rgb(M.NODE_MD) == pytest.approx((0.5, 0.25, 0.125), abs=1e-6)
+    assert rgb(M.NODE_EMIT) == pytest.approx((0.01 + 0.2 * 0.5, 0.02 + 0.3, 0.03 + 0.4 * 2.0), abs=1e-6)
+    assert rgb(M.NODE_LA) == pytest.approx((0.05, 0.0, 0.1), abs=1e-6)
+    assert rgb(M.NODE_MS_RAW) == pytest.approx((0.2, 0.4, 0.8), abs=1e-6)
+    assert rgb(M.NODE_MS) == pytest.approx(tuple(8 * s / 20.0 for s in (0.2, 0.4, 0.8)), abs=1e-6)
+    assert nodes[M.NODE_GLOSSY].inputs["Roughness"].default_value == pytest.approx(0.1 ** 0.25, abs=1e-6)
+    assert nodes[M.NODE_SHININESS].outputs[0].default_value == pytest.approx(18.0)
+    assert nodes[M.NODE_PHONG].outputs[0].default_value == 1.0
+
+
 @pytest.mark.parametrize("n", [5.0, 50.0, 400.0])
 def test_beckmann_highlight_matches_blinn_phong(n):
     """Peak Ms exactly and half-maximum width within 10 % of (N.H)^n, from the Beckmann density."""

@@ -18,6 +18,7 @@ import math
 import bpy
 
 from . import materials
+from .drivers import add_driver, node_value
 
 LINKING_VERSION = (4, 3, 0)      # light linking in EEVEE (Cycles has it from 4.0)
 SUN_LAMPS, POINT_LIGHT = "SUN_LAMPS", "POINT_LIGHT"
@@ -51,53 +52,19 @@ def _lighting(b):
     return out
 
 
-def _add_driver(idblock, path, expression, variables, index=-1):
-    """A Simple-Expression driver on idblock.path.
-
-    variables: {name: ("LOC_DIFF", a, b) | ("PROP", scene, path) | ("LOC", object, axis 0-2)
-    | ("RADIUS", object)}.
-    """
-    fcurve = idblock.driver_add(path, index) if index >= 0 else idblock.driver_add(path)
-    drv = fcurve.driver
-    drv.type = "SCRIPTED"
-    drv.expression = expression
-    for name, spec in variables.items():
-        var = drv.variables.new()
-        var.name = name
-        if spec[0] == "LOC_DIFF":
-            var.type = "LOC_DIFF"
-            var.targets[0].id, var.targets[1].id = spec[1], spec[2]
-        elif spec[0] == "RADIUS":
-            var.type = "SINGLE_PROP"
-            var.targets[0].id_type = "OBJECT"
-            var.targets[0].id = spec[1]
-            var.targets[0].data_path = "gl_universe.radii[0]"
-        elif spec[0] == "LOC":
-            var.type = "TRANSFORMS"
-            var.targets[0].id = spec[1]
-            var.targets[0].transform_type = "LOC_" + "XYZ"[spec[2]]
-            var.targets[0].transform_space = "WORLD_SPACE"
-        else:
-            var.type = "SINGLE_PROP"
-            var.targets[0].id_type = "SCENE"
-            var.targets[0].id = spec[1]
-            var.targets[0].data_path = spec[2]
-    return fcurve
-
-
 def _att_expression(prefix):
     return f"{prefix}/(kc + kl*d + kq*d*d)"
 
 
 def _att_variables(scene, sun, body):
     out = {"d": ("LOC_DIFF", sun, body)}
-    out.update({k: ("PROP", scene, f"gl_universe.{k}") for k in _DRIVEN})
+    out.update({k: ("SCENE", scene, f"gl_universe.{k}") for k in _DRIVEN})
     return out
 
 
 def _drive_colour(light_data, scene):
     for i in range(3):
-        _add_driver(light_data, "color", "c", {"c": ("PROP", scene, f"gl_universe.light_color[{i}]")}, index=i)
+        add_driver(light_data, "color", "c", {"c": ("SCENE", scene, f"gl_universe.light_color[{i}]")}, index=i)
 
 
 def _camera_only(ob):
@@ -134,7 +101,7 @@ def _sun_lamps(b, sun, bodies, true_scale):
         data.use_shadow = True
         _sharp_shadows(data, body.gl_universe.radius)
         _drive_colour(data, b.scene)
-        _add_driver(data, "energy", _att_expression(repr(math.pi)), _att_variables(b.scene, sun, body))
+        add_driver(data, "energy", _att_expression(repr(math.pi)), _att_variables(b.scene, sun, body))
         lamp = b.obj(f"{name} Sun lamp", data, parent=sun, role="LIGHT", body=name)
         track = lamp.constraints.new("DAMPED_TRACK")
         track.target = body
@@ -144,8 +111,8 @@ def _sun_lamps(b, sun, bodies, true_scale):
         if true_scale:
             # Real eclipses: every sphere may block, and the Sun's disc (its angular diameter seen
             # from the body, driven) gives the penumbra.
-            _add_driver(data, "angle", "2*asin(min(R/d, 1))",
-                        {"R": ("RADIUS", sun), "d": ("LOC_DIFF", sun, body)})
+            add_driver(data, "angle", "2*asin(min(R/d, 1))",
+                        {"R": ("OBJECT", sun, "gl_universe.radii[0]"), "d": ("LOC_DIFF", sun, body)})
         else:
             # Compressed and 2016 scales put the Moon a few Earth radii away: its shadow would be a
             # monthly fake eclipse. Only the body and its children (rings) shadow this lamp; the GL
@@ -171,18 +138,14 @@ def _point_light(b, sun, bodies, true_scale):
         data.cutoff_distance = CUTOFF_DISTANCE
     _drive_colour(data, b.scene)
     # power 4 pi^2 D^2: Blender's point light then gives irradiance pi at distance D
-    _add_driver(data, "energy", f"{4.0 * math.pi ** 2!r}*D*D", {"D": ("LOC_DIFF", sun, ref)})
+    add_driver(data, "energy", f"{4.0 * math.pi ** 2!r}*D*D", {"D": ("LOC_DIFF", sun, ref)})
     b.obj("Sun Light", data, parent=sun, role="LIGHT", body="Sun")
     for body in bodies.values():
         body.data.materials[0].node_tree.nodes[materials.NODE_POINT].outputs[0].default_value = 1.0
         variables = _att_variables(b.scene, sun, body)
         variables["D"] = ("LOC_DIFF", sun, ref)
-        _add_driver(body.data.materials[0].node_tree, _node_value(materials.NODE_FACTOR),
+        add_driver(body.data.materials[0].node_tree, node_value(materials.NODE_FACTOR),
                     _att_expression("d*d/(D*D)"), variables)
-
-
-def _node_value(name):
-    return f'nodes["{name}"].outputs[0].default_value'
 
 
 def add_sun_lights(b, sun, bodies):
@@ -198,14 +161,15 @@ def add_sun_lights(b, sun, bodies):
         _camera_only(ob)
         unlit = tuple(lit["light_color"]) if ob.gl_universe.role == "SUN" and ob.gl_universe.unlit_only else None
         materials.sync_material(ob, lit, unlit_colour=unlit)
+        materials.drive_material(ob, b.scene, unlit=unlit is not None)
     for body in bodies.values():
         body.visible_glossy = False     # no body mirrored in another (the report has no reflections)
         materials.sync_material(body, lit)
+        materials.drive_material(body, b.scene)
         tree = body.data.materials[0].node_tree
-        _add_driver(tree, _node_value(materials.NODE_ATT), _att_expression("1"), _att_variables(b.scene, sun, body))
+        add_driver(tree, node_value(materials.NODE_ATT), _att_expression("1"), _att_variables(b.scene, sun, body))
         for axis in range(3):
-            _add_driver(tree, f'nodes["{materials.NODE_SUN}"].inputs[{axis}].default_value', "s",
-                        {"s": ("LOC", sun, axis)})
+            add_driver(tree, node_value(materials.NODE_SUN, axis, output=False), "s", {"s": ("LOC", sun, axis)})
     if design() == SUN_LAMPS:
         _sun_lamps(b, sun, bodies, b.o.get("scale") == "true")
     else:

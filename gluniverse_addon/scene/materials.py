@@ -13,6 +13,8 @@ from pathlib import Path
 
 import bpy
 
+from .drivers import add_driver, node_value
+
 _HERE = Path(__file__).resolve().parent.parent
 TEXTURE_DIRS = (_HERE / "textures", _HERE.parent / "textures")   # installed zip, then checkout
 
@@ -296,3 +298,41 @@ def sync_material(ob, lighting, *, unlit_colour=None):
         nodes[NODE_SHININESS].outputs[0].default_value = g.shininess
         nodes[NODE_PHONG].outputs[0].default_value = 1.0 if lighting.get("shading_model") == "phong" else 0.0
     return mat
+
+
+def drive_material(ob, scene, *, unlit=False):
+    """Drivers that keep ob's node values equal to obj.gl_universe and scene.gl_universe after edits.
+
+    The same formulas as sync_material(), as Simple Expressions; `unlit`: the emission shows the
+    light colour (the 2016 geocentric Sun).
+    """
+    tree = ob.data.materials[0].node_tree
+    nodes = tree.nodes
+
+    def own(path):
+        return ("OBJECT", ob, f"gl_universe.{path}")
+
+    def sky(path):
+        return ("SCENE", scene, f"gl_universe.{path}")
+
+    for i in range(3):
+        if unlit:
+            add_driver(tree, node_value(NODE_EMIT), "c", {"c": sky(f"light_color[{i}]")}, index=i)
+        else:
+            add_driver(tree, node_value(NODE_EMIT), "e + ga*a",
+                       {"e": own(f"emissive[{i}]"), "ga": sky(f"global_ambient[{i}]"), "a": own(f"ambient[{i}]")},
+                       index=i)
+    if nodes[NODE_BSDF].bl_idname != "ShaderNodeBsdfPrincipled":
+        return
+    n = {"n": own("shininess")}
+    for i in range(3):
+        add_driver(tree, node_value(NODE_LA), "la*a", {"la": sky(f"light_ambient[{i}]"), "a": own(f"ambient[{i}]")},
+                   index=i)
+        add_driver(tree, node_value(NODE_MD), "md", {"md": own(f"diffuse[{i}]")}, index=i)
+        add_driver(tree, node_value(NODE_MS_RAW), "s", {"s": own(f"specular[{i}]")}, index=i)
+        add_driver(tree, node_value(NODE_MS), "min(1, 8*s/(n + 2))", {"s": own(f"specular[{i}]"), **n}, index=i)
+    glossy = nodes[NODE_GLOSSY]
+    rough = list(glossy.inputs).index(glossy.inputs["Roughness"])
+    add_driver(tree, node_value(NODE_GLOSSY, rough, output=False), "max(0.01, min(1, pow(2/(n + 2), 0.25)))", n)
+    add_driver(tree, node_value(NODE_SHININESS), "n", n)
+    add_driver(tree, node_value(NODE_PHONG), "m", {"m": sky("shading_model")})    # blinn 0, phong 1
