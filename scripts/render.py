@@ -554,6 +554,11 @@ class FrameFile:
             raise FrameError(self.frame, f"could not write {self.path}: {exc.strerror or exc}") from None
         problem = png_problem(self.path, size)
         if problem:
+            try:
+                st = os.statvfs(self.out)
+                problem += f"; {st.f_bavail * st.f_frsize} bytes free on the device"
+            except OSError:
+                pass
             raise FrameError(self.frame, f"could not write {self.path}: Blender's file is {problem}")
 
     def commit(self):

@@ -51,22 +51,25 @@ def _mount_tmpfs(path, size):
     return r.returncode == 0
 
 
-def test_full_disk_stops_with_the_frame_and_cause_and_a_resume_completes(tmp_path):
+@pytest.mark.parametrize("engine", ["gl", "workbench"])
+def test_full_disk_stops_with_the_frame_and_cause_and_a_resume_completes(tmp_path, engine):
     out = tmp_path / "small"
     if not _mount_tmpfs(out, "200k"):
         pytest.skip("cannot mount a tmpfs here (the in-process ENOSPC test covers the write path)")
     try:
-        r = run("--frames", "1-40", "--out", out)
+        r = run("--engine", engine, "--frames", "1-40", "--out", out)
         assert r.returncode == 1, r.stdout[-2000:]
         lines = error_lines(r)
-        assert len(lines) == 1 and "No space left on device" in lines[0], lines
+        assert len(lines) == 1, lines
+        if engine == "gl":                                # our writer knows the errno
+            assert "No space left on device" in lines[0], lines
         failed = int(lines[0].split("frame ")[1].split(":")[0])
         assert lines[0].startswith(f"render.py: frame {failed}: could not write ")
         written = sorted(int(p.stem[6:]) for p in out.glob("frame_*.png"))
         assert 0 < len(written) < 40 and failed not in written
         assert_complete_set(out, written)                  # nothing truncated, no temp file left
         subprocess.run(["mount", "-o", "remount,size=8m", str(out)], check=True)
-        r = run("--frames", "1-40", "--out", out, "--skip-existing")
+        r = run("--engine", engine, "--frames", "1-40", "--out", out, "--skip-existing")
         assert r.returncode == 0, r.stderr[-2000:]
         assert r.stdout.count("skipped") == len(written)
         assert_complete_set(out, range(1, 41))
@@ -74,9 +77,9 @@ def test_full_disk_stops_with_the_frame_and_cause_and_a_resume_completes(tmp_pat
         subprocess.run(["umount", str(out)], capture_output=True)
 
 
-def _start_and_wait_for(out, frames, marker, timeout=120):
-    proc = subprocess.Popen(cmd("--frames", frames, "--out", out), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+def _start_and_wait_for(out, frames, marker, timeout=120, engine="gl"):
+    proc = subprocess.Popen(cmd("--engine", engine, "--frames", frames, "--out", out), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
     seen, t0 = [], time.monotonic()
     for line in proc.stdout:
         seen.append(line)
@@ -86,10 +89,12 @@ def _start_and_wait_for(out, frames, marker, timeout=120):
     raise AssertionError(f"{marker!r} never printed: {seen} {proc.stderr.read()[-2000:]}")
 
 
-@pytest.mark.parametrize("marker", ["building", "frame    3:", "frame   20:"])
-def test_ctrl_c_stops_cleanly_and_a_resume_completes(tmp_path, marker):
+@pytest.mark.parametrize("marker, engine", [("building", "gl"), ("frame    3:", "gl"), ("frame   20:", "gl"),
+                                            ("frame    2:", "workbench")])
+def test_ctrl_c_stops_cleanly_and_a_resume_completes(tmp_path, marker, engine):
     out = tmp_path / "out"
-    proc, _ = _start_and_wait_for(out, "1-150", marker)
+    frames = "1-150" if engine == "gl" else "1-12"
+    proc, _ = _start_and_wait_for(out, frames, marker, engine=engine)
     proc.send_signal(signal.SIGINT)
     rest, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, (proc.returncode, err[-2000:])
@@ -100,10 +105,10 @@ def test_ctrl_c_stops_cleanly_and_a_resume_completes(tmp_path, marker):
     assert written == list(range(1, stopped_at)), (written, stopped_at)
     if out.exists():
         assert_complete_set(out, written)
-    r = run("--frames", "1-150", "--out", out, "--skip-existing")
+    r = run("--engine", engine, "--frames", frames, "--out", out, "--skip-existing")
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.count("skipped") == len(written)
-    assert_complete_set(out, range(1, 151))
+    assert_complete_set(out, R.parse_frames(frames))
 
 
 @pytest.mark.parametrize("marker", ["frame    2:", "frame   30:"])
