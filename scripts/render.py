@@ -253,7 +253,7 @@ def check_args(args):
         try:
             jd = timescale.iso_to_jd_tdb(args.date)
         except (ValueError, OverflowError) as exc:
-            raise UsageError(f"--date: {exc}") from None
+            raise UsageError(f"--date: {re.sub(r'^date: ', '', str(exc))}") from None
         lo, hi = ephemeris.TABLE2_RANGE
         if not lo <= jd <= hi:
             raise UsageError(f"--date: {args.date!r} is outside 3000 BC - 3000 AD")
@@ -265,8 +265,9 @@ def check_args(args):
         from gluniverse_addon.core import bodies
         try:
             args.camera = bodies.canonical(camera, field="--camera", names=names)
-        except ValueError as exc:
-            raise UsageError(f"{exc} (or 'default', 'top')") from None
+        except ValueError:
+            raise UsageError(f"--camera: {camera!r} is not 'default', 'top' or a body of the {args.preset} "
+                             f"preset ({', '.join(names)})") from None
     args.out = check_out_dir(args.out)
 
 
