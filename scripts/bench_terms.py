@@ -85,11 +85,60 @@ def main():
     print(f"\noptical-depth table {lut.shape[1]} x {lut.shape[0]} built in {time.perf_counter() - t:.2f} s")
     o2, d2 = limb_rays([0.0, 3.0, 8.0, 15.0, 25.0, 40.0], [0.0, 45.0, 80.0, 88.0, 92.0])
     exact = ref_atm.exact(o2, d2, SUN, atmosphere.EARTH, steps=4000)
+    print("\n" + draw_costs())
     print("\n| atmosphere samples | worst error / brightest value (30 limb rays) |")
     print("|---|---|")
     for samples in (4, 8, 16, 32, 64):
         err = np.max(np.abs(ref_atm.march(o2, d2, SUN, atmosphere.EARTH, samples, lut) - exact)) / np.max(exact)
         print(f"| {samples} | {err:.4f} |")
+
+
+def draw_costs(width=1280, height=720):
+    """Milliseconds for one term draw into a width x height RGBA32F offscreen (read back, the batch
+    and the table texture upload included), against the same offscreen cleared and read back with
+    nothing drawn."""
+    import gpu
+    from test_terms_gpu import _gl_atmosphere, _gl_rings, _look_at, _perspective
+
+    from gluniverse_addon.core import atmosphere, ephemeris, rings, timescale
+
+    def empty():
+        off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
+            fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+        off.free()
+
+    jd = timescale.utc_to_tdb(timescale.parse_utc("2017-10-16T00:00:00Z"))
+    n = rings.pole(jd)
+    sun = -ephemeris.position("Saturn", jd).reshape(3)
+    sun /= np.linalg.norm(sun)
+    a, c, r_in, r_out = rings.radii_km()
+    rg = dict(centre=np.zeros(3), pole=n, a=a, c=c, r_in=r_in, r_out=r_out, sun_radius=4.9e-4)
+    eye = 400_000.0 * (0.94 * np.cross(n, sun) / np.linalg.norm(np.cross(n, sun)) + 0.34 * n)
+    view, proj = _look_at(eye, np.zeros(3), n), _perspective(45, width / height, 1e3, 2e6)
+    table = rings.profile()
+    R = atmosphere.EARTH["radius"]
+    e_view = _look_at(np.array([0.0, -3.0 * R, 0.0]), np.zeros(3), np.array([0.0, 0.0, 1.0]))
+    e_proj = _perspective(45, width / height, 10.0, 1e6)
+    lut = atmosphere.transmittance_lut(atmosphere.EARTH)
+    rows = [("nothing drawn (clear and read back)", empty),
+            ("rings (annulus about 40 % of the frame)", lambda: _gl_rings(width, height, view, proj, rg, sun, table))]
+    for samples in (8, 16, 32):
+        rows.append((f"atmosphere shell, {samples} samples (the Earth about 45 % of the frame)",
+                     lambda s=samples: _gl_atmosphere(width, height, e_view, e_proj, np.zeros(3), np.array([1.0, 0, 0]),
+                                                      atmosphere.EARTH, s, 1.0, lut)))
+    lines = [f"| draw, {width} x {height} | ms (best of 3) |", "|---|---|"]
+    for name, fn in rows:
+        fn()
+        times = []
+        for _ in range(3):
+            t = time.perf_counter()
+            fn()
+            times.append(time.perf_counter() - t)
+        lines.append(f"| {name} | {1000 * min(times):.0f} |")
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

@@ -424,7 +424,7 @@ def test_gl_rings_frame_matches_the_ray_tracer(gpu_ready, view_name, elevation_d
     assert within >= 0.999
 
 
-def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samples, exposure):
+def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samples, exposure, table=None):
     import gpu
     from gpu_extras.batch import batch_for_shader
 
@@ -443,7 +443,7 @@ def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samp
     batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.shell_vertices(atm["top"])})
     ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.view_block(mv, projection, False), block.tobytes(),
                                                   lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes())]
-    lut = gpu_eval_terms.table_texture(atmosphere.transmittance_lut(atm))
+    lut = gpu_eval_terms.table_texture(atmosphere.transmittance_lut(atm) if table is None else table)
     off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
     try:
         with off.bind():
