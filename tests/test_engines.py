@@ -241,6 +241,7 @@ def _aim(scene, body, turn_deg):
     cam.location = centre + offset
     cam.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
     cam.data.clip_start = ob.gl_universe.radius * 0.01
+    scene.frame_set(scene.frame_current)       # re-evaluate with the moved camera
 
 
 FRAMES = [("heliocentric", 150, ("Earth", 50.0)),      # Earth gibbous, the Moon and Jupiter beside it
@@ -258,7 +259,6 @@ def test_engine_frames_light_the_same_pixels(gpu_ready, preset, frame, aim, engi
     scene.frame_set(frame)
     if aim is not None:
         _aim(scene, *aim)
-    scene.frame_set(frame)
     names = [n for n in _bodies(scene)] + ["Sun"]
     gl, ambient = gl_frames(scene, 160, 90)
     engine_id = eevee_engine() if engine == "EEVEE" else "CYCLES"
@@ -270,3 +270,27 @@ def test_engine_frames_light_the_same_pixels(gpu_ready, preset, frame, aim, engi
         if iou is not None:
             assert iou >= IOU_MIN, (name, result)
         assert 1 / BRIGHTNESS_FACTOR <= ratio <= BRIGHTNESS_FACTOR, (name, result)
+
+
+@pytest.mark.slow
+@pytest.mark.bpy
+@pytest.mark.gpu
+@pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
+def test_eclipse_day_at_true_scale(gpu_ready, engine):
+    """2024-04-08 (the preset's default date), true scale: the Moon's penumbra on the Earth.
+
+    GL takes the shadow from the true geometry, Blender from the Moon's sphere blocking the Earth's
+    lamp: the frames agree, and in Cycles hiding the Moon brightens the lit Earth by >= 15 %.
+    """
+    scene = _build("solar_system", scale="true", focus="Earth")
+    scene.frame_set(scene.frame_start)
+    _aim(scene, "Earth", 15.0)
+    gl, ambient = gl_frames(scene, 160, 90)
+    engine_id = eevee_engine() if engine == "EEVEE" else "CYCLES"
+    other = blender_frame(scene, engine_id, 160, 90, samples=16)
+    iou, ratio, pixels = compare(gl, ambient, other, scene, ["Earth"])["Earth"]
+    assert pixels >= 500 and iou >= IOU_MIN and 1 / BRIGHTNESS_FACTOR <= ratio <= BRIGHTNESS_FACTOR
+    if engine == "CYCLES":
+        scene.objects["Moon"].hide_render = True
+        unshadowed = blender_frame(scene, engine_id, 160, 90, samples=16)
+        assert compare(gl, ambient, unshadowed, scene, ["Earth"])["Earth"][1] >= 1.15 * ratio

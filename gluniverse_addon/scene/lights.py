@@ -112,7 +112,11 @@ def _sun_lamps(b, sun, bodies, true_scale):
             # Real eclipses: every sphere may block, and the Sun's disc (its angular diameter seen
             # from the body, driven) gives the penumbra.
             add_driver(data, "angle", "2*asin(min(R/d, 1))",
-                        {"R": ("OBJECT", sun, "gl_universe.radii[0]"), "d": ("LOC_DIFF", sun, body)})
+                       {"R": ("OBJECT", sun, "gl_universe.radii[0]"), "d": ("LOC_DIFF", sun, body)})
+            if hasattr(data, "use_shadow_jitter"):
+                # EEVEE without jitter draws the Moon's shadow as a hard disc of the Moon's size;
+                # jittered over the render samples it becomes the penumbra (16+ samples)
+                data.use_shadow_jitter = True
         else:
             # Compressed and 2016 scales put the Moon a few Earth radii away: its shadow would be a
             # monthly fake eclipse. Only the body and its children (rings) shadow this lamp; the GL
