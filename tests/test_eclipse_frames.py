@@ -91,6 +91,7 @@ def test_eclipse_frame_matches_the_ray_traced_reference(gpu_ready, monkeypatch):
                                                                     light_time=False))
     scene = build_scene("solar_system", date=GREATEST_2024_UTC, textures=False, frame_end=3, scale="true",
                         focus="Earth", segments=256, rings=128)
+    scene.gl_universe.show_atmosphere = False               # the 2016 model and the shadow only
     _, _, _ = frames(scene, "Earth", surface(*POINT_2024), 0.6)
     dg = scene.view_layers[0].depsgraph
     gl = levels(engine.render_pixels(scene, dg, W, H, samples=1)[..., :3].astype(np.float64))

@@ -11,10 +11,10 @@ import numpy as np
 
 from ..core import lighting as params
 from ..scene.ownership import body_objects
-from . import batches, frame_state, overlays, shadow_state, sky
+from . import batches, frame_state, overlays, shadow_state, sky, terms
 from .matrices import ops as M
 from .matrices import target_block
-from .shaders import lit_shader, unlit_shader
+from .shaders import lit_shader, sun_shader, unlit_shader
 
 
 def light_dict(scene, sun_world):
@@ -101,10 +101,13 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     light_ubo = _ubos.get("light", light_block)
 
     shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
-    lit, unlit = lit_shader(), unlit_shader()
+    lit, unlit, sun_lit = lit_shader(), unlit_shader(), sun_shader()
     size = tuple(gpu.state.viewport_get()[2:])
     view_rows = np.asarray(view_matrix, dtype=np.float64)
     proj_rows = np.asarray(projection_matrix, dtype=np.float64)
+    with_terms = terms.wanted(scene)
+    ring_block = terms.ring_block(scene, objs.get("Saturn"), worlds.get("Saturn"), view_rows, frame) \
+        if with_terms and g.show_rings else terms.rings.NO_RINGS
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
         stars = objs.get("Stars")
@@ -119,7 +122,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
             gpu.state.depth_mask_set(False)
             gpu.state.face_culling_set("NONE")
             _draw_body(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb, "stars",
-                       None)
+                       None, ("u_rings", terms.rings.NO_RINGS), terms.ring_table())
             gpu.state.depth_mask_set(True)
         gpu.state.face_culling_set("BACK")
         for name, ob in objs.items():
@@ -132,7 +135,17 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
                 core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
                 _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None)
                 continue
-            _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name))
+            if name == "Sun" and with_terms and g.limb_darkening:
+                extra = ("u_limb", terms.limb_block(ob, worlds[name], view_rows))
+                _draw_body(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra)
+                continue
+            rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
+            _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
+                       ("u_rings", rings_block), terms.ring_table())
+        gpu.state.depth_mask_set(False)
+        if with_terms:
+            terms.draw_transparent(scene, objs, worlds, view_rows, proj_rows, light_ubo, _ubos,
+                                   encode_srgb=encode_srgb, for_render=for_render, frame=frame)
         gpu.state.face_culling_set("NONE")          # overlay quads have either winding
         positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
         overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
@@ -144,7 +157,8 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         gpu.state.blend_set(saved[2])
 
 
-def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block):
+def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
+               term_block=None, ring_table=None):
     batch = batches.body_batch(shader, ob.data)
     tex = batches.albedo_texture(ob)
     material_ubo = _ubos.get(("material", key), _material_block(ob))
@@ -156,6 +170,11 @@ def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
     shader.uniform_block("xf", xf_ubo)
     shader.uniform_block("shadows", shadow_ubo)
     shader.uniform_sampler("albedo", tex)
+    if term_block is not None:
+        name, block = term_block
+        shader.uniform_block(name, _ubos.get((name, key), block))
+    if ring_table is not None:
+        shader.uniform_sampler("ring_table", ring_table)
     batch.draw(shader)
 
 

@@ -32,15 +32,24 @@ def eval_shader():
     return gpu.shader.create_from_info(info)
 
 
-def _body_info(fragment_file):
+def _body_info(fragment_file, term=None, block=None):
+    """A body shader: the lighting blocks, the eclipse shadow block, and optionally one term's block
+    (rings.glsl's GluRings u_rings with the ring_table sampler, or limb.glsl's GluLimb u_limb)."""
     import gpu
+    from .term_shaders import functions, types
     info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(source("lighting_types.glsl") + source("transform_types.glsl") + source("shadows.glsl"))
+    typedefs = source("lighting_types.glsl") + source("transform_types.glsl") + source("shadows.glsl")
+    info.typedef_source(typedefs + (types(term) if term else ""))
     info.uniform_buf(0, "GluLight", "light")
     info.uniform_buf(1, "GluMaterial", "material")
     info.uniform_buf(2, "GluTransform", "xf")
     info.uniform_buf(3, "GluShadows", "shadows")
     info.sampler(0, "FLOAT_2D", "albedo")
+    if term == "rings.glsl":
+        info.uniform_buf(4, "GluRings", "u_rings")
+        info.sampler(1, "FLOAT_2D", "ring_table")
+    elif term == "limb.glsl":
+        info.uniform_buf(4, "GluLimb", "u_limb")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC3", "nor")
     info.vertex_in(2, "VEC2", "uv")
@@ -52,14 +61,20 @@ def _body_info(fragment_file):
     info.vertex_out(iface)
     info.fragment_out(0, "VEC4", "fragColor")
     info.vertex_source(source("lit_vert.glsl"))
-    info.fragment_source(source(fragment_file))
+    info.fragment_source((functions(term) if term else "") + source(fragment_file))
     return gpu.shader.create_from_info(info)
 
 
 @cache
 def lit_shader():
-    """Textured bodies with the lighting model."""
-    return _body_info("lit_frag.glsl")
+    """Textured bodies with the lighting model, eclipse shadows and the rings' shadow."""
+    return _body_info("lit_frag.glsl", "rings.glsl")
+
+
+@cache
+def sun_shader():
+    """The Sun's lit surface with limb darkening (Neckel & Labs 1994)."""
+    return _body_info("sun_frag.glsl", "limb.glsl")
 
 
 @cache

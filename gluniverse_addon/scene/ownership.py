@@ -57,7 +57,8 @@ def reset_material(ob):
 
 
 _COLLECTIONS = (("Object", "objects"), ("Mesh", "meshes"), ("Material", "materials"), ("Light", "lights"),
-                ("Camera", "cameras"), ("Action", "actions"), ("Curve", "curves"), ("Collection", "collections"))
+                ("Camera", "cameras"), ("Action", "actions"), ("Curve", "curves"), ("Image", "images"),
+                ("Collection", "collections"))
 
 
 def _data_collection(idblock):
@@ -75,14 +76,21 @@ def remove_ids(ids):
     ids = [i for i in ids if i is not None]
     for ob in [i for i in ids if isinstance(i, bpy.types.Object)]:
         bpy.data.objects.remove(ob)
-    for idblock in ids:
-        if isinstance(idblock, bpy.types.Object):
-            continue
-        try:
-            users = idblock.users
-        except ReferenceError:           # already freed with its owner
-            continue
-        collection = _data_collection(idblock)
-        if collection is not None and (users == 0 or isinstance(idblock, bpy.types.Collection)
-                                       and not idblock.objects and not idblock.children):
-            collection.remove(idblock)
+    pending = [i for i in ids if not isinstance(i, bpy.types.Object)]
+    while pending:                      # a material frees its image, a mesh its material: repeat
+        kept = []
+        for idblock in pending:
+            try:
+                users = idblock.users
+            except ReferenceError:       # already freed with its owner
+                continue
+            collection = _data_collection(idblock)
+            empty_collection = isinstance(idblock, bpy.types.Collection) and not idblock.objects \
+                and not idblock.children
+            if collection is not None and (users == 0 or empty_collection):
+                collection.remove(idblock)
+            else:
+                kept.append(idblock)
+        if len(kept) == len(pending):
+            break
+        pending = kept

@@ -6,6 +6,7 @@ from mathutils import Matrix
 
 from ..core import bodies, earth, positions, rotation, scale
 from ..core.frames import rz
+from . import rings as saturn_rings
 from .builder import camera, stars
 from .options import frame_jd
 
@@ -45,6 +46,8 @@ def build(b):
                     true_radii_km=(body.radius_equatorial_km, body.radius_equatorial_km, body.radius_polar_km))
         if role == "SUN":
             ob.gl_universe.core_radius = r_eq * 0.98
+        if name == "Saturn":            # EEVEE and Cycles: the GL frames draw the rings themselves
+            saturn_rings.add_saturn_rings(b, axis, r_eq / body.radius_equatorial_km)
         rate = body.rotation.w_rate * o["days_per_frame"]      # degrees per frame
         if rate:
             b.spin(ob, rate, phase_deg=w % 360.0)

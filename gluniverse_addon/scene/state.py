@@ -141,6 +141,12 @@ class GLU_PG_scene(bpy.types.PropertyGroup):
     show_orbits: BoolProperty(name="Orbits", default=False, update=_redraw)
     show_labels: BoolProperty(name="Labels", default=False, update=_redraw)
     show_markers: BoolProperty(name="Markers", default=True, update=_redraw)
+    show_rings: BoolProperty(name="Saturn's Rings", default=True, update=_redraw,
+                             description="The rings, their shadow on Saturn and Saturn's on them (solar_system)")
+    show_atmosphere: BoolProperty(name="Atmosphere", default=True, update=_redraw,
+                                  description="The Earth's scattering shell (solar_system)")
+    limb_darkening: BoolProperty(name="Limb Darkening", default=True, update=_redraw,
+                                 description="The Sun's disc darker toward its edge (solar_system)")
     aa_samples: IntProperty(name="Samples", description="Antialiasing samples per pixel (GL_UNIVERSE frames)",
                             default=4, min=1, max=64)
     star_brightness: FloatProperty(name="Star Brightness", default=1.0, min=1e-3, max=1e3, update=_redraw)

@@ -1,0 +1,124 @@
+"""The solar_system terms beyond the 2016 model, in the draw routine: Saturn's rings (with their shadow
+on Saturn and Saturn's on them), the Earth's atmosphere and the Sun's limb darkening.
+
+Each is one GLSL function (shaders/rings.glsl, atmosphere.glsl, limb.glsl) proven against its float64
+reference (docs/phenomena.md); this module only feeds them: blocks in view space, float64 on the CPU,
+lengths in scene units with the true ratios (scene units per km = the body's radius / true radius), the
+Sun's angular radius from the true distance.  The 2016 scenes have none of them.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..core import atmosphere, bodies, ephemeris, limb, rings
+from ..scene.build import frame_to_jd
+
+_gpu = {}
+VIEWPORT_ATMOSPHERE_SAMPLES = 8
+RENDER_ATMOSPHERE_SAMPLES = 16
+
+
+def wanted(scene):
+    return scene.gl_universe.preset == "solar_system"
+
+
+def _texture(key, make):
+    tex = _gpu.get(key)
+    if tex is None:
+        from ..gpu_eval_terms import table_texture
+        tex = _gpu[key] = table_texture(make())
+    return tex
+
+
+def ring_table():
+    return _texture("ring_table", rings.profile)
+
+
+def _atmosphere_params(earth_ob):
+    r_km = float(earth_ob.gl_universe.true_radii_km[0])
+    return dict(atmosphere.EARTH, radius=r_km, top=r_km + (atmosphere.EARTH["top"] - atmosphere.EARTH["radius"]))
+
+
+def atmosphere_lut(earth_ob):
+    return _texture("atm_lut", lambda: atmosphere.transmittance_lut(_atmosphere_params(earth_ob)))
+
+
+def _rows(m):
+    return np.array(m, dtype=np.float64).reshape(4, 4)
+
+
+def ring_block(scene, saturn_ob, saturn_world, view, frame):
+    """GluRings for Saturn in view space (scene units), or rings.NO_RINGS when there is no Saturn."""
+    if saturn_ob is None:
+        return rings.NO_RINGS
+    g = saturn_ob.gl_universe
+    s = g.radii[0] / g.true_radii_km[0]                       # scene units per km
+    mv = view @ _rows(saturn_world)
+    pole = mv[:3, 2] / np.linalg.norm(mv[:3, 2])
+    a, c, r_in, r_out = rings.radii_km()
+    sun_km = np.linalg.norm(ephemeris.position("Saturn", frame_to_jd(scene, frame)))
+    return rings.pack(mv[:3, 3], pole, a * s, c * s, r_in * s, r_out * s,
+                      bodies.get("Sun").radius_equatorial_km / sun_km)
+
+
+def limb_block(sun_ob, sun_world, view):
+    """GluLimb of the Sun as the camera sees it (glare off: the reference checks have none)."""
+    centre = (view @ _rows(sun_world))[:3, 3]
+    dist = np.linalg.norm(centre)
+    radius = sun_ob.gl_universe.radius
+    angle = float(np.arcsin(min(radius / dist, 1.0))) if dist > 0 else 0.5
+    return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
+
+
+def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, encode_srgb, for_render, frame):
+    """The rings and the atmosphere shell, after the opaque bodies (depth test on, no depth writes)."""
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+    from . import term_shaders
+    g = scene.gl_universe
+    saturn = objs.get("Saturn") if g.show_rings else None
+    earth = objs.get("Earth") if g.show_atmosphere else None
+    view = _rows(view)
+    if saturn is not None:
+        g = saturn.gl_universe
+        s = g.radii[0] / g.true_radii_km[0]
+        shader = term_shaders.ring_draw_shader()
+        key = ("ring_batch", round(s, 12))
+        batch = _gpu.get(key)
+        if batch is None:
+            _, _, r_in, r_out = rings.radii_km()
+            batch = _gpu[key] = batch_for_shader(shader, "TRIS", {"pos": term_shaders.annulus_vertices(r_in * s,
+                                                                                                   r_out * s)})
+        mv = view @ _rows(worlds["Saturn"])
+        gpu.state.blend_set("ALPHA_PREMULT")
+        gpu.state.face_culling_set("NONE")
+        shader.bind()
+        shader.uniform_block("tv", ubos.get("ring tv", term_shaders.view_block(mv, proj_rows, encode_srgb)))
+        shader.uniform_block("u_rings", ubos.get("rings", ring_block(scene, saturn, worlds["Saturn"], view, frame)))
+        shader.uniform_block("lgt_block", light_ubo)
+        shader.uniform_sampler("ring_table", ring_table())
+        batch.draw(shader)
+    if earth is not None:
+        g = earth.gl_universe
+        s = g.radii[0] / g.true_radii_km[0]
+        params = _atmosphere_params(earth)
+        shader = term_shaders.atmosphere_draw_shader()
+        key = ("shell_batch", round(s, 12))
+        batch = _gpu.get(key)
+        if batch is None:
+            batch = _gpu[key] = batch_for_shader(shader, "TRIS", {"pos": term_shaders.shell_vertices(params["top"] * s)})
+        mv = view @ _rows(worlds["Earth"])
+        centre = mv[:3, 3]
+        samples = RENDER_ATMOSPHERE_SAMPLES if for_render else VIEWPORT_ATMOSPHERE_SAMPLES
+        block = atmosphere.pack(params, samples, scale=s, eye_km=-centre / s)
+        inside = np.linalg.norm(centre) < params["top"] * s
+        gpu.state.blend_set("ADDITIVE_PREMULT")
+        gpu.state.face_culling_set("FRONT" if inside else "BACK")
+        shader.bind()
+        shader.uniform_block("tv", ubos.get("atm tv", term_shaders.view_block(mv, proj_rows, encode_srgb)))
+        shader.uniform_block("u_atmosphere", ubos.get("atmosphere", block))
+        shader.uniform_block("lgt_block", light_ubo)
+        shader.uniform_sampler("atm_lut", atmosphere_lut(earth))
+        batch.draw(shader)
+    gpu.state.face_culling_set("NONE")
+    gpu.state.blend_set("NONE")
