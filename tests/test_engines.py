@@ -276,12 +276,16 @@ def test_engine_frames_light_the_same_pixels(gpu_ready, preset, frame, aim, engi
 @pytest.mark.bpy
 @pytest.mark.gpu
 @pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
-def test_eclipse_day_at_true_scale(gpu_ready, engine):
+def test_eclipse_day_at_true_scale(gpu_ready, engine, request):
     """2024-04-08 (the preset's default date), true scale: the Moon's penumbra on the Earth.
 
     GL takes the shadow from the true geometry, Blender from the Moon's sphere blocking the Earth's
     lamp: the frames agree, and in Cycles hiding the Moon brightens the lit Earth by >= 15 %.
     """
+    from gluniverse_addon.scene import lights
+    if engine == "EEVEE" and lights.design() == lights.POINT_LIGHT:
+        request.applymarker(pytest.mark.xfail(strict=True, reason="EEVEE 4.2 caps a point light's power: "
+                                              "no light reaches true-scale distances (docs/engines.md)"))
     scene = _build("solar_system", scale="true", focus="Earth")
     scene.frame_set(scene.frame_start)
     _aim(scene, "Earth", 15.0)
