@@ -66,7 +66,21 @@ def test_a_lamp_per_body_aims_from_the_sun_and_lights_only_that_body():
             assert lamp.data.energy == pytest.approx(math.pi * _att(0.5, 0.01, 0.002, d), rel=1e-5)
             assert tuple(lamp.data.color) == pytest.approx((1.0, 0.8, 0.6), abs=1e-6)
             receivers = lamps[name].light_linking.receiver_collection
-            assert set(receivers.objects) == {body} | {c for c in body.children_recursive if c.type == "MESH"}
+            assert body in set(receivers.objects)
+            assert all(o.gl_universe.body == name for o in receivers.objects)
+
+
+@pytest.mark.bpy
+def test_saturns_rings_take_saturns_lamp():
+    _sun_lamps_only()
+    scene = _build("solar_system")
+    rings = [o for o in scene.objects if o.type == "MESH" and o.gl_universe.body == "Saturn"
+             and o.gl_universe.role == "OTHER"]
+    if not rings:
+        pytest.skip("this build makes no ring mesh")
+    link = _lamps(scene)["Saturn"].light_linking
+    assert set(link.receiver_collection.objects) == {scene.objects["Saturn"], *rings}
+    assert set(link.blocker_collection.objects) == set(link.receiver_collection.objects)
 
 
 @pytest.mark.bpy

@@ -86,11 +86,15 @@ def _sharp_shadows(data, radius):
 
 
 def _receivers(b, name, body):
+    """A collection of the body and the meshes that belong to it (its mesh children, and owned
+    meshes such as "Saturn Rings" that name it as their body): lit, and shadowed, by its lamp."""
     coll = b.own(bpy.data.collections.new(f"GL-Universe {name} light link"))
     coll.objects.link(body)
-    for child in body.children_recursive:     # rings, atmosphere shells: lit like their body
-        if child.type == "MESH":
-            coll.objects.link(child)
+    extra = [c for c in body.children_recursive if c.type == "MESH"]
+    extra += [o for o in b.made if isinstance(o, bpy.types.Object) and o.type == "MESH" and o is not body
+              and o.gl_universe.body == name and o.gl_universe.role not in ("BODY", "SUN", "STARS")]
+    for ob in dict.fromkeys(extra):
+        coll.objects.link(ob)
     return coll
 
 
