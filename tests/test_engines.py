@@ -260,14 +260,15 @@ def _aim(scene, body, turn_deg):
 
 FRAMES = [("heliocentric", 150, ("Earth", 50.0)),      # Earth gibbous, the Moon and Jupiter beside it
           ("geocentric", 100, None),                   # the preset's camera: Earth and Moon
-          ("solar_system", 1, ("Earth", 50.0))]        # --camera Earth-like framing, day side
+          ("solar_system", 1, ("Earth", 50.0)),        # --camera Earth-like framing, day side
+          ("solar_system", 1, ("Saturn", 30.0))]       # the rings over the globe and their shadow
 
 
 @pytest.mark.slow
 @pytest.mark.bpy
 @pytest.mark.gpu
 @pytest.mark.parametrize("engine", ["EEVEE", "CYCLES"])
-@pytest.mark.parametrize("preset,frame,aim", FRAMES, ids=[f[0] for f in FRAMES])
+@pytest.mark.parametrize("preset,frame,aim", FRAMES, ids=[f[0] + (f"-{f[2][0]}" if f[2] else "") for f in FRAMES])
 def test_engine_frames_light_the_same_pixels(gpu_ready, preset, frame, aim, engine):
     scene = _build(preset)
     scene.frame_set(frame)
