@@ -6,8 +6,9 @@ Each version gets its own virtual environment under .venv-matrix/<major.minor>, 
 Python 3.11 and requirements.txt with only the bpy pin changed (so the other pins match the
 main .venv). An environment whose stamp matches is reused. Without pytest arguments the run is
 `-m "not slow"` (the subprocess suites take minutes per version). The table has one row per
-version: passed, failed, errors, skipped and wall seconds; the exit status is non-zero when a
-version failed to install or had failures.
+version: passed, failed, errors, skipped, wall seconds up to pytest's summary and a note (a run
+that hangs at interpreter exit, as the 4.5 bpy module can, is killed after its summary). The exit
+status is non-zero when a version failed to install or had failures.
 """
 import argparse
 import os
@@ -67,26 +68,53 @@ def parse_summary(text):
     return counts
 
 
-def run_suite(py, pytest_args):
-    """Run pytest with interpreter `py` from the repository root; return (counts, seconds, output)."""
+SUMMARY = re.compile(r"^=*\s*(\d+ (passed|failed|errors?|skipped|deselected)|no tests ran).* in [\d.]+s", re.M)
+
+
+def run_suite(py, pytest_args, log_path, *, timeout_s=3600.0, grace_s=30.0):
+    """Run pytest with interpreter `py` from the repository root, output into log_path.
+
+    Returns (counts, seconds, note). Some bpy modules hang at interpreter exit (4.5): once the
+    summary line is written the run gets `grace_s` to exit, then it is killed (note "killed after
+    summary"); a run past `timeout_s` is killed too (note "timeout").
+    """
     start = time.monotonic()
-    proc = subprocess.run([str(py), "-m", "pytest", "-q", *pytest_args], cwd=ROOT,
-                          capture_output=True, text=True)
-    seconds = time.monotonic() - start
-    output = proc.stdout + proc.stderr
-    return parse_summary(output), seconds, output
+    note, summary_at = "", None
+    with open(log_path, "w") as log:
+        proc = subprocess.Popen([str(py), "-m", "pytest", "-q", *pytest_args], cwd=ROOT,
+                                stdout=log, stderr=subprocess.STDOUT)
+        while proc.poll() is None:
+            time.sleep(2.0)
+            now = time.monotonic()
+            if summary_at is None and SUMMARY.search(Path(log_path).read_text(errors="replace")):
+                summary_at = now
+            if summary_at is not None and now - summary_at > grace_s:
+                note = "killed after summary (exit hang)"
+            elif now - start > timeout_s:
+                note = "timeout"
+            else:
+                continue
+            proc.kill()
+            proc.wait()
+    seconds = (summary_at or time.monotonic()) - start
+    output = Path(log_path).read_text(errors="replace")
+    if not note and proc.returncode not in (0, 1):
+        note = f"exit status {proc.returncode} after summary" if SUMMARY.search(output) else \
+            f"exit status {proc.returncode}"
+    return parse_summary(output), seconds, note
 
 
 def format_table(rows):
-    """Markdown table: version | passed | failed | errors | skipped | seconds."""
-    head = "| Blender (bpy) | passed | failed | errors | skipped | seconds |"
-    lines = [head, "|---|---:|---:|---:|---:|---:|"]
-    for version, counts, seconds in rows:
+    """Markdown table: version | passed | failed | errors | skipped | seconds | note."""
+    lines = ["| Blender (bpy) | passed | failed | errors | skipped | seconds | note |",
+             "|---|---:|---:|---:|---:|---:|---|"]
+    for version, counts, seconds, *rest in rows:
+        note = rest[0] if rest else ""
         if counts is None:
-            lines.append(f"| {version} | install failed | | | | |")
+            lines.append(f"| {version} | install failed | | | | | {note} |")
         else:
             cells = " | ".join(str(counts[k]) for k in SUMMARY_KEYS)
-            lines.append(f"| {version} | {cells} | {seconds:.0f} |")
+            lines.append(f"| {version} | {cells} | {seconds:.0f} | {note} |")
     return "\n".join(lines)
 
 
@@ -108,17 +136,16 @@ def main(argv=None):
                 py = ensure_env(version, log)
             except (subprocess.CalledProcessError, OSError) as exc:
                 print(f"matrix: bpy {version} did not install ({exc}); see {log.name}", file=sys.stderr)
-                rows.append((version, None, 0.0))
+                rows.append((version, None, 0.0, f"see {log.name}"))
                 ok = False
                 continue
         if args.install_only:
             print(f"matrix: bpy {version} ready at {py}")
             continue
         print(f"matrix: running pytest {' '.join(pytest_args)} on bpy {version} ...", file=sys.stderr, flush=True)
-        counts, seconds, output = run_suite(py, pytest_args)
-        (logs / f"pytest-{version}.log").write_text(output)
+        counts, seconds, note = run_suite(py, pytest_args, logs / f"pytest-{version}.log")
         ok = ok and counts["failed"] == 0 and counts["errors"] == 0 and counts["passed"] > 0
-        rows.append((version, counts, seconds))
+        rows.append((version, counts, seconds, note))
     if not args.install_only:
         print(format_table(rows))
     return 0 if ok else 1

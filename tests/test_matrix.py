@@ -40,5 +40,16 @@ def test_table_has_a_row_per_version():
     table = m.format_table([("4.2.23", {"passed": 3, "failed": 1, "errors": 0, "skipped": 2}, 12.4),
                             ("4.5.15", None, 0.0)])
     lines = table.splitlines()
-    assert lines[2] == "| 4.2.23 | 3 | 1 | 0 | 2 | 12 |"
+    assert lines[2] == "| 4.2.23 | 3 | 1 | 0 | 2 | 12 |  |"
     assert "install failed" in lines[3]
+
+
+def test_a_run_that_hangs_after_its_summary_is_killed_and_counted(tmp_path):
+    """A stand-in 'python' that prints a pytest summary and then never exits."""
+    m = _matrix()
+    fake = tmp_path / "python"
+    fake.write_text("#!/bin/sh\necho '3 passed, 1 skipped in 0.50s'\nexec sleep 600\n")
+    fake.chmod(0o755)
+    counts, seconds, note = m.run_suite(fake, [], tmp_path / "log.txt", grace_s=1.0)
+    assert (counts["passed"], counts["skipped"]) == (3, 1)
+    assert "killed after summary" in note and seconds < 30
