@@ -36,4 +36,5 @@ def aim(scene, eclipse, *, distance_radii=1.5):
     cam.location = target + outward * g.radius * distance_radii
     cam.rotation_euler = (-outward).to_track_quat("-Z", "Y").to_euler()
     cam.data.clip_start = g.radius * 0.01
+    dg.update()
     return frame
