@@ -4,8 +4,9 @@ flat-colour fallback.
 A lit body is a Principled BSDF with its own specular off: base colour Md*T (times a light factor,
 1 unless the lamps need a per-body correction) and emission T*(Me + Ga*Ma + att*La*Ma) for the
 emissive and ambient terms; plus a Beckmann Glossy BSDF matched to the Blinn-Phong highlight
-(see docs/engines.md). The Sun and the sky are emission
-T*(Me + Ga*Ma) seen by camera rays only, so in Cycles they light nothing (the lamps do that).
+(see docs/engines.md); EEVEE evaluates the report's equation itself as emission. The Sun and
+the sky are emission T*(Me + Ga*Ma) seen by camera rays only, so they light nothing (the lamps
+do that). sync_material() writes the values, drive_material() keeps them following edits.
 """
 import math
 import warnings
