@@ -173,6 +173,11 @@ def parser():
     p.add_argument("--date-frame", type=_number(int, -MAX_FRAME, MAX_FRAME), default=1,
                    help="the frame that shows --date, whatever --frames says (renders of parts of "
                         "a range then match the whole)")
+    p.add_argument("--eclipse", default=None, metavar="DATE",
+                   help="solar_system at the greatest eclipse nearest DATE (UTC, ISO 8601) at --date-frame, the "
+                        "camera on the shadow (replaces --date)")
+    p.add_argument("--eclipse-kind", choices=("solar", "lunar"), default="solar",
+                   help="with --eclipse: the Moon's shadow on the Earth or the Earth's on the Moon")
     p.add_argument("--frames", type=parse_frames, default="1-4", help="N, N-M or a comma list: 1-120, 7, 1,5,9-12")
     p.add_argument("--resolution", type=parse_resolution, default="1280x720", help="WIDTHxHEIGHT in pixels")
     p.add_argument("--engine", choices=sorted(ENGINES), default="gl",
@@ -248,6 +253,18 @@ def check_args(args):
         if value is not None and classic:
             raise UsageError(f"{flag}: the {args.preset} preset is the 2016 scene and has no date "
                              "(use --preset solar_system)")
+    if args.eclipse is not None:
+        if args.preset != "solar_system":
+            raise UsageError(f"--eclipse: needs --preset solar_system (got {args.preset})")
+        if args.date is not None:
+            raise UsageError("--eclipse: sets the date itself; leave out --date")
+        if args.camera != "default":
+            raise UsageError("--eclipse: aims the camera at the shadow; leave out --camera")
+        from gluniverse_addon.scene import eclipse_view
+        try:
+            args.eclipse_found, args.date = eclipse_view.eclipse_date(args.eclipse, args.eclipse_kind)
+        except ValueError as exc:
+            raise UsageError(f"--eclipse: {re.sub(r'^(date|date_or_jd): ', '', str(exc))}") from None
     if args.date is not None:
         from gluniverse_addon.core import timescale, ephemeris
         try:
@@ -721,7 +738,11 @@ def setup_scene(bpy, args):
     window = bpy.context.window
     if window is not None:
         window.scene = scene
-    if args.camera == "top":
+    if getattr(args, "eclipse_found", None) is not None:
+        from gluniverse_addon.scene import eclipse_view
+        eclipse_view.aim(scene, args.eclipse_found)
+        print(f"greatest {args.eclipse_kind} eclipse: {args.date} (frame {args.date_frame})")
+    elif args.camera == "top":
         _top_view(scene, args.preset, args.date_frame)
     elif args.camera != "default":
         _aim_camera(scene, args.camera)

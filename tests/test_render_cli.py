@@ -147,3 +147,19 @@ def test_unusable_output_directories_are_refused(tmp_path, request, case):
     assert len(lines) == 1 and lines[0].startswith("render.py: --out"), lines
     assert sorted(p.name for p in tmp_path.rglob("*")) == before
     assert plain.read_text() == "a file"
+
+
+def test_eclipse_sets_the_date_and_aims_at_the_shadow(tmp_path):
+    """--eclipse 2024-03-30: the nearest greatest eclipse is NASA's 2024-04-08 18:18:29 TD (18:17:20 UT);
+    the frame's centre is the umbra on a sunlit globe (dark against the disc around it)."""
+    from PIL import Image
+    r = run("--preset", "solar_system", "--eclipse", "2024-03-30", "--frames", "1", "--resolution", "160x90",
+            "--samples", "1", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "greatest solar eclipse: 2024-04-08T18:17:2" in r.stdout
+    img = np.asarray(Image.open(tmp_path / "frame_0001.png").convert("L"), dtype=np.float64)
+    assert img[45, 80] < 0.7 * np.percentile(img[25:65, 50:110], 90)        # the umbra is ~2 px here
+    for args in (["--preset", "heliocentric"], ["--preset", "solar_system", "--date", "2024-01-01"],
+                 ["--preset", "solar_system", "--camera", "Mars"]):
+        bad = run(*args, "--eclipse", "2024-04-08", "--out", str(tmp_path / "never"))
+        assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "--eclipse" in bad.stderr
