@@ -57,18 +57,18 @@ def ensure_env(version, log):
     return py
 
 
+SUMMARY = re.compile(r"^=*\s*(\d+ (passed|failed|errors?|skipped|deselected)|no tests ran).* in [\d.]+s", re.M)
+
+
 def parse_summary(text):
     """Counts from pytest's last summary line ('3 passed, 1 skipped in 2.0s')."""
     counts = dict.fromkeys(SUMMARY_KEYS, 0)
-    lines = [ln for ln in text.splitlines() if re.search(r"\b(passed|failed|error|errors|skipped)\b", ln)]
+    lines = [ln for ln in text.splitlines() if SUMMARY.search(ln)]
     if not lines:
         return counts
     for n, key in re.findall(r"(\d+) (passed|failed|errors?|skipped)", lines[-1]):
         counts["errors" if key.startswith("error") else key] = int(n)
     return counts
-
-
-SUMMARY = re.compile(r"^=*\s*(\d+ (passed|failed|errors?|skipped|deselected)|no tests ran).* in [\d.]+s", re.M)
 
 
 def run_suite(py, pytest_args, log_path, *, timeout_s=3600.0, grace_s=30.0):

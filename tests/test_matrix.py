@@ -29,6 +29,7 @@ def test_only_the_bpy_pin_changes():
     ("1 failed, 40 passed, 2 errors in 3.0s", (40, 1, 2, 0)),
     ("==== 5 passed in 0.1s ====", (5, 0, 0, 0)),
     ("no tests ran in 0.01s", (0, 0, 0, 0)),
+    ("31 failed, 461 passed in 109.80s\nRuntimeError: Error: render failed", (461, 31, 0, 0)),
 ])
 def test_summary_line_counts(line, want):
     counts = _matrix().parse_summary("collected ...\n" + line + "\n")
