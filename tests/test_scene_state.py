@@ -75,3 +75,18 @@ def test_body_names_in_any_case():
                                   ephemeris.position("Mars", 2451545.0))
     scene = build_scene("solar_system", scale="true", focus="neptune", textures=False, frame_end=5)
     assert scene.gl_universe.focus == "Neptune"
+
+
+@pytest.mark.parametrize("options", [{}, {"scale": "true", "focus": "Earth"}])
+def test_a_frame_shows_the_same_bits_whatever_range_was_built(options):
+    """Keys on a grid anchored at the epoch frame with a spacing from one period, never from the range:
+    frame 3 of a 3-4 build equals frame 3 of a 1-400 build exactly (chunks of a render join up)."""
+    from gluniverse_addon.scene import body_objects, build_scene
+    seen = []
+    for start, end in ((1, 400), (3, 4), (2, 60)):
+        scene = build_scene("solar_system", date=DATE, epoch_frame=1, frame_start=start, frame_end=end,
+                            textures=False, **options)
+        seen.append({n: world(scene, ob, 3) for n, ob in body_objects(scene).items()})
+    for other in seen[1:]:
+        for name, p in seen[0].items():
+            assert np.array_equal(p, other[name]), name

@@ -67,8 +67,8 @@ class Builder:
         fcurves.write_plan(ob, "rotation_euler", keyframes.linear_cycle(self.anchor, period, p0, p0 + turn), 2)
         self._own_action(ob)
 
-    def path(self, ob, trajectory, budget, **ellipse):
-        plan = keyframes.plan(trajectory, float(self.f0), float(self.f1), budget, **ellipse)
+    def path(self, ob, plan):
+        """Write a key plan (scene.paths) to the object's location."""
         fcurves.write_plan(ob, "location", plan)
         self._own_action(ob)
         return plan

@@ -12,11 +12,9 @@ REFERENCE_HEIGHT_PX = 720                  # the 2016 window: 1280 x 720
 SOLAR_FOV_DEG = 40.0
 MAX_SEGMENTS, MAX_RINGS = 1024, 512
 MAX_BUILD_VERTICES = 4_000_000             # about 1.4 GB of mesh and batch data
-MAX_KEYS_PER_CHANNEL = 200_000
 MIN_DAYS_PER_FRAME, MAX_DAYS_PER_FRAME = 1e-6, 3650.0
 KNOWN = ("date", "epoch_frame", "days_per_frame", "frame_start", "frame_end", "scale", "focus", "segments",
          "rings", "tolerance_px", "textures", "texture_size", "fps")
-MOON_SIDEREAL_DAYS = 27.321661
 
 
 def _int(name, value, lo, hi):
@@ -96,6 +94,9 @@ def validate(preset, options):
             raise ValueError("date, days_per_frame, frame_end: the animation must stay within 3000 BC - 3000 AD")
     out.update(_classic_framing(out, preset) if is_classic else _solar_framing(out))
     _check_caps(out, n_bodies=8 if is_classic else len(bodies.BODY_NAMES) + 1)
+    if not is_classic:
+        from . import paths
+        out["path_values"] = paths.estimate_values(out)     # refuses hostile budgets and ranges, no arrays
     return out
 
 
@@ -124,7 +125,7 @@ def _classic_framing(o, preset):
     fov = data["scene"]["camera_fov_deg"]
     px_per_unit = REFERENCE_HEIGHT_PX / 2 / (cam_dist * math.tan(math.radians(fov) / 2))
     seg, rings = _tessellation(o, max(c.radius for c in classic.scene(preset).values()) * px_per_unit)
-    return {"segments": seg, "rings": rings, "key_budget": o["tolerance_px"] / px_per_unit, "path_keys": 2}
+    return {"segments": seg, "rings": rings, "key_budget": o["tolerance_px"] / px_per_unit}
 
 
 def _solar_framing(o):
@@ -141,40 +142,10 @@ def _solar_framing(o):
     budget = o["tolerance_px"] * units_per_px
     out = {"segments": seg, "rings": rings, "key_budget": budget, "extent": extent, "cam_dist": cam_dist,
            "fov_deg": SOLAR_FOV_DEG}
-    out["path_keys"] = _estimate_path_keys(o, budget)
     return out
 
 
-def _estimate_path_keys(o, budget):
-    """Upper estimate of the keys per channel the orbit paths need (closed form, no arrays)."""
-    span_days = (max(o["frame_end"], o["epoch_frame"]) - min(o["frame_start"], o["epoch_frame"])) \
-        * o["days_per_frame"]
-    worst = 0.0
-    for name in bodies.BODY_NAMES:
-        if name == "Sun":
-            continue
-        period = MOON_SIDEREAL_DAYS if name == "Moon" else _period_days(name)
-        if name == "Moon":
-            radius = scale.satellite([384_400.0, 0, 0], bodies.get("Earth").radius_equatorial_km, o["scale"])[0]
-        else:
-            a_km = bodies.get(name).orbit["t1"][0] * scale.AU_KM
-            radius = scale.heliocentric([a_km, 0.0, 0.0], o["scale"])[0]
-        if o["scale"] == "true" and o["focus"] != "Sun":
-            period = min(period, 365.25)          # paths relative to a moving focus wind with its year
-        per_orbit = math.pi / math.sqrt(2.0 * budget / radius) if radius > budget else 8.0
-        worst = max(worst, per_orbit * span_days / period)
-    return int(math.ceil(worst)) + 2
-
-
-def _period_days(name):
-    rate = bodies.get(name).orbit["t1_rates"][3]          # mean longitude, deg per century
-    return 36525.0 * 360.0 / rate
-
-
 def _check_caps(o, n_bodies):
-    if o["path_keys"] > MAX_KEYS_PER_CHANNEL:
-        raise ValueError(f"tolerance_px, frame_end: the orbit paths would need about {o['path_keys']:,} keys per "
-                         f"channel; at most {MAX_KEYS_PER_CHANNEL:,} (raise tolerance_px or shorten the frame range)")
     vertices = (o["segments"] + 1) * (o["rings"] + 1) * n_bodies
     if vertices > MAX_BUILD_VERTICES:
         raise ValueError(f"segments: {o['segments']} x {o['rings']} spheres for {n_bodies} bodies make {vertices:,} "

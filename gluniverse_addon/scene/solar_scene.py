@@ -1,20 +1,13 @@
 """The solar_system preset: real positions and IAU orientations for a date, compressed or true scale."""
 import math
 
-import numpy as np
 from mathutils import Matrix
 
-from ..core import bodies, earth, positions, rotation, scale
+from ..core import bodies, earth, rotation, scale
 from ..core.frames import rz
+from . import paths
 from . import rings as saturn_rings
 from .builder import camera, stars
-from .options import frame_jd
-
-
-def trajectory(o, name):
-    """Scene-unit offsets of `name`'s System empty at (fractional) frames, float64."""
-    return lambda frames: positions.local_offsets(name, frame_jd(o, np.asarray(frames, dtype=np.float64)),
-                                                  o["scale"], o["focus"])
 
 
 def build(b):
@@ -27,8 +20,8 @@ def build(b):
         parent = systems.get("Earth") if name == "Moon" else None
         system = b.obj(f"{name} System", parent=parent, role="SYSTEM", body=name)
         systems[name] = system
-        if name != "Sun" or (o["scale"] == "true" and o["focus"] != "Sun"):
-            _path(b, system, name)
+        if paths.moving(o, name):
+            b.path(system, paths.plan(o, name))
         axis = b.obj(f"{name} Axis", parent=system, role="AXIS", body=name)
         # Axis empty: the pole and node at the epoch; the body spins W about its z from there.
         w = rotation.elements(name, o["jd_tdb"])[2][0]
@@ -59,13 +52,3 @@ def build(b):
            o["fov_deg"], (max(1e-3, extent * 1e-4), stars_radius * 3))
 
 
-def _path(b, system, name):
-    """Keys of the System empty's offset, within the key budget."""
-    o = b.o
-    ellipse = {}
-    phase = positions.kepler_phase(name, frame_jd(o, float(b.f0)), o["days_per_frame"])
-    # Keys uniform in eccentric anomaly where the path is a heliocentric ellipse (or its compressed
-    # image, which keeps the ellipse's crowding near perihelion).
-    if phase is not None and o["focus"] == "Sun":
-        ellipse = dict(eccentricity=phase[0], mean_anomaly0=phase[1], rate=phase[2])
-    b.path(system, trajectory(o, name), o["key_budget"], **ellipse)
