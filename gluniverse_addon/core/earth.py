@@ -14,10 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import timescale
+from .constants import J2000, SECONDS_PER_DAY
 from .frames import ARCSEC, ECLIPTIC_FROM_EQUATORIAL
-
-SECONDS_PER_DAY = 86400.0
-J2000 = 2451545.0
 
 
 def _erfa():

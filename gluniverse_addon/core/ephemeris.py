@@ -16,10 +16,9 @@ from __future__ import annotations
 import numpy as np
 
 from . import bodies, moon, precise
+from .constants import AU_KM, J2000  # noqa: F401  (AU_KM: part of this module's API)
 from .kepler import solve
 
-AU_KM = 149_597_870.7
-J2000 = 2451545.0
 TABLE1_RANGE = (2378496.5, 2469807.5)      # 1800-01-01 .. 2050-01-01
 TABLE2_RANGE = (625673.5, 2816787.5)       # 3000 BC .. 3000 AD
 MODELS = ("auto", "circular", "kepler", "kepler_rates", "table2", "meeus47", "de421")
