@@ -718,6 +718,8 @@ def setup_scene(bpy, args):
     for key, value in (("date", args.date), ("scale", args.scale), ("days_per_frame", args.days_per_frame)):
         if value is not None:
             options[key] = value
+    if args.orbits and args.engine != "gl" and args.preset == "solar_system":
+        options["orbit_curves"] = True           # Blender's engines see the orbits as curve objects
     try:
         scene = build_scene(args.preset, **options)
     except ValueError as exc:

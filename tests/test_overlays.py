@@ -369,10 +369,11 @@ def test_orbit_curves_pass_through_the_bodies(scale_mode, focus):
     from gluniverse_addon.scene.builder import Builder
     from gluniverse_addon.scene.options import validate
     from gluniverse_addon.scene.orbit_curves import add_orbit_curves
+    from gluniverse_addon.scene.ownership import owned_objects
     opts = {"scale": scale_mode, "focus": focus, "textures": False, "frame_end": 10}
-    scene = build_scene("solar_system", **opts)
+    scene = build_scene("solar_system", orbit_curves=True, **opts)
+    curves = {o.gl_universe.body: o for o in owned_objects(scene) if o.type == "CURVE"}
     b = Builder(scene, scene.gl_universe.collection, validate("solar_system", opts))
-    curves = add_orbit_curves(b)
     assert set(curves) == {"Mercury", "Venus", "Earth", "Moon", "Mars", "Jupiter", "Saturn", "Uranus",
                            "Neptune", "Pluto"}
     scene.frame_set(scene.gl_universe.epoch_frame)
@@ -389,7 +390,7 @@ def test_orbit_curves_pass_through_the_bodies(scale_mode, focus):
         # Point 0 is the body (float32 storage: relative 1e-6 of the coordinates).
         tol = 2e-6 * max(1.0, np.abs(world[0]).max()) + 1e-4 * bodies[name].gl_universe.radius
         assert np.linalg.norm(world[0] - body) < max(tol, 1e-3 * bodies[name].gl_universe.radius), name
-        assert ob.data.bevel_depth > 0 and ob in b.made
+        assert ob.data.bevel_depth > 0
     with pytest.raises(ValueError, match="radius"):
         add_orbit_curves(b, ["Mars"], radius=-1.0)
 

@@ -49,7 +49,8 @@ def build_scene(preset, **options) -> "bpy.types.Scene":
     preset: "geocentric", "heliocentric" (the 2016 scenes) or "solar_system".
     options: date (UTC ISO 8601, the date at epoch_frame), epoch_frame (default frame_start),
     days_per_frame, frame_start, frame_end, fps, scale ("classic" | "compressed" | "true"), focus,
-    segments, rings, tolerance_px, textures, texture_size.
+    segments, rings, tolerance_px, textures, texture_size, orbit_curves (curve objects of the orbits
+    for EEVEE and Cycles; solar_system).
     Bad options raise ValueError naming the option before anything changes.
     """
     opts = validate(preset, options)

@@ -14,7 +14,7 @@ MAX_SEGMENTS, MAX_RINGS = 1024, 512
 MAX_BUILD_VERTICES = 4_000_000             # about 1.4 GB of mesh and batch data
 MIN_DAYS_PER_FRAME, MAX_DAYS_PER_FRAME = 1e-6, 3650.0
 KNOWN = ("date", "epoch_frame", "days_per_frame", "frame_start", "frame_end", "scale", "focus", "segments",
-         "rings", "tolerance_px", "textures", "texture_size", "fps")
+         "rings", "tolerance_px", "textures", "texture_size", "fps", "orbit_curves")
 
 
 def _int(name, value, lo, hi):
@@ -80,6 +80,10 @@ def validate(preset, options):
     if not isinstance(textures, bool):
         raise ValueError(f"textures: must be True or False, got {textures!r}")
     out["textures"] = textures
+    curves = o.get("orbit_curves", False)
+    if not isinstance(curves, bool) or (curves and is_classic):
+        raise ValueError(f"orbit_curves: True or False, and only for solar_system, got {curves!r} for {preset}")
+    out["orbit_curves"] = curves
     size = o.get("texture_size", 2048)
     if size not in TEXTURE_SIZES:
         raise ValueError(f"texture_size: must be one of {TEXTURE_SIZES}, got {size!r}")

@@ -57,11 +57,8 @@ def add_orbit_curves(b, names=None, *, radius=None):
     o = b.o
     if o.get("preset", "solar_system") != "solar_system" or o["scale"] not in ("compressed", "true"):
         raise ValueError("scene: orbit curves need a solar_system build in compressed or true scale")
-    g = b.scene.gl_universe
-    if radius is None:
-        budget = float(getattr(g, "key_budget", 0.0) or 0.0)
-        tol = float(getattr(g, "tolerance_px", 0.5) or 0.5)
-        radius = CURVE_PX * budget / tol if budget > 0 else 0.01
+    if radius is None:                       # the build's own budget: the scene's state is set after it
+        radius = CURVE_PX * o["key_budget"] / o["tolerance_px"]
     if not (np.isfinite(radius) and radius > 0):
         raise ValueError(f"radius: must be > 0, got {radius!r}")
     focus = o.get("focus", "Sun")

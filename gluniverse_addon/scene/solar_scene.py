@@ -5,7 +5,7 @@ from mathutils import Matrix
 
 from ..core import bodies, earth, rotation, scale
 from ..core.frames import rz
-from . import paths
+from . import orbit_curves, paths
 from . import rings as saturn_rings
 from .builder import camera, stars
 
@@ -44,6 +44,8 @@ def build(b):
         rate = body.rotation.w_rate * o["days_per_frame"]      # degrees per frame
         if rate:
             b.spin(ob, rate, phase_deg=w % 360.0)
+    if o["orbit_curves"]:                    # EEVEE and Cycles: the GL frames draw their own orbit lines
+        orbit_curves.add_orbit_curves(b)
     extent, cam_dist = o["extent"], o["cam_dist"]
     stars_radius = 50.0 * extent
     stars(b, stars_radius, seg)

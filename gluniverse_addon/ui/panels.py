@@ -26,6 +26,7 @@ class GLU_PT_main(_Panel, bpy.types.Panel):
             row.operator(ids.DATE_NOW, text="", icon="TIME")
             col.prop(s, "days_per_frame")
             col.prop(s, "scale")
+            col.prop(s, "orbit_curves")
             if s.scale == "true":
                 col.prop(s, "focus")
         row = col.row(align=True)

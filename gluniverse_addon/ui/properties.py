@@ -29,6 +29,8 @@ class GLU_PG_build(bpy.types.PropertyGroup):
     tolerance_px: FloatProperty(name="Keyframe Tolerance", description="Keyframe error budget in pixels",
                                 default=0.5, min=0.01, max=100.0, subtype="PIXEL")
     textures: BoolProperty(name="Textures", description="Off: flat white bodies", default=True)
+    orbit_curves: BoolProperty(name="Orbit Curves", default=False,
+                               description="Orbits as curve objects, for EEVEE and Cycles (solar_system)")
 
     def options(self):
         """The build_scene keyword arguments these settings stand for."""
@@ -39,7 +41,8 @@ class GLU_PG_build(bpy.types.PropertyGroup):
         if self.rings:
             opts["rings"] = self.rings
         if self.preset == "solar_system":
-            opts.update(date=self.date, days_per_frame=self.days_per_frame, scale=self.scale)
+            opts.update(date=self.date, days_per_frame=self.days_per_frame, scale=self.scale,
+                        orbit_curves=self.orbit_curves)
             if self.scale == "true":
                 opts["focus"] = self.focus
         return opts
