@@ -156,3 +156,19 @@ def test_the_earth_has_a_blue_day_limb_and_no_night_glow(gpu_ready):
     assert lit.sum() > 20
     assert np.mean(glow[ring][lit][:, 2] > glow[ring][lit][:, 0]) > 0.8           # blue over red
     assert np.mean(glow[ring].sum(axis=-1) < 1e-4) > 0.2                           # the night side: none
+
+
+def test_sun_glare_is_outside_the_disc_and_fades(gpu_ready):
+    from gluniverse_addon.scene import build_scene
+    scene = build_scene("solar_system", textures=False, frame_end=3, scale="true", focus="Earth")
+    dg = aim(scene, "Sun", 8.0, towards_sun=0.5)
+    scene.gl_universe.sun_glare = 0.2
+    on = frame(scene, dg) @ LUM
+    scene.gl_universe.sun_glare = 0.0
+    off = frame(scene, dg) @ LUM
+    disc = body_mask(scene, dg, "Sun", shrink=0.98)
+    glow = on - off
+    assert np.abs(glow[disc]).max() < 1e-6                              # the disc is the Sun's own shader
+    near = body_mask(scene, dg, "Sun", shrink=1.3) & ~body_mask(scene, dg, "Sun", shrink=1.05)
+    far = body_mask(scene, dg, "Sun", shrink=3.0) & ~body_mask(scene, dg, "Sun", shrink=2.5)
+    assert glow[near].mean() > 3 * glow[far].mean() > 0

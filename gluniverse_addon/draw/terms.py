@@ -16,6 +16,7 @@ from ..scene.build import frame_to_jd
 _gpu = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
 RENDER_ATMOSPHERE_SAMPLES = 16
+GLARE_EXTENT = 4.0              # Sun radii
 
 
 def wanted(scene):
@@ -80,8 +81,8 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
     earth = objs.get("Earth") if g.show_atmosphere else None
     view = _rows(view)
     if saturn is not None:
-        g = saturn.gl_universe
-        s = g.radii[0] / g.true_radii_km[0]
+        body = saturn.gl_universe
+        s = body.radii[0] / body.true_radii_km[0]
         shader = term_shaders.ring_draw_shader()
         key = ("ring_batch", round(s, 12))
         batch = _gpu.get(key)
@@ -99,8 +100,8 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         shader.uniform_sampler("ring_table", ring_table())
         batch.draw(shader)
     if earth is not None:
-        g = earth.gl_universe
-        s = g.radii[0] / g.true_radii_km[0]
+        body = earth.gl_universe
+        s = body.radii[0] / body.true_radii_km[0]
         params = _atmosphere_params(earth)
         shader = term_shaders.atmosphere_draw_shader()
         key = ("shell_batch", round(s, 12))
@@ -120,5 +121,24 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         shader.uniform_block("lgt_block", light_ubo)
         shader.uniform_sampler("atm_lut", atmosphere_lut(earth))
         batch.draw(shader)
+    sun = objs.get("Sun")
+    if sun is not None and g.sun_glare > 0:
+        centre = (view @ _rows(worlds["Sun"]))[:3, 3]
+        dist = np.linalg.norm(centre)
+        if dist > sun.gl_universe.radius * 1.01:            # the eye outside the Sun
+            radius = float(np.arcsin(sun.gl_universe.radius / dist))
+            if radius * GLARE_EXTENT < 1.5:
+                shader = term_shaders.glare_draw_shader()
+                quad = batch_for_shader(shader, "TRIS", {"pos": term_shaders.glare_vertices(centre, radius,
+                                                                                         GLARE_EXTENT)})
+                gpu.state.blend_set("ADDITIVE_PREMULT")
+                gpu.state.face_culling_set("NONE")
+                shader.bind()
+                shader.uniform_block("tv", ubos.get("glare tv", term_shaders.view_block(np.eye(4), proj_rows,
+                                                                                        encode_srgb)))
+                shader.uniform_block("u_limb", ubos.get("glare", limb.pack(min(radius, 0.5), g.sun_glare,
+                                                                           GLARE_EXTENT, centre=centre)))
+                shader.uniform_block("lgt_block", light_ubo)
+                quad.draw(shader)
     gpu.state.face_culling_set("NONE")
     gpu.state.blend_set("NONE")

@@ -147,6 +147,9 @@ class GLU_PG_scene(bpy.types.PropertyGroup):
                                   description="The Earth's scattering shell (solar_system)")
     limb_darkening: BoolProperty(name="Limb Darkening", default=True, update=_redraw,
                                  description="The Sun's disc darker toward its edge (solar_system)")
+    sun_glare: FloatProperty(name="Sun Glare", default=0.1, min=0.0, max=1.0, update=_redraw,
+                             description="Glare around the Sun's disc, relative to the disc at its limb "
+                             "(0: none; the reference checks use none)")
     aa_samples: IntProperty(name="Samples", description="Antialiasing samples per pixel (GL_UNIVERSE frames)",
                             default=4, min=1, max=64)
     star_brightness: FloatProperty(name="Star Brightness", default=1.0, min=1e-3, max=1e3, update=_redraw)

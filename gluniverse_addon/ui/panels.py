@@ -101,6 +101,7 @@ class GLU_PT_viewport(_Panel, bpy.types.Panel):
             col.prop(g, "show_rings")
             col.prop(g, "show_atmosphere")
             col.prop(g, "limb_darkening")
+            col.prop(g, "sun_glare")
             col = self.layout.column()
             col.prop(g, "star_brightness")
             col.prop(g, "limiting_magnitude")
