@@ -282,17 +282,13 @@ def bench_keys_per_orbit(rep, quick, plot):
 
 
 def _solar_trajectories(frames):
-    """(options, [(name, trajectory, period_frames)]) of the solar_system preset's animated bodies."""
-    from gluniverse_addon.core import bodies, positions
-    from gluniverse_addon.scene import solar_scene
+    """(options, [(name, trajectory, period_frames)]) of the solar_system preset's moving bodies, as the
+    builder keys them (scene.paths)."""
+    from gluniverse_addon.core import bodies
+    from gluniverse_addon.scene import paths
     from gluniverse_addon.scene.options import validate
     o = validate("solar_system", dict(frame_end=frames, textures=False))
-    out = []
-    for name in bodies.BODY_NAMES:
-        if name == "Sun":
-            continue
-        out.append((name, solar_scene.trajectory(o, name), positions.period_days(name) / o["days_per_frame"]))
-    return o, out
+    return o, [(n, paths.trajectory(o, n), paths.period_frames(o, n)) for n in bodies.BODY_NAMES if paths.moving(o, n)]
 
 
 def _evaluate_written(obj_curves, frames):
@@ -373,26 +369,22 @@ def bench_keys_solar(rep, quick, plot):
 
 def _keys_true_scale(rep, quick):
     """Planning cost in true scale, focus Earth, default frames: where LINEAR keys made builds slow."""
-    from gluniverse_addon.core import bodies, keyframes, positions
-    from gluniverse_addon.scene import solar_scene
+    from gluniverse_addon.core import bodies, keyframes
+    from gluniverse_addon.scene import paths
     from gluniverse_addon.scene.options import validate
     o = validate("solar_system", dict(scale="true", focus="Earth", textures=False))
     budget = o["key_budget"]
     f0, f1, anchor = float(o["frame_start"]), float(o["frame_end"]), float(o["epoch_frame"])
     rows, tl, th, nl, nh, el, eh = [], 0.0, 0.0, 0, 0, 0.0, 0.0
     for name in bodies.BODY_NAMES:
-        if name == "Earth":
+        if name == "Earth" or not paths.moving(o, name):
             continue                                  # the focus: at rest
-        traj = solar_scene.trajectory(o, name)
-        # The fastest periodic part of the motion: the body's orbit or the focus' (the Moon: its own).
-        period = positions.period_days("Moon") if name == "Moon" else min(
-            positions.period_days(n) for n in {name, "Earth"} - {"Sun"})
+        traj, period = paths.trajectory(o, name), paths.period_frames(o, name)
         t = time.perf_counter()
         lin = keyframes.plan(traj, f0, f1, budget)
         tl += time.perf_counter() - t
         t = time.perf_counter()
-        her = keyframes.plan_hermite_channels(traj, f0, f1, budget, anchor_frame=anchor,
-                                              period_frames=period / o["days_per_frame"])
+        her = keyframes.plan_hermite_channels(traj, f0, f1, budget, anchor_frame=anchor, period_frames=period)
         th += time.perf_counter() - t
         nl, nh = nl + lin.values.size, nh + her.values_count
         el, eh = max(el, lin.max_error / budget), max(eh, her.max_error / budget)
