@@ -320,9 +320,10 @@ def central_velocity(trajectory, frames, delta):
     Relative error for an orbit of rate w: (w delta)^4 / 30 from truncation plus the time
     rounding of the trajectory itself over 2 delta (float64 positions: 1e-16 / (w delta); a
     Julian date stores 4.7e-10 days, so 2.3e-10 / (delta in days)).  With delta = h / 128 and
-    w h <= 1.5 that is below 1e-11 on a trajectory of the frame itself and below 5e-9 for every
-    solar_system body at one day per frame (the Moon's 0.05-day delta is the worst); the position
-    error it causes (about 0.15 |dv| h) stays 10x below the float32 storage of the handles.
+    w h <= 1.5 (what the error law allows at sane budgets) the truncation is below 7e-10, and the
+    date rounding adds up to 5e-9 for the solar_system bodies at one day per frame (the Moon's
+    0.05-day delta is the worst); the position error it causes (about 0.15 |dv| h) stays 10x
+    below the float32 storage of the handles.
     """
     f = np.asarray(frames, dtype=np.float64)
     pts = np.asarray(trajectory((f[:, None] + _STENCIL[None, :] * delta).ravel()), dtype=np.float64)
