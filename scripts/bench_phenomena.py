@@ -1,0 +1,189 @@
+"""Benchmarks of this round's lighting terms and the sky, as sections of scripts/bench.py's report:
+eclipse shadows (cost per frame, compact against precise positions), the star sky (stars drawn against
+frame time, by limiting magnitude), antialiasing samples against frame time and edge error, and each
+term (rings, atmosphere, limb darkening) on and off."""
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+W, H = 1280, 720
+
+
+def _frame_ms(scene, repeat, samples=1):
+    from gluniverse_addon.draw import engine
+    dg = scene.view_layers[0].depsgraph
+    engine.render_pixels(scene, dg, W, H, samples=samples)          # warm: shaders, batches, caches
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        engine.render_pixels(scene, dg, W, H, samples=samples)
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1000
+
+
+def _aim(scene, body, radii, sun_side=0.6):
+    from mathutils import Vector
+    from gluniverse_addon.scene import body_objects
+    dg = scene.view_layers[0].depsgraph
+    objs = body_objects(scene)
+    p = objs[body].evaluated_get(dg).matrix_world.translation
+    s = objs["Sun"].evaluated_get(dg).matrix_world.translation
+    d = (s - p).normalized()
+    side = d.cross(Vector((0, 0, 1))).normalized()
+    r = objs[body].gl_universe.radius
+    cam = scene.camera
+    cam.parent = None
+    cam.location = p + (d * sun_side + side * (1 - sun_side) + Vector((0, 0, 0.3))).normalized() * r * radii
+    cam.rotation_euler = (p - cam.location).to_track_quat("-Z", "Y").to_euler()
+    cam.data.clip_start = r * 0.01
+    dg.update()
+
+
+def bench_shadows(rep, quick, plot):
+    from gluniverse_addon.core import shadows
+    from gluniverse_addon.draw import shadow_state
+    from gluniverse_addon.scene import build_scene, frame_to_jd
+    repeat = 3 if quick else 7
+    scene = build_scene("solar_system", date="2024-04-08T18:17:20Z", frame_end=240, days_per_frame=1 / 1440)
+    _aim(scene, "Earth", 3.0, sun_side=0.9)
+    rows = []
+    with_ms = _frame_ms(scene, repeat)
+    saved = shadow_state.blocks
+    shadow_state.blocks = lambda *a, **k: {}
+    try:
+        without_ms = _frame_ms(scene, repeat)
+    finally:
+        shadow_state.blocks = saved
+    jd = frame_to_jd(scene, 1)
+    t0 = time.perf_counter()
+    for _ in range(repeat):
+        shadow_state.clear()
+        shadow_state.blocks(scene, 1.0, lambda body: np.eye(3))
+    first_ms = (time.perf_counter() - t0) / repeat * 1000
+    rows.append(("frame at 1280 x 720, 1 sample, Earth close-up", f"{without_ms:.0f}", f"{with_ms:.0f}",
+                 f"{with_ms / without_ms:.2f}"))
+    rep.table("Eclipse shadows: cost per frame",
+              "solar_system at the 2024-04-08 greatest eclipse, the camera on the Earth's day side; GL frame with "
+              "and without the shadow term (ms, median). The shadow blocks for a new frame (occluder pre-pass and "
+              f"light-time positions of the candidates) cost {first_ms:.1f} ms once per frame (cached by frame).",
+              ["frame", "without shadows, ms", "with shadows, ms", "ratio"], rows,
+              "shadows always on in solar_system: the fragment cost is a few arithmetic operations per occluder slot "
+              "in use, and bodies with no possible occluder get an empty block.")
+    rows = []
+    grid = np.linspace(-2.0, 2.0, 41)
+    lat, lon = np.meshgrid(25.29 + grid * 1.5, -104.15 + grid * 1.5)
+    for model in ("de421", "kepler_rates"):
+        t0 = time.perf_counter()
+        f = shadows.sunlight("Earth", lat, lon, jd, model=model)
+        ms = (time.perf_counter() - t0) * 1000
+        umbra = f == 0
+        centre = (lat[umbra].mean(), lon[umbra].mean()) if umbra.any() else (np.nan, np.nan)
+        rows.append((model, f"{ms:.1f}", f"{f.size}", f"{centre[0]:.3f}, {centre[1]:.3f}"))
+    de, compact = [tuple(float(x) for x in r[3].split(", ")) for r in rows]
+    km = np.hypot((de[0] - compact[0]) * 111.2, (de[1] - compact[1]) * 111.2 * np.cos(np.radians(de[0])))
+    rep.table("Eclipse shadows: compact against precise positions",
+              "core.shadows.sunlight() on a 41 x 41 grid (0.075 deg steps) about NASA's point of greatest eclipse "
+              "(25.29 N, 104.15 W); the umbra's centre as the mean of the points with no sunlight. NASA/GSFC, and "
+              "tests/test_eclipses.py: DE421 within 1.2 km of NASA's point, the compact model within 19 km.",
+              ["model", "ms for the grid", "points", "umbra centre (lat, lon)"], rows,
+              f"DE421 where installed (the add-on falls back to the compact model and says so in the sidebar): the "
+              f"compact model's umbra is {km:.0f} km from DE421's on this grid, which is under a pixel unless the "
+              "Earth is more than ~700 px across.")
+
+
+def bench_sky(rep, quick, plot):
+    from gluniverse_addon.core import starfield
+    from gluniverse_addon.scene import build_scene
+    repeat = 3 if quick else 7
+    scene = build_scene("solar_system")
+    data = starfield.load()
+    rows, xs, ys = [], [], []
+    for mag in (4.0, 6.0, 7.0, 8.0, 9.0):
+        scene.gl_universe.limiting_magnitude = mag
+        ms = _frame_ms(scene, repeat)
+        n = starfield.count_brighter(data, mag)
+        rows.append((f"{mag:g}", f"{n:,}", f"{ms:.0f}"))
+        xs.append(n)
+        ys.append(ms)
+    if plot:
+        ax = rep.figure("bench_sky.png", "stars drawn (whole sky)", "frame ms (1280 x 720, 1 sample)")
+        ax.plot(xs, ys, "o-")
+        ax.set_xscale("log")
+    rep.table("The star sky: stars against frame time",
+              "The default solar_system view, GL frame at 1280 x 720, 1 sample, median ms, by limiting magnitude "
+              "(the catalogue holds 130,257 stars to V 9; each star is one quad, drawn only where it falls in the "
+              "view).", ["limiting magnitude", "stars on the whole sky", "frame ms"], rows,
+              f"limiting magnitude 8 ({xs[3]:,} stars): a V 8 star peaks near 13 sRGB levels at the default "
+              f"brightness, fainter ones are below what 8-bit frames show; its frame costs {ys[3] / ys[0]:.2f}x the "
+              "V 4 frame.")
+
+
+def bench_antialias(rep, quick, plot):
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene import build_scene
+    repeat = 2 if quick else 5
+    scene = build_scene("heliocentric", textures=False)
+    dg = scene.view_layers[0].depsgraph
+    ref = engine.render_pixels(scene, dg, W // 2, H // 2, samples=64)[..., :3]
+    rows, xs, ys = [], [], []
+    for n in (1, 2, 4, 8, 16):
+        ms = _frame_ms(scene, repeat, samples=n)
+        px = engine.render_pixels(scene, dg, W // 2, H // 2, samples=n)[..., :3]
+        err = float(np.sqrt(np.mean((px - ref) ** 2)))
+        rows.append((n, f"{ms:.0f}", f"{err:.4f}"))
+        xs.append((n, err))
+        ys.append(ms)
+    if plot:
+        ax = rep.figure("bench_antialias.png", "samples per pixel", "frame ms (1280 x 720)")
+        ax.plot([n for n, _ in xs], ys, "o-")
+    (_, e1), (_, e4) = xs[0], xs[2]
+    rep.table("Antialiasing: samples against frame time and edge error",
+              "heliocentric (flat textures), GL frame at 1280 x 720, median ms; error: RMS linear difference at "
+              "640 x 360 from the 64-sample frame (the silhouettes are where it lives). Passes are averaged on the GPU "
+              "with one readback per frame.", ["samples", "frame ms", "RMS error vs 64 samples"], rows,
+              f"4 samples by default (Samples in the sidebar, --samples): {1 - e4 / e1:.0%} of the 1-sample edge "
+              f"error gone at {ys[2] / ys[0]:.1f}x its cost (llvmpipe: each pass costs a full draw); 1 sample for "
+              "previews.")
+
+
+def bench_terms(rep, quick, plot):
+    from gluniverse_addon.scene import build_scene
+    repeat = 3 if quick else 7
+    rows = []
+    cases = (("rings (Saturn close-up, 2017)", "show_rings", "Saturn", "2017-10-16T00:00:00Z", {}),
+             ("atmosphere (Earth close-up)", "show_atmosphere", "Earth", "2024-06-21T06:00:00Z",
+              {"scale": "true", "focus": "Earth"}),
+             ("limb darkening (Sun close-up)", "limb_darkening", "Sun", "2024-06-21T06:00:00Z",
+              {"scale": "true", "focus": "Earth"}))
+    for label, prop, body, date, opts in cases:
+        scene = build_scene("solar_system", date=date, frame_end=3, **opts)
+        if body == "Sun":
+            from gluniverse_addon.scene import body_objects
+            dg = scene.view_layers[0].depsgraph
+            sun = body_objects(scene)["Sun"]
+            p = sun.evaluated_get(dg).matrix_world.translation
+            cam = scene.camera
+            cam.parent = None
+            cam.location = p + (-p).normalized() * sun.gl_universe.radius * 4
+            cam.rotation_euler = (p - cam.location).to_track_quat("-Z", "Y").to_euler()
+            cam.data.clip_start = sun.gl_universe.radius * 0.01
+            dg.update()
+        else:
+            _aim(scene, body, 3.5)
+        on = _frame_ms(scene, repeat)
+        setattr(scene.gl_universe, prop, False)
+        off = _frame_ms(scene, repeat)
+        rows.append((label, f"{off:.0f}", f"{on:.0f}", f"{on - off:+.0f}"))
+    rep.table("Rings, atmosphere and limb darkening: frame cost on and off",
+              "GL frames at 1280 x 720, 1 sample, median ms, each term's body filling much of the frame (the cost "
+              "follows the pixels a term covers). Atmosphere samples against error (docs/phenomena.md): 4 / 8 / 16 / "
+              "32 / 64 samples give 0.234 / 0.030 / 0.0070 / 0.0018 / 0.0007 of the brightest limb value against a "
+              "fine quadrature.", ["term", "off, ms", "on, ms", "difference"], rows,
+              "all on in solar_system (toggles in the sidebar); the atmosphere uses 8 samples in the viewport and 16 "
+              "in rendered frames (0.7 % of the limb's brightness).")
+
+
+BENCHES = ("bench_shadows", "bench_sky", "bench_antialias", "bench_terms")
