@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-MAX_WIDTH = 2048
-MAX_SAMPLES = MAX_WIDTH * 2048
 BLOCK_SHAPE = (6, 4)
 
 
@@ -66,51 +64,7 @@ def _evaluate(mode, a, b, c, block):
         return np.zeros(0)
     from . import gpu_context
     gpu_context.ensure()
-    block = _block(block)
-    out = np.empty(n)
-    for start in range(0, n, MAX_SAMPLES):
-        stop = min(n, start + MAX_SAMPLES)
-        out[start:stop] = _run(mode, a[start:stop], b[start:stop], c[start:stop], block)
-    return out
-
-
-def _texture(rows, width, height):
-    import gpu
-    data = np.zeros((width * height, 4), dtype=np.float32)
-    data[: rows.shape[0]] = rows
-    buf = gpu.types.Buffer("FLOAT", data.size, data.ravel())
-    return gpu.types.GPUTexture((width, height), format="RGBA32F", data=buf)
-
-
-def _run(mode, a, b, c, block):
-    import gpu
-    from gpu_extras.batch import batch_for_shader
     from .draw.shadow_shaders import shadow_eval_shader
-
-    n = a.shape[0]
-    width = min(MAX_WIDTH, n)
-    height = -(-n // width)
-    textures = [_texture(x, width, height) for x in (a, b, c)]
-    ubo = gpu.types.GPUUniformBuf(block.tobytes())
-    shader = shadow_eval_shader()
-    batch = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
-    offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
-    try:
-        with offscreen.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
-            with gpu.matrix.push_pop():
-                gpu.state.blend_set("NONE")
-                gpu.state.depth_test_set("NONE")
-                shader.bind()
-                shader.uniform_block("shadows", ubo)
-                shader.uniform_int("mode", mode)
-                for name, tex in zip(("a_tex", "b_tex", "c_tex"), textures):
-                    shader.uniform_sampler(name, tex)
-                batch.draw(shader)
-            pixels = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
-    finally:
-        offscreen.free()
-    pixels.dimensions = width * height * 4
-    rgba = np.asarray(pixels, dtype=np.float32).reshape(-1, 4)
-    return rgba[:n, 0].astype(np.float64)
+    from .gpu_eval import run_per_sample
+    return run_per_sample(shadow_eval_shader(), {"a_tex": a, "b_tex": b, "c_tex": c},
+                          blocks={"shadows": _block(block)}, ints={"mode": mode})[:, 0]

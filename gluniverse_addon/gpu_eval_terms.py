@@ -10,7 +10,6 @@ from __future__ import annotations
 import numpy as np
 
 MAX_WIDTH = 2048
-MAX_SAMPLES = MAX_WIDTH * 1024
 
 
 def _rows(name, a, n=None, cols=3):
@@ -26,14 +25,6 @@ def _rows(name, a, n=None, cols=3):
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name}: every value must be finite")
     return a
-
-
-def _texture(rows, width, height):
-    import gpu
-    data = np.zeros((width * height, 4), dtype=np.float32)
-    data[: rows.shape[0], : rows.shape[1]] = rows
-    buf = gpu.types.Buffer("FLOAT", data.size, data.ravel())
-    return gpu.types.GPUTexture((width, height), format="RGBA32F", data=buf)
 
 
 def table_texture(table):
@@ -55,47 +46,12 @@ def _evaluate(term, inputs, block, table=None):
         return np.zeros((0, 4))
     from . import gpu_context
     gpu_context.ensure()
-    out = np.empty((n, 4))
-    table_tex = table_texture(table) if table is not None else None
-    for start in range(0, n, MAX_SAMPLES):
-        stop = min(n, start + MAX_SAMPLES)
-        out[start:stop] = _run(term, [a[start:stop] for a in inputs], block, table_tex)
-    return out
-
-
-def _run(term, inputs, block, table_tex):
-    import gpu
-    from gpu_extras.batch import batch_for_shader
     from .draw.term_shaders import TERMS, eval_shader
-
-    n = inputs[0].shape[0]
-    width = min(MAX_WIDTH, n)
-    height = -(-n // width)
+    from .gpu_eval import run_per_sample
     padded = list(inputs) + [np.zeros((n, 1))] * (3 - len(inputs))
-    textures = [_texture(a, width, height) for a in padded]
-    ubo = gpu.types.GPUUniformBuf(np.ascontiguousarray(block, dtype=np.float32).tobytes())
-    shader = eval_shader(term)
-    batch = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
-    offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
-    try:
-        with offscreen.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
-            with gpu.matrix.push_pop():
-                gpu.state.blend_set("NONE")
-                gpu.state.depth_test_set("NONE")
-                shader.bind()
-                shader.uniform_block(TERMS[term][2], ubo)
-                for name, tex in zip(("in0", "in1", "in2"), textures):
-                    shader.uniform_sampler(name, tex)
-                if table_tex is not None:
-                    shader.uniform_sampler(TERMS[term][3], table_tex)
-                batch.draw(shader)
-            pixels = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
-    finally:
-        offscreen.free()
-    pixels.dimensions = width * height * 4
-    return np.asarray(pixels, dtype=np.float32).reshape(-1, 4)[:n].astype(np.float64)
+    samplers = {TERMS[term][3]: table_texture(table)} if table is not None else None
+    return run_per_sample(eval_shader(term), dict(zip(("in0", "in1", "in2"), padded)),
+                          blocks={TERMS[term][2]: block}, samplers=samplers, max_width=MAX_WIDTH)
 
 
 def ring_shade(P, V, L, block, table):
