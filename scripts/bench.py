@@ -1000,6 +1000,19 @@ BENCHES = ("bench_lighting", "bench_kepler", "bench_positions", "bench_keys_per_
            "bench_matrices", "bench_render_cli")
 
 
+def _extra_benches():
+    """Sections other modules contribute to the report (scripts/bench_phenomena.py): name -> function."""
+    import importlib.util
+    path = ROOT / "scripts" / "bench_phenomena.py"
+    if not path.exists():
+        return {}
+    spec = importlib.util.spec_from_file_location("glu_bench_phenomena", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return {n: getattr(mod, n) for n in ("bench_shadows", "bench_sky", "bench_antialias", "bench_terms")
+            if hasattr(mod, n)}
+
+
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="smaller sizes, fewer repetitions (a few minutes)")
@@ -1037,10 +1050,17 @@ def main(argv=None):
     gpu_context.ensure()
     rep = Report()
     t0 = time.perf_counter()
-    names = BENCHES if args.only is None else tuple(args.only.split(","))
+    extra = _extra_benches()
+    names = BENCHES + tuple(extra) if args.only is None else tuple(args.only.split(","))
     for name in names:
         t = time.perf_counter()
-        globals()[name](rep, args.quick, not args.no_plots)
+        if name in extra:
+            try:                          # another module's section: report its failure, keep the rest
+                extra[name](rep, args.quick, not args.no_plots)
+            except Exception as exc:      # noqa: BLE001
+                rep.sections.append(f"## {name}\n\nnot measured: {type(exc).__name__}: {exc}\n")
+        else:
+            globals()[name](rep, args.quick, not args.no_plots)
         print(f"{name}: {time.perf_counter() - t:.1f} s", flush=True)
     out.mkdir(parents=True, exist_ok=True)
     for name, fig in rep.plots:

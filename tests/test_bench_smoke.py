@@ -52,5 +52,6 @@ def test_bench_quick_writes_every_section_into_its_out_dir_only(tmp_path):
     for title in SECTIONS:
         assert f"## {title}" in report, title
     assert "**Default and why:**" in report and "OpenGL:" in report
-    assert {p.name for p in tmp_path.glob("bench_*.png")} == PLOTS
+    assert PLOTS <= {p.name for p in tmp_path.glob("bench_*.png")}          # plus those of bench_phenomena.py
+    assert "not measured" not in report
     assert _fingerprint() == before                                        # README.md and docs/ untouched
