@@ -207,14 +207,15 @@ def test_point_light_fallback_cancels_the_inverse_square(monkeypatch):
     lamps = [o for o in scene.objects if o.type == "LIGHT"]
     assert len(lamps) == 1 and lamps[0].data.type == "POINT"
     sun, bodies = scene.objects["Sun"], _bodies(scene)
+    power = lamps[0].evaluated_get(dg).data.energy
     ref = float(np.linalg.norm(_pos(bodies["Earth"], dg) - _pos(sun, dg)))
-    assert lamps[0].evaluated_get(dg).data.energy == pytest.approx(4 * math.pi ** 2 * ref ** 2, rel=1e-5)
+    assert power == pytest.approx(4 * math.pi ** 2 * ref ** 2, rel=1e-5)
     for name, body in bodies.items():
         d = float(np.linalg.norm(_pos(body, dg) - _pos(sun, dg)))
         mat = body.data.materials[0].evaluated_get(dg)
         factor = mat.node_tree.nodes[M.NODE_FACTOR].outputs[0].default_value
         # Blender's point light gives irradiance P / (4 pi d^2) / pi; times factor: pi * att(d)
-        irradiance = 4 * math.pi ** 2 * ref ** 2 / (4 * math.pi * d * d) / math.pi * factor
+        irradiance = power / (4 * math.pi * d * d) / math.pi * factor
         assert irradiance == pytest.approx(_att(1.0, 0.02, 0.001, d), rel=1e-4), name
 
 

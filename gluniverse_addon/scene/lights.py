@@ -85,15 +85,20 @@ def _sharp_shadows(data, radius):
         data.shadow_maximum_resolution = min(data.shadow_maximum_resolution, radius / SHADOW_TEXELS_PER_RADIUS)
 
 
-def _receivers(b, name, body):
-    """A collection of the body and the meshes that belong to it (its mesh children, and owned
-    meshes such as "Saturn Rings" that name it as their body): lit, and shadowed, by its lamp."""
-    coll = b.own(bpy.data.collections.new(f"GL-Universe {name} light link"))
-    coll.objects.link(body)
+def _belonging(b, name, body):
+    """The meshes that belong to a body: its mesh children and owned meshes (such as "Saturn
+    Rings") that name it as their body."""
     extra = [c for c in body.children_recursive if c.type == "MESH"]
     extra += [o for o in b.made if isinstance(o, bpy.types.Object) and o.type == "MESH" and o is not body
               and o.gl_universe.body == name and o.gl_universe.role not in ("BODY", "SUN", "STARS")]
-    for ob in dict.fromkeys(extra):
+    return list(dict.fromkeys(extra))
+
+
+def _receivers(b, name, body):
+    """A collection of the body and what belongs to it: lit, and shadowed, by its lamp."""
+    coll = b.own(bpy.data.collections.new(f"GL-Universe {name} light link"))
+    coll.objects.link(body)
+    for ob in _belonging(b, name, body):
         coll.objects.link(ob)
     return coll
 
@@ -128,13 +133,7 @@ def _sun_lamps(b, sun, bodies, true_scale):
             lamp.light_linking.blocker_collection = receivers
 
 
-def _reference(bodies):
-    """The body whose distance sets the point light's power (the Earth where there is one)."""
-    return bodies.get("Earth") or next(iter(bodies.values()))
-
-
 def _point_light(b, sun, bodies, true_scale):
-    ref = _reference(bodies)
     data = b.own(bpy.data.lights.new("GL-Universe Sun light", "POINT"))
     # True scale: spheres shadow each other, the Sun's radius gives the penumbra. Other scales
     # would show fake eclipses (see _sun_lamps), and EEVEE < 4.3 has no shadow linking: no shadows.
@@ -145,15 +144,26 @@ def _point_light(b, sun, bodies, true_scale):
         data.use_custom_distance = True
         data.cutoff_distance = CUTOFF_DISTANCE
     _drive_colour(data, b.scene)
-    # power 4 pi^2 D^2: Blender's point light then gives irradiance pi at distance D
+    # Power 4 pi^2 D^2 with D the reference body's live distance: irradiance pi at distance D.
+    # (A constant power left EEVEE 4.2's compressed scenes dark: keep the factors near 1.)
+    ref = _reference(bodies)
     add_driver(data, "energy", f"{4.0 * math.pi ** 2!r}*D*D", {"D": ("LOC_DIFF", sun, ref)})
     b.obj("Sun Light", data, parent=sun, role="LIGHT", body="Sun")
-    for body in bodies.values():
+    for name, body in bodies.items():
         body.data.materials[0].node_tree.nodes[materials.NODE_POINT].outputs[0].default_value = 1.0
+        # the body, and any material of what belongs to it (rings) that has a "GLU light factor" node
+        trees = [body.data.materials[0].node_tree]
+        trees += [m.node_tree for ob in _belonging(b, name, body) for m in ob.data.materials
+                  if m and m.node_tree and materials.NODE_FACTOR in m.node_tree.nodes]
         variables = _att_variables(b.scene, sun, body)
         variables["D"] = ("LOC_DIFF", sun, ref)
-        add_driver(body.data.materials[0].node_tree, node_value(materials.NODE_FACTOR),
-                    _att_expression("d*d/(D*D)"), variables)
+        for tree in dict.fromkeys(trees):
+            add_driver(tree, node_value(materials.NODE_FACTOR), _att_expression("d*d/(D*D)"), variables)
+
+
+def _reference(bodies):
+    """The body whose distance sets the point light's power (the Earth where there is one)."""
+    return bodies.get("Earth") or next(iter(bodies.values()))
 
 
 def add_sun_lights(b, sun, bodies):
