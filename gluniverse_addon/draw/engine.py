@@ -30,23 +30,33 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
         dtype=np.float64)
     view = np.linalg.inv(frame_state.camera_world(scene, depsgraph, frame))
     offsets = antialias.offsets_px(samples)
+    jittered = len(offsets) > 1
     offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
-    accumulator = gpu.types.GPUOffScreen(width, height, format="RGBA32F") if len(offsets) > 1 else None
+    accumulator = gpu.types.GPUOffScreen(width, height, format="RGBA32F") if jittered else None
+
+    def draw(jitter=(0.0, 0.0), **layers):
+        with offscreen.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 0.0 if layers.get("sky_layer") is False else 1.0), depth=1.0)
+            draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
+                       frame=frame, **layers)
     try:
-        if accumulator is not None:
+        if not jittered:
+            draw()
+        else:
+            # The bodies and everything in front of the sky, supersampled with premultiplied coverage and
+            # averaged on the GPU; then the sky once (its stars are already spread over pixels) and the
+            # average laid over it: one readback per frame, one sky pass per frame.
             with accumulator.bind():
                 gpu.state.active_framebuffer_get().clear(color=(0.0, 0.0, 0.0, 0.0))
-        for dx, dy in offsets:
-            jitter = (2.0 * dx / width, 2.0 * dy / height)
-            with offscreen.bind():
-                fb = gpu.state.active_framebuffer_get()
-                fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-                draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
-                           frame=frame)
-            if accumulator is not None:              # average on the GPU: one readback per frame
+            for dx, dy in offsets:
+                draw((2.0 * dx / width, 2.0 * dy / height), sky_layer=False)
                 with accumulator.bind():
-                    _accumulate(offscreen.texture_color, 1.0 / len(offsets))
-        with (accumulator or offscreen).bind():
+                    _accumulate(offscreen.texture_color, 1.0 / len(offsets), "ADDITIVE_PREMULT")
+            draw(scene_layer=False)
+            with offscreen.bind():
+                _accumulate(accumulator.texture_color, 1.0, "ALPHA_PREMULT")
+        with offscreen.bind():
             buf = gpu.state.active_framebuffer_get().read_color(0, 0, width, height, 4, 0, "FLOAT")
     finally:
         offscreen.free()
@@ -61,7 +71,8 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
 _quad = {}
 
 
-def _accumulate(texture, weight):
+def _accumulate(texture, weight, blend):
+    """Draw `texture` times `weight` over the bound framebuffer with `blend` (same size, texel = pixel)."""
     import gpu
     from gpu_extras.batch import batch_for_shader
     from .shaders import accumulate_shader
@@ -72,7 +83,7 @@ def _accumulate(texture, weight):
     saved = (gpu.state.depth_test_get(), gpu.state.blend_get())
     try:
         gpu.state.depth_test_set("NONE")
-        gpu.state.blend_set("ADDITIVE_PREMULT")
+        gpu.state.blend_set(blend)
         shader.bind()
         shader.uniform_sampler("pass_frame", texture)
         shader.uniform_float("weight", weight)

@@ -72,7 +72,7 @@ def _shown(ob, for_render):
 
 
 def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True,
-               frame=None):
+               frame=None, sky_layer=True, scene_layer=True):
     """Draw the GL-Universe scene into the bound framebuffer: the sky, the bodies, the overlays.
 
     view_matrix: world -> camera (4x4, any sequence of rows); projection_matrix: camera -> clip.
@@ -81,6 +81,8 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     The sky is the catalogue's stars as points over the diffuse Milky Way (draw.sky) when the scene
     has textures, else the Stars sphere's flat colour (the comparison mode of textures=False);
     orbits, labels and markers (draw.overlays) follow scene.gl_universe.show_*.
+    sky_layer / scene_layer: draw only the catalogue sky, or only what is in front of it (premultiplied
+    alpha, so the engine can supersample the bodies and lay them over one sky pass).
     """
     import gpu
     global _ubos
@@ -111,8 +113,10 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
         stars = objs.get("Stars")
-        if stars is not None and g.textures:
+        if stars is not None and g.textures and sky_layer:
             sky.draw_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb)
+        if not scene_layer:
+            return
         gpu.state.depth_test_set("LESS_EQUAL")
         gpu.state.depth_mask_set(True)
         gpu.state.blend_set("NONE")
