@@ -732,7 +732,7 @@ def bench_engine(rep, quick, plot):
     labels = [c[0] for c in configs]
     gl, gl1, wb, wb1, ee = (whole[k] for k in labels)
     ms = lambda t: f"{t * 1000:.1f}"      # noqa: E731
-    rows = [(labels[0], f"{gl_default} x ({ms(t_draw)} (CPU {ms(t_cpu)}))", f"{gl_default} x {ms(t_read + t_conv)}",
+    rows = [(labels[0], f"{ms(t_draw)} per pass, {gl_default} passes", f"{ms(t_read + t_conv)} per pass",
              f"{ms(t_fe)} (rect = ndarray: {ms(t_as)})", ms(save[labels[0]]), ms(gl), "1.00"),
             (labels[1], f"{ms(t_draw)} (CPU {ms(t_cpu)})", ms(t_read + t_conv), ms(t_fe), ms(save[labels[1]]), ms(gl1),
              f"{gl1 / gl:.2f}")]
