@@ -29,7 +29,12 @@ class _Glm:
 
     @staticmethod
     def from_blender(matrix):
-        return glm.dmat4(matrix)
+        """A mathutils Matrix: pyglm reads it directly where mathutils exposes its buffer (Blender 5.0),
+        row by row on 4.2 and 4.5."""
+        try:
+            return glm.dmat4(matrix)
+        except TypeError:
+            return _Glm.from_rows([list(r) for r in matrix])
 
     @staticmethod
     def mul(a, b):
