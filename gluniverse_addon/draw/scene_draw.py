@@ -149,7 +149,8 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         gpu.state.depth_mask_set(False)
         if with_terms:
             terms.draw_transparent(scene, objs, worlds, view_rows, proj_rows, light_ubo, _ubos,
-                                   encode_srgb=encode_srgb, for_render=for_render, frame=frame)
+                                   encode_srgb=encode_srgb, for_render=for_render, frame=frame,
+                                   ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None)
         gpu.state.face_culling_set("NONE")          # overlay quads have either winding
         positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
         overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
@@ -182,21 +183,5 @@ def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
     batch.draw(shader)
 
 
-_body_cache = {}
-
-
 def _bodies(scene):
-    """body_objects(scene), remembered per build while every object in it still exists."""
-    build = scene.gl_universe.build_id
-    cached = _body_cache.get(build)
-    if cached is not None:
-        try:
-            for ob in cached.values():
-                ob.name                       # raises ReferenceError once the object is deleted
-            return cached
-        except ReferenceError:
-            pass
-    if len(_body_cache) > 8:
-        _body_cache.clear()
-    cached = _body_cache[build] = body_objects(scene)
-    return cached
+    return body_objects(scene)

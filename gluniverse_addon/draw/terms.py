@@ -14,6 +14,7 @@ from ..core import atmosphere, bodies, ephemeris, limb, rings
 from ..scene.build import frame_to_jd
 
 _gpu = {}
+_saturn_distance = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
 RENDER_ATMOSPHERE_SAMPLES = 16
 GLARE_EXTENT = 4.0              # Sun radii
@@ -57,7 +58,12 @@ def ring_block(scene, saturn_ob, saturn_world, view, frame):
     mv = view @ _rows(saturn_world)
     pole = mv[:3, 2] / np.linalg.norm(mv[:3, 2])
     a, c, r_in, r_out = rings.radii_km()
-    sun_km = np.linalg.norm(ephemeris.position("Saturn", frame_to_jd(scene, frame)))
+    key = (scene.gl_universe.build_id, float(frame))
+    sun_km = _saturn_distance.get(key)
+    if sun_km is None:                       # once per frame: redraws of a frame need no ephemeris
+        if len(_saturn_distance) > 64:
+            _saturn_distance.clear()
+        sun_km = _saturn_distance[key] = np.linalg.norm(ephemeris.position("Saturn", frame_to_jd(scene, frame)))
     return rings.pack(mv[:3, 3], pole, a * s, c * s, r_in * s, r_out * s,
                       bodies.get("Sun").radius_equatorial_km / sun_km)
 
@@ -71,7 +77,8 @@ def limb_block(sun_ob, sun_world, view):
     return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
 
 
-def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, encode_srgb, for_render, frame):
+def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, encode_srgb, for_render, frame,
+                     ring_block_value=None):
     """The rings and the atmosphere shell, after the opaque bodies (depth test on, no depth writes)."""
     import gpu
     from gpu_extras.batch import batch_for_shader
@@ -95,7 +102,9 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         gpu.state.face_culling_set("NONE")
         shader.bind()
         shader.uniform_block("tv", ubos.get("ring tv", term_shaders.view_block(mv, proj_rows, encode_srgb)))
-        shader.uniform_block("u_rings", ubos.get("rings", ring_block(scene, saturn, worlds["Saturn"], view, frame)))
+        block = ring_block_value if ring_block_value is not None else ring_block(scene, saturn, worlds["Saturn"],
+                                                                                 view, frame)
+        shader.uniform_block("u_rings", ubos.get("rings", block))
         shader.uniform_block("lgt_block", light_ubo)
         shader.uniform_sampler("ring_table", ring_table())
         batch.draw(shader)

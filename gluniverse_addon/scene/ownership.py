@@ -32,9 +32,29 @@ def owned_objects(scene, roles=None):
     return obs if roles is None else [o for o in obs if o.gl_universe.role in roles]
 
 
+_bodies = {}
+
+
 def body_objects(scene):
-    """{body name: object} for the bodies (and 'Stars') GL-Universe built in `scene`."""
-    return {o.gl_universe.body: o for o in owned_objects(scene, BODY_ROLES)}
+    """{body name: object} for the bodies (and 'Stars') GL-Universe built in `scene`.
+
+    Remembered per build while every object in it still exists: the draw routine, the sky and the
+    overlays ask on every redraw."""
+    g = getattr(scene, "gl_universe", None)
+    key = (scene.session_uid, g.build_id) if g is not None else None
+    cached = _bodies.get(key)
+    if cached is not None:
+        try:
+            if all(ob.gl_universe.role in BODY_ROLES for ob in cached.values()):   # ReferenceError once deleted
+                return dict(cached)
+        except ReferenceError:
+            pass
+    found = {o.gl_universe.body: o for o in owned_objects(scene, BODY_ROLES)}
+    if key is not None and g.built:
+        if len(_bodies) > 16:
+            _bodies.clear()
+        _bodies[key] = found
+    return dict(found)
 
 
 def anchor(scene, body, role="SYSTEM"):
