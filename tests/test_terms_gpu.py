@@ -330,7 +330,6 @@ def _perspective(fovy_deg, aspect, near, far):
 
 
 def _gl_rings(width, height, view, projection, rg, sun_world, table):
-    import gpu
     from gpu_extras.batch import batch_for_shader
 
     from gluniverse_addon import gpu_eval_terms
@@ -350,24 +349,31 @@ def _gl_rings(width, height, view, projection, rg, sun_world, table):
                  directional=True)
     shader = term_shaders.ring_draw_shader()
     batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.annulus_vertices(rg["r_in"], rg["r_out"])})
-    ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.view_block(mv, projection, False),
-                                                  block.tobytes(),
-                                                  lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes())]
-    tex = gpu_eval_terms.table_texture(table)
+    blocks = {"tv": term_shaders.view_block(mv, projection, False), "u_rings": block.tobytes(),
+              "lgt_block": lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes()}
+    return _draw_term(shader, batch, blocks, ("ring_table", gpu_eval_terms.table_texture(table)), "ALPHA_PREMULT",
+                      "NONE", width, height)
+
+
+def _draw_term(shader, batch, blocks, sampler, blend, culling, width, height):
+    """One term draw into a cleared RGBA32F offscreen: the linear RGB it wrote, (h, w, 3) float64."""
+    import gpu
+    ubos = {name: gpu.types.GPUUniformBuf(data) for name, data in blocks.items()}
     off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
     try:
         with off.bind():
             fb = gpu.state.active_framebuffer_get()
             fb.clear(color=(0.0, 0.0, 0.0, 0.0))
             with gpu.matrix.push_pop():
-                gpu.state.blend_set("ALPHA_PREMULT")
+                gpu.state.blend_set(blend)
                 gpu.state.depth_test_set("NONE")
-                gpu.state.face_culling_set("NONE")
+                gpu.state.face_culling_set(culling)
                 shader.bind()
-                for name, ubo in zip(("tv", "u_rings", "lgt_block"), ubos):
+                for name, ubo in ubos.items():
                     shader.uniform_block(name, ubo)
-                shader.uniform_sampler("ring_table", tex)
+                shader.uniform_sampler(*sampler)
                 batch.draw(shader)
+                gpu.state.face_culling_set("NONE")
                 gpu.state.blend_set("NONE")
             px = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
     finally:
@@ -425,7 +431,6 @@ def test_gl_rings_frame_matches_the_ray_tracer(gpu_ready, view_name, elevation_d
 
 
 def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samples, exposure, table=None):
-    import gpu
     from gpu_extras.batch import batch_for_shader
 
     from gluniverse_addon import gpu_eval_terms
@@ -441,30 +446,10 @@ def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samp
                  directional=True)
     shader = term_shaders.atmosphere_draw_shader()
     batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.shell_vertices(atm["top"])})
-    ubos = [gpu.types.GPUUniformBuf(b) for b in (term_shaders.view_block(mv, projection, False), block.tobytes(),
-                                                  lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes())]
+    blocks = {"tv": term_shaders.view_block(mv, projection, False), "u_atmosphere": block.tobytes(),
+              "lgt_block": lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes()}
     lut = gpu_eval_terms.table_texture(atmosphere.transmittance_lut(atm) if table is None else table)
-    off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
-    try:
-        with off.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0.0, 0.0, 0.0, 0.0))
-            with gpu.matrix.push_pop():
-                gpu.state.blend_set("ADDITIVE_PREMULT")
-                gpu.state.depth_test_set("NONE")
-                gpu.state.face_culling_set("BACK")
-                shader.bind()
-                for name, ubo in zip(("tv", "u_atmosphere", "lgt_block"), ubos):
-                    shader.uniform_block(name, ubo)
-                shader.uniform_sampler("atm_lut", lut)
-                batch.draw(shader)
-                gpu.state.face_culling_set("NONE")
-                gpu.state.blend_set("NONE")
-            px = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
-    finally:
-        off.free()
-    px.dimensions = width * height * 4
-    return np.asarray(px, dtype=np.float32).reshape(height, width, 4)[..., :3].astype(np.float64)
+    return _draw_term(shader, batch, blocks, ("atm_lut", lut), "ADDITIVE_PREMULT", "BACK", width, height)
 
 
 def test_gl_atmosphere_frame_matches_the_reference(gpu_ready):
