@@ -18,32 +18,14 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+from glsl_reference import colour  # noqa: E402
+from test_terms_gpu import _look_at as look_at, _perspective as perspective  # noqa: E402  (one camera helper)
 
 
 def srgb8(linear):
-    c = np.clip(linear, 0.0, 1.0)
-    c = np.where(c <= 0.0031308, 12.92 * c, 1.055 * c ** (1 / 2.4) - 0.055)
-    return (c[::-1] * 255 + 0.5).astype(np.uint8)        # row 0 of the arrays is the bottom
-
-
-def look_at(eye, target, up):
-    f = target - eye
-    f /= np.linalg.norm(f)
-    s = np.cross(f, up)
-    s /= np.linalg.norm(s)
-    u = np.cross(s, f)
-    m = np.eye(4)
-    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
-    m[:3, 3] = -m[:3, :3] @ eye
-    return m
-
-
-def perspective(fovy_deg, aspect, near, far):
-    f = 1 / np.tan(np.radians(fovy_deg) / 2)
-    p = np.zeros((4, 4))
-    p[0, 0], p[1, 1] = f / aspect, f
-    p[2, 2], p[2, 3], p[3, 2] = (far + near) / (near - far), 2 * far * near / (near - far), -1
-    return p
+    return colour.to_8bit(linear)[::-1]        # row 0 of the arrays is the bottom
 
 
 def saturn(width, height):

@@ -55,7 +55,3 @@ def camera_world(scene, depsgraph, frame):
         world = np.array(cam.matrix_parent_inverse @ cam.matrix_basis, dtype=np.float64)
         world[:3, 3] += exact[parent.gl_universe.body]
     return world
-
-
-def clear():
-    _cache.clear()

@@ -90,7 +90,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         _ubos = _Ubos()
     view = M.from_rows(view_matrix)
     proj_bytes = M.col_major(M.from_rows(projection_matrix))
-    objs = {n: o for n, o in _bodies(scene).items() if _shown(o, for_render)}
+    objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
     if frame is None:
         frame = scene.frame_current + scene.frame_subframe
     worlds = frame_state.world_matrices(scene, depsgraph, objs, frame)
@@ -181,7 +181,3 @@ def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
     if ring_table is not None:
         shader.uniform_sampler("ring_table", ring_table)
     batch.draw(shader)
-
-
-def _bodies(scene):
-    return body_objects(scene)
