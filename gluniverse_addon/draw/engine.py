@@ -53,7 +53,7 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
                 draw((2.0 * dx / width, 2.0 * dy / height), sky_layer=False)
                 with accumulator.bind():
                     _accumulate(offscreen.texture_color, 1.0 / len(offsets), "ADDITIVE_PREMULT")
-            draw(scene_layer=False)
+            draw(scene_layer=False, overlay_layer=False)
             with offscreen.bind():
                 _accumulate(accumulator.texture_color, 1.0, "ALPHA_PREMULT")
         with offscreen.bind():

@@ -72,7 +72,7 @@ def _shown(ob, for_render):
 
 
 def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True,
-               frame=None, sky_layer=True, scene_layer=True):
+               frame=None, sky_layer=True, scene_layer=True, overlay_layer=True):
     """Draw the GL-Universe scene into the bound framebuffer: the sky, the bodies, the overlays.
 
     view_matrix: world -> camera (4x4, any sequence of rows); projection_matrix: camera -> clip.
@@ -81,15 +81,15 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     The sky is the catalogue's stars as points over the diffuse Milky Way (draw.sky) when the scene
     has textures, else the Stars sphere's flat colour (the comparison mode of textures=False);
     orbits, labels and markers (draw.overlays) follow scene.gl_universe.show_*.
-    sky_layer / scene_layer: draw only the catalogue sky, or only what is in front of it (premultiplied
-    alpha, so the engine can supersample the bodies and lay them over one sky pass).
+    sky_layer / scene_layer / overlay_layer: the catalogue sky; the bodies and their terms (premultiplied
+    alpha, so the engine can supersample them and lay them over one sky pass); the orbits, labels and
+    markers (antialiased by their own coverage, tested against the bound depth buffer).
     """
     import gpu
     global _ubos
     if _ubos is None:
         _ubos = _Ubos()
     view = M.from_rows(view_matrix)
-    proj_bytes = M.col_major(M.from_rows(projection_matrix))
     objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
     if frame is None:
         frame = scene.frame_current + scene.frame_subframe
@@ -102,64 +102,73 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
                                     np.zeros(3))
     light_ubo = _ubos.get("light", light_block)
 
-    shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
-    lit, unlit, sun_lit = lit_shader(), unlit_shader(), sun_shader()
     size = tuple(gpu.state.viewport_get()[2:])
     view_rows = np.asarray(view_matrix, dtype=np.float64)
     proj_rows = np.asarray(projection_matrix, dtype=np.float64)
-    with_terms = terms.wanted(scene)
-    ring_block = terms.ring_block(scene, objs.get("Saturn"), worlds.get("Saturn"), view_rows, frame) \
-        if with_terms and g.show_rings else terms.rings.NO_RINGS
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
-        stars = objs.get("Stars")
-        if stars is not None and g.textures and sky_layer:
+        if sky_layer and g.textures and "Stars" in objs:
             sky.draw_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb)
-        if not scene_layer:
-            return
-        gpu.state.depth_test_set("LESS_EQUAL")
-        gpu.state.depth_mask_set(True)
-        gpu.state.blend_set("NONE")
-        if stars is not None and not g.textures:
-            # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
-            model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
+        if scene_layer:
+            _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, encode_srgb, for_render, frame)
+        if overlay_layer:
             gpu.state.depth_mask_set(False)
-            gpu.state.face_culling_set("NONE")
-            _draw_body(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb, "stars",
-                       None, ("u_rings", terms.rings.NO_RINGS), terms.ring_table())
-            gpu.state.depth_mask_set(True)
-        gpu.state.face_culling_set("BACK")
-        for name, ob in objs.items():
-            if name == "Stars":
-                continue
-            mv = M.mul(view, worlds[name])
-            if name == "Sun" and ob.gl_universe.unlit_only:
-                # The 2016 Sun's unlit core alone; where the lit surface is drawn it hides the core
-                # entirely, so the core is not drawn under it.
-                core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
-                _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None)
-                continue
-            if name == "Sun" and with_terms and g.limb_darkening:
-                extra = ("u_limb", terms.limb_block(ob, worlds[name], view_rows))
-                _draw_body(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra)
-                continue
-            rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
-            _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
-                       ("u_rings", rings_block), terms.ring_table())
-        gpu.state.depth_mask_set(False)
-        if with_terms:
-            terms.draw_transparent(scene, objs, worlds, view_rows, proj_rows, light_ubo, _ubos,
-                                   encode_srgb=encode_srgb, for_render=for_render, frame=frame,
-                                   ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None)
-        gpu.state.face_culling_set("NONE")          # overlay quads have either winding
-        positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
-        overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
-                               for_render=for_render)
+            gpu.state.face_culling_set("NONE")          # overlay quads have either winding
+            positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
+            overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
+                                   for_render=for_render)
     finally:                                  # give Blender back the state it had
         gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
+
+
+def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, encode_srgb, for_render, frame):
+    """The bodies (depth-tested and written), then the transparent terms over them."""
+    import gpu
+    g = scene.gl_universe
+    proj_bytes = M.col_major(M.from_rows(proj_rows))
+    shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
+    lit, unlit, sun_lit = lit_shader(), unlit_shader(), sun_shader()
+    with_terms = terms.wanted(scene)
+    ring_block = terms.ring_block(scene, objs.get("Saturn"), worlds.get("Saturn"), view_rows, frame) \
+        if with_terms and g.show_rings else terms.rings.NO_RINGS
+    gpu.state.depth_test_set("LESS_EQUAL")
+    gpu.state.depth_mask_set(True)
+    gpu.state.blend_set("NONE")
+    stars = objs.get("Stars")
+    if stars is not None and not g.textures:
+        # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
+        model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
+        gpu.state.depth_mask_set(False)
+        gpu.state.face_culling_set("NONE")
+        _draw_body(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb, "stars",
+                   None, ("u_rings", terms.rings.NO_RINGS), terms.ring_table())
+        gpu.state.depth_mask_set(True)
+    gpu.state.face_culling_set("BACK")
+    for name, ob in objs.items():
+        if name == "Stars":
+            continue
+        mv = M.mul(view, worlds[name])
+        if name == "Sun" and ob.gl_universe.unlit_only:
+            # The 2016 Sun's unlit core alone; where the lit surface is drawn it hides the core
+            # entirely, so the core is not drawn under it.
+            core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
+            _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None)
+            continue
+        if name == "Sun" and with_terms and g.limb_darkening:
+            extra = ("u_limb", terms.limb_block(ob, worlds[name], view_rows))
+            _draw_body(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra)
+            continue
+        rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
+        _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
+                   ("u_rings", rings_block), terms.ring_table())
+    gpu.state.depth_mask_set(False)
+    if with_terms:
+        terms.draw_transparent(scene, objs, worlds, view_rows, proj_rows, light_ubo, _ubos,
+                               encode_srgb=encode_srgb, for_render=for_render, frame=frame,
+                               ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None)
 
 
 def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
