@@ -122,3 +122,70 @@ def test_shapes_centres_and_sun():
 def test_bad_input(body, jd, center, field):
     with pytest.raises(ValueError, match=f"^{field}"):
         ephemeris.position(body, jd, center=center)
+
+
+GM_SUN = 1.32712440018e11                  # km^3 / s^2 (IAU 2009)
+PLANETS = ("Mercury", "Venus", "Earth", "Mars", "Jupiter", "Saturn", "Uranus", "Neptune", "Pluto")
+
+
+def _across_the_switches():
+    """Dates through both ten-year fades of "auto" (1790-1800, 2050-2060) and a day beyond each end."""
+    lo, hi = 2378496.5, 2469807.5                            # 1800-01-01, 2050-01-01 (JPL Table 1's range)
+    days = 3652.5
+    inner = np.linspace(-1.0, days + 1.0, 2001)
+    return np.concatenate([hi + inner, lo - inner, [hi, lo, hi + days, lo - days]])
+
+
+@pytest.mark.parametrize("body", PLANETS)
+def test_auto_is_continuous_where_it_leaves_table_1(body):
+    """Tables 1 and 2a/2b differ by 3.9 million km for Saturn on 2050-01-01 (5.8 million for Uranus, 12.8 on
+    1800-01-01): "auto" must not step there.  Bound from the velocity: in one minute a planet moves at most
+    its perihelion speed (vis-viva, sqrt(GM (1 + e) / (a (1 - e))), J2000 elements) x 60 s; 10 % over
+    that leaves room for the fade's own drift (under 0.1 km/s) and the barycentre terms."""
+    from gluniverse_addon.core import bodies
+    jd = _across_the_switches()
+    a_au, e = bodies.get(body).orbit["t1"][:2]
+    a_km = a_au * ephemeris.AU_KM
+    v_max = np.sqrt(GM_SUN * (1 + e) / (a_km * (1 - e)))           # km/s at perihelion
+    minute = 60.0 / 86400.0
+    step = np.linalg.norm(ephemeris.position(body, jd + minute) - ephemeris.position(body, jd), axis=1)
+    assert step.max() <= 1.1 * v_max * 60.0, (body, step.max(), v_max * 60.0)
+
+
+def test_auto_is_table_1_inside_its_range_and_table_2_a_decade_outside():
+    jd = np.array([2378496.5, 2420000.0, 2460409.26, 2469807.5])
+    for body in ("Earth", "Saturn", "Uranus"):
+        np.testing.assert_array_equal(ephemeris.position(body, jd), ephemeris.position(body, jd, model="kepler_rates"))
+        far = np.array([2378496.5 - 3652.5, 2000000.0, 2469807.5 + 3652.5, 2700000.0])
+        np.testing.assert_array_equal(ephemeris.position(body, far), ephemeris.position(body, far, model="table2"))
+
+
+def test_the_slopes_the_keys_take_follow_the_auto_positions_through_the_fade():
+    """The Hermite keys take their slopes from keyframes.central_velocity (a 4th-order difference over
+    +-2 delta): through the fade it must agree with the positions' own derivative, here the chord over
+    +-0.01 day (relative truncation (w 0.01 d)^2 / 6 < 1e-8, date rounding about 2e-8)."""
+    from gluniverse_addon.core import keyframes
+    jd = _across_the_switches()[::10]
+    for body in ("Jupiter", "Saturn", "Uranus", "Pluto"):
+        def traj(t, body=body):
+            return ephemeris.position(body, np.asarray(t))
+        eps = 0.01
+        chord = (traj(jd + eps) - traj(jd - eps)) / (2 * eps)
+        for delta in (0.5, 4.0):                                       # days: the planner uses h / 128
+            v = keyframes.central_velocity(traj, jd, delta)
+            rel = np.linalg.norm(v - chord, axis=1) / np.linalg.norm(chord, axis=1)
+            assert rel.max() < 1e-6, (body, delta, rel.max())
+
+
+def test_auto_across_2050_is_no_worse_against_de421_than_either_table():
+    """2050-01-01 to the end of DE421 (2053-10-08): "auto" (fading from Table 1 into Tables 2a/2b) stays
+    within the worse table's maximum error there, and for Saturn and beyond is better than Table 2 alone
+    (JPL's Table 1 is the better fit; Table 2 alone used to take over on 2050-01-01)."""
+    jd = np.linspace(2469807.5, 2471184.0, 400)
+    for body in PLANETS:
+        ref = de421.position(body, jd)
+        err = {m: np.linalg.norm(ephemeris.position(body, jd, model=m) - ref, axis=1).max()
+               for m in ("auto", "kepler_rates", "table2")}
+        assert err["auto"] <= max(err["kepler_rates"], err["table2"]), (body, err)
+        if body in ("Saturn", "Uranus", "Neptune", "Pluto"):
+            assert err["auto"] < 0.8 * err["table2"], (body, err)

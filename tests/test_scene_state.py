@@ -90,3 +90,23 @@ def test_a_frame_shows_the_same_bits_whatever_range_was_built(options):
     for other in seen[1:]:
         for name, p in seen[0].items():
             assert np.array_equal(p, other[name]), name
+
+
+@pytest.mark.parametrize("date", [DATE, "1780-01-01T00:00:00Z"])
+def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date):
+    """A long build crossing the compact ephemeris' fade from JPL Table 1 into Tables 2a/2b (2050-2060 from
+    2024, 1790-1800 from 1780; 2 days per frame, 20,000 frames) keys every body on the grid of a 250-frame
+    build, within the budget: the fade is smooth enough that the check on the requested range never asks
+    for finer keys (a step between the tables did: Saturn and Uranus from 1780), so the keys of frame f do
+    not depend on the range."""
+    from gluniverse_addon.core import bodies
+    from gluniverse_addon.scene import paths
+    from gluniverse_addon.scene.options import validate
+    short, long = (validate("solar_system", dict(date=date, days_per_frame=2.0, frame_end=end, textures=False))
+                   for end in (250, 20_000))
+    budget = short["key_budget"]
+    for name in bodies.BODY_NAMES:
+        if paths.moving(short, name):
+            a, b = paths.plan(short, name), paths.plan(long, name)
+            assert [p.step for _, p in a.parts] == [p.step for _, p in b.parts], name
+            assert b.max_error <= budget, name

@@ -7,7 +7,10 @@ Models, cheapest first; `position(..., model="auto")` picks the one each body ne
 - "table2": JPL Tables 2a/2b with the extra Jupiter-Pluto terms (3000 BC - 3000 AD);
 - "meeus47": the Moon's series (moon.py); "auto" for the Moon;
 - "de421": JPL DE421 through jplephem (precise.py), 1899-07-29 .. 2053-10-09, when installed.
-"auto" is kepler_rates inside 1800-2050 and table2 outside, up to 3000 BC - 3000 AD.
+"auto" is kepler_rates inside 1800-2050 and table2 from ten years outside it, up to 3000 BC - 3000 AD;
+over the ten years beyond each end the position fades from Table 1 into Tables 2a/2b (table2_weight), so it
+is continuous with three continuous derivatives (the tables differ by up to 13 million km at 1800 and
+5.8 million at 2050; no key spacing follows a step).
 The Earth is the Earth-Moon barycentre minus the Moon's share: EMB - Moon / (1 + EMRAT).
 Measured accuracy against DE421: docs/core.md.
 """
@@ -21,6 +24,7 @@ from .kepler import solve
 
 TABLE1_RANGE = (2378496.5, 2469807.5)      # 1800-01-01 .. 2050-01-01
 TABLE2_RANGE = (625673.5, 2816787.5)       # 3000 BC .. 3000 AD
+BLEND_DAYS = 3652.5                        # "auto" fades Table 1 into Tables 2a/2b over ten years outside it
 MODELS = ("auto", "circular", "kepler", "kepler_rates", "table2", "meeus47", "de421")
 CENTERS = ("sun", "earth")
 # Mean lunar orbit for the "kepler"/"circular" comparison models of the Moon (Meeus ch. 47
@@ -104,16 +108,39 @@ def _moon_geocentric(jd, model):
     return _orbit_to_ecliptic(_MOON_A_KM, _MOON_E, _MOON_I, node, peri, M)
 
 
-def _resolve(model, jd):
-    """The planet model per date for "auto"."""
-    if model != "auto":
-        return model
+def table2_weight(jd):
+    """Weight of Tables 2a/2b in the "auto" position on 1-D dates: 0 inside Table 1's 1800-2050,
+    1 from BLEND_DAYS outside it, and between them the septic smoothstep
+    s^4 (35 - 84 s + 70 s^2 - 20 s^3) of s = days outside / BLEND_DAYS, whose first three derivatives
+    vanish at both ends: the blended position has a continuous third derivative, so cubic Hermite keys
+    keep their h^4 error law across it.
+
+    Outside 1800-2050, not inside: measured against DE421 over 2050-2053.8, Table 1 carried on past
+    2050 stays within 1.9 million km (Uranus) where Tables 2a/2b are 8 million km off, and blending
+    inside 2040-2050 instead made the 1900-2050 maxima of Uranus, Neptune and Pluto 5-8 times worse."""
     lo, hi = TABLE1_RANGE
-    if np.all((jd >= lo) & (jd <= hi)):
-        return "kepler_rates"
-    if np.all((jd < lo) | (jd > hi)):
-        return "table2"
-    return None  # mixed: split below
+    s = np.clip(np.maximum(jd - hi, lo - jd) / BLEND_DAYS, 0.0, 1.0)
+    return s ** 4 * (35.0 + s * (-84.0 + s * (70.0 - 20.0 * s)))
+
+
+def _blended(name, jd):
+    """The "auto" heliocentric position: Table 1 where its weight is 1, Tables 2a/2b where theirs
+    is, the weighted sum between (each date computed once per table it needs)."""
+    w = table2_weight(jd)
+    one, two = w < 1.0, w > 0.0
+    if not two.any():
+        return heliocentric(name, jd, "kepler_rates")
+    if not one.any():
+        return heliocentric(name, jd, "table2")
+    out = np.empty((jd.size, 3))
+    p1 = heliocentric(name, jd[one], "kepler_rates")
+    p2 = heliocentric(name, jd[two], "table2")
+    out[one & ~two] = p1[~two[one]]
+    out[two & ~one] = p2[~one[two]]
+    both = one & two
+    wb = w[both][:, None]
+    out[both] = (1.0 - wb) * p1[two[one]] + wb * p2[one[two]]
+    return out
 
 
 def heliocentric(name, jd, model="auto"):
@@ -122,17 +149,10 @@ def heliocentric(name, jd, model="auto"):
         return np.zeros((jd.size, 3))
     if name == "Moon":
         return heliocentric("Earth", jd, model) + _moon_geocentric(jd, model)
+    if model == "auto":
+        return _blended(name, jd)
+    chosen = "kepler_rates" if model == "meeus47" else model
     orbit = bodies.get(name).orbit
-    chosen = _resolve(model, jd)
-    if chosen is None:
-        lo, hi = TABLE1_RANGE
-        inside = (jd >= lo) & (jd <= hi)
-        out = np.empty((jd.size, 3))
-        out[inside] = heliocentric(name, jd[inside], "kepler_rates")
-        out[~inside] = heliocentric(name, jd[~inside], "table2")
-        return out
-    if chosen == "meeus47":
-        chosen = "kepler_rates"
     pos = _kepler_planet(orbit, jd, chosen)
     if orbit["frame"] == "barycentric" and model in ("auto", "kepler_rates", "table2"):
         pos = pos - sun_from_barycentre(jd, chosen)
