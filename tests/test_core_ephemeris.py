@@ -189,3 +189,30 @@ def test_auto_across_2050_is_no_worse_against_de421_than_either_table():
         assert err["auto"] <= max(err["kepler_rates"], err["table2"]), (body, err)
         if body in ("Saturn", "Uranus", "Neptune", "Pluto"):
             assert err["auto"] < 0.8 * err["table2"], (body, err)
+
+
+def test_the_moon_series_grouped_by_argument_is_the_term_by_term_sum():
+    """moon._series regroups Tables 47.A/47.B by the (D, F) and (M, M') parts of each argument; here each
+    of the 120 terms is summed on its own, c E^|M| sin (or cos) of its argument, as Meeus writes them."""
+    from gluniverse_addon.core import moon
+    rng = np.random.default_rng(7)
+    args = rng.uniform(0.0, 2 * np.pi, (500, 4))
+    E = rng.uniform(0.99, 1.01, 500)
+    sums = []
+    for table, column, trig in ((moon._LR, 4, np.sin), (moon._LR, 5, np.cos), (moon._B, 4, np.sin)):
+        total = np.zeros(500)
+        for row in table:
+            total += row[column] * E ** abs(row[1]) * trig(args @ row[:4])
+        sums.append(total)
+    for got, want, scale in zip(moon._series(args, E), sums, (6288774, 20905355, 5128122)):
+        assert np.abs(got - want).max() <= 1e-12 * scale
+
+
+def test_the_moon_at_meeus_example_47a():
+    """Meeus, Astronomical Algorithms, example 47.a: 1992-04-12 0h TD, geometric longitude 133.162655 deg
+    (before nutation), latitude -3.229126 deg, distance 368409.7 km, all to the digits printed."""
+    from gluniverse_addon.core import moon
+    lon, lat, dist = moon.ecliptic_of_date(2448724.5)
+    assert abs(np.degrees(lon[0]) % 360 - 133.162655) < 1e-6
+    assert abs(np.degrees(lat[0]) + 3.229126) < 1e-6
+    assert abs(dist[0] - 368409.7) < 0.05

@@ -73,6 +73,53 @@ def _poly(t, *c):
     return out
 
 
+def _factor(table, columns):
+    """A table's series as sum over (D, F) pairs u and (M, M') pairs v of e^{iu} C[u, v] E^|M| e^{iv}:
+    the pairs' multipliers and C^T (one block of rows per coefficient column), so that 120 terms
+    need 4 complex exponentials, their powers and one small matrix product per date."""
+    us = sorted({(int(r[0]), int(r[3])) for r in table})
+    vs = sorted({(int(r[1]), int(r[2])) for r in table})
+    c = np.zeros((len(columns) * len(us), len(vs)))
+    for r in table:
+        for j, col in enumerate(columns):
+            c[j * len(us) + us.index((int(r[0]), int(r[3]))), vs.index((int(r[1]), int(r[2])))] += r[col]
+    return np.array(us), np.array(vs), c
+
+
+_LR_SERIES = _factor(_LR, (4, 5))       # sum-l (the sine part) and sum-r (the cosine part)
+_B_SERIES = _factor(_B, (4,))           # sum-b (the sine part)
+
+
+def _powers(z, lo, hi):
+    """Rows z^lo .. z^hi of unit complex numbers z (n,), by repeated multiplication (row k - lo is z^k)."""
+    out = np.empty((hi - lo + 1, z.size), dtype=np.complex128)
+    out[-lo] = 1.0
+    for k in range(1, hi + 1):
+        np.multiply(out[-lo + k - 1], z, out=out[-lo + k])
+    for k in range(1, -lo + 1):
+        np.multiply(out[-lo - k + 1], np.conj(z), out=out[-lo - k])
+    return out
+
+
+def _series(args, E):
+    """(sum-l, sum-r, sum-b) of Tables 47.A and 47.B on args (n, 4) = D, M, M', F in radians.
+
+    sum c E^|m| sin(a D + m M + m' M' + d F) is the imaginary part of sum_u e^{iu} sum_v C[u, v]
+    E^|m| e^{iv} with u = a D + d F and v = m M + m' M': the same sum grouped by the arguments' parts
+    (tests/test_core_ephemeris.py holds it to the term-by-term sum), about 4x faster."""
+    z = np.exp(1j * args.T)                                                   # (4, n)
+    pd, pm, pmp, pf = _powers(z[0], 0, 4), _powers(z[1], -2, 2), _powers(z[2], -3, 4), _powers(z[3], -3, 3)
+    pm = pm * np.stack([E * E, E, np.ones_like(E), E, E * E])                 # E^|m| e^{imM}
+    out = []
+    for (us, vs, c), columns in ((_LR_SERIES, 2), (_B_SERIES, 1)):
+        eu = pd[us[:, 0]] * pf[us[:, 1] + 3]                                  # (pairs u, n)
+        ev = pm[vs[:, 0] + 2] * pmp[vs[:, 1] + 3]                             # (pairs v, n)
+        inner = (c @ ev.view(np.float64)).view(np.complex128)                  # C real: rows of sum_v C e^{iv}
+        n = len(us)
+        out += [np.einsum("kn,kn->n", eu, inner[j * n:(j + 1) * n]) for j in range(columns)]
+    return out[0].imag, out[1].real, out[2].imag
+
+
 def ecliptic_of_date(jd_tt):
     """(longitude rad, latitude rad, distance km) of the Moon, mean ecliptic and equinox of date."""
     t = (np.atleast_1d(np.asarray(jd_tt, dtype=np.float64)) - 2451545.0) / 36525.0
@@ -86,17 +133,7 @@ def ecliptic_of_date(jd_tt):
     A3 = np.radians(313.45 + 481266.484 * t)
     E = 1 - 0.002516 * t - 0.0000074 * t * t
     args = np.radians(np.stack([D % 360, M % 360, Mp % 360, F % 360], axis=-1))   # (n, 4)
-
-    def series(table):
-        phase = args @ table[:, :4].T                                            # (n, terms)
-        efac = E[:, None] ** np.abs(table[:, 1])[None, :]
-        return phase, efac
-
-    phase, efac = series(_LR)
-    sl = np.sum(_LR[:, 4] * efac * np.sin(phase), axis=1)
-    sr = np.sum(_LR[:, 5] * efac * np.cos(phase), axis=1)
-    phase, efac = series(_B)
-    sb = np.sum(_B[:, 4] * efac * np.sin(phase), axis=1)
+    sl, sr, sb = _series(args, E)
     Lpr, Fr, Mpr = np.radians(Lp), np.radians(F), np.radians(Mp)
     sl += 3958 * np.sin(A1) + 1962 * np.sin(Lpr - Fr) + 318 * np.sin(A2)
     sb += (-2235 * np.sin(Lpr) + 382 * np.sin(A3) + 175 * np.sin(A1 - Fr) + 175 * np.sin(A1 + Fr)
