@@ -1,20 +1,86 @@
 """Where the bodies and the camera are at a frame, float64.
 
 Blender keeps transforms and keys in float32 (512 km steps at 30 AU in true scale), so true-scale
-solar_system scenes take body positions from the core model instead: one vectorised ephemeris pass
-per frame, cached by (build, frame), so redrawing a frame costs no ephemeris work.
+solar_system scenes take body positions from the core model instead.  The ephemeris is evaluated once
+for a window of frames (heliocentric(): one vectorised pass per body over WINDOW_FRAMES frames, whose
+cost hardly differs from one frame's), cached by (build, frame), so redrawing a frame costs no
+ephemeris work and playing frames one after another costs one pass per window.  Windows are aligned on
+multiples of WINDOW_FRAMES, so a frame's positions never depend on which frames were drawn before it.
+The eclipse pre-pass (draw.shadow_state) and the rings' Sun distance (draw.terms) read the same snapshot.
 """
 from __future__ import annotations
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 
-from ..core import positions
+from ..core import bodies, ephemeris, scale
 from ..scene.build import frame_to_jd
 from ..scene.ownership import is_owned
 from .matrices import ops as M
 
+WINDOW_FRAMES = 32
+_CACHE_FRAMES = 4 * WINDOW_FRAMES
+_snapshots = {}
 _cache = {}
-_CACHE_FRAMES = 64
+
+
+class Snapshot(NamedTuple):
+    """The compact ("auto") ephemeris at one frame: heliocentric (3,) km of every body but the Sun
+    (the Moon included), J2000 ecliptic, and the Moon's geocentric (3,) km."""
+    jd: float
+    helio: dict
+    moon_geo: np.ndarray
+
+
+def clear():
+    """Forget the cached snapshots and exact positions (the next frame is computed cold)."""
+    _snapshots.clear()
+    _cache.clear()
+
+
+def heliocentric(scene, frame):
+    """The Snapshot of a solar_system scene at `frame` (ephemeris.position(..., model="auto") at
+    frame_to_jd(scene, frame)), computed with the other frames of its window."""
+    g = scene.gl_universe
+    frame = float(frame)
+    key = (g.build_id, frame)
+    hit = _snapshots.get(key)
+    if hit is not None:
+        return hit
+    base = math.floor(frame)
+    frac = frame - base                       # exact, so base + frac is frame again
+    first = base - base % WINDOW_FRAMES
+    frames = [float(first + i) + frac for i in range(WINDOW_FRAMES)]
+    jds = np.array([frame_to_jd(scene, f) for f in frames], dtype=np.float64)
+    lo, hi = ephemeris.TABLE2_RANGE
+    inside = (jds >= lo) & (jds <= hi)
+    if not inside.all():                      # near the model's ends: the window's dates it covers
+        frames = [f for f, ok in zip(frames, inside) if ok or f == frame]
+        jds = np.array([frame_to_jd(scene, f) for f in frames], dtype=np.float64)
+    names = [n for n in bodies.BODY_NAMES if n != "Sun"]
+    helio = {n: ephemeris.position(n, jds) for n in names}
+    moon_geo = ephemeris.position("Moon", jds, center="earth")
+    if len(_snapshots) + len(frames) > _CACHE_FRAMES:
+        _snapshots.clear()
+    for i, f in enumerate(frames):
+        _snapshots[(g.build_id, f)] = Snapshot(float(jds[i]), {n: helio[n][i] for n in names}, moon_geo[i])
+    return _snapshots[key]
+
+
+def _world_positions(snap, scale_mode, focus):
+    """core.positions.world_positions from a snapshot (same arithmetic, tests/test_draw_state.py)."""
+    helio = {n: p for n, p in snap.helio.items() if n != "Moon"}
+    helio["Sun"] = np.zeros(3)
+    geo_moon = snap.moon_geo
+    if scale_mode == "true":
+        origin = helio[focus] if focus != "Moon" else helio["Earth"] + geo_moon
+        out = {n: (p - origin) / scale.TRUE_KM_PER_UNIT for n, p in helio.items()}
+    else:
+        out = {n: scale.heliocentric(p, scale_mode) for n, p in helio.items()}
+    out["Moon"] = out["Earth"] + scale.satellite(geo_moon, bodies.get("Earth").radius_equatorial_km, scale_mode)
+    return out
 
 
 def exact_positions(scene, frame):
@@ -27,7 +93,7 @@ def exact_positions(scene, frame):
     if hit is None:
         if len(_cache) >= _CACHE_FRAMES:
             _cache.clear()
-        hit = _cache[key] = positions.world_positions(frame_to_jd(scene, frame), g.scale, g.focus)
+        hit = _cache[key] = _world_positions(heliocentric(scene, frame), g.scale, g.focus)
     return hit
 
 

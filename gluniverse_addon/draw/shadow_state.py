@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core import bodies, ephemeris, shadows
-from ..scene.build import frame_to_jd
+from . import frame_state
 
 NO_SHADOW = np.zeros((6, 4), dtype=np.float32)
 _cache = {}
@@ -20,29 +20,37 @@ _CACHE_FRAMES = 16
 _MARGIN = 1.5                     # slack on the reach test: keeps bodies whose shadow might just touch
 
 
-def candidates(jd):
-    """{body: [occluder, ...]} of the spheres that may eclipse the Sun for some point of the body."""
-    helio = {n: ephemeris.position(n, jd) for n in bodies.BODY_NAMES if n != "Sun"}
+def candidates(jd, helio=None):
+    """{body: [occluder, ...]} of the spheres that may eclipse the Sun for some point of the body.
+
+    helio: {body: (3,) km} heliocentric positions at jd (every body but the Sun), default the compact
+    ephemeris'; every pair is tested in one NumPy pass."""
+    names = [n for n in bodies.BODY_NAMES if n != "Sun"]
+    if helio is None:
+        helio = {n: ephemeris.position(n, jd) for n in names}
+    p = np.array([helio[n] for n in names], dtype=np.float64)             # (n, 3)
+    radii = np.array([_radius(n) for n in names])
     sun_r = bodies.get("Sun").radius_equatorial_km
-    out = {}
-    for body, p in helio.items():
-        d_sun = np.linalg.norm(p)
-        body_r = shadows.sphere_radius(body)
-        found = []
-        for occ, q in helio.items():
-            if occ == body:
-                continue
-            rel = q - p
-            dist = np.linalg.norm(rel)
-            if dist >= d_sun:
-                continue
-            r = shadows.sphere_radius(occ)
-            reach = (sun_r / d_sun + (r + body_r) / max(dist - body_r, r)) * _MARGIN
-            if float(shadows.separation(-p, rel)) < reach:
-                found.append(occ)
-        if found:
-            out[body] = found
-    return out
+    d_sun = np.sqrt(np.einsum("ij,ij->i", p, p))[:, None]                  # (n, 1): body -> Sun
+    rel = p[None, :, :] - p[:, None, :]                                    # [body, occ]: body -> occluder
+    dist = np.sqrt(np.einsum("ijk,ijk->ij", rel, rel))
+    body_r, r = radii[:, None], radii[None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        reach = (sun_r / d_sun + (r + body_r) / np.maximum(dist - body_r, r)) * _MARGIN
+    sep = shadows.separation(-p[:, None, :], rel)
+    hit = (dist < d_sun) & (sep < reach)
+    np.fill_diagonal(hit, False)
+    return {body: [names[j] for j in np.flatnonzero(row)] for body, row in zip(names, hit) if row.any()}
+
+
+_radii = {}
+
+
+def _radius(name):
+    r = _radii.get(name)
+    if r is None:
+        r = _radii[name] = shadows.sphere_radius(name)
+    return r
 
 
 def blocks(scene, frame, axes_of):
@@ -55,11 +63,13 @@ def blocks(scene, frame, axes_of):
     if hit is None:
         if len(_cache) >= _CACHE_FRAMES:
             _cache.clear()
-        jd = frame_to_jd(scene, frame)
-        hit = _cache[key] = {body: shadows.shadow_block(body, jd, occluders=occ, axes=axes_of(body))
-                             for body, occ in candidates(jd).items()}
+        snap = frame_state.heliocentric(scene, frame)
+        hit = _cache[key] = {body: shadows.shadow_block(body, snap.jd, occluders=occ, axes=axes_of(body))
+                             for body, occ in candidates(snap.jd, snap.helio).items()}
     return hit
 
 
 def clear():
+    """Forget the blocks and the ephemeris snapshots they came from (the next frame is computed cold)."""
     _cache.clear()
+    frame_state.clear()

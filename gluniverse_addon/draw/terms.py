@@ -10,11 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core import atmosphere, bodies, ephemeris, limb, rings
-from ..scene.build import frame_to_jd
+from ..core import atmosphere, bodies, limb, rings
+from . import frame_state
 
 _gpu = {}
-_saturn_distance = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
 RENDER_ATMOSPHERE_SAMPLES = 16
 GLARE_EXTENT = 4.0              # Sun radii
@@ -58,12 +57,7 @@ def ring_block(scene, saturn_ob, saturn_world, view, frame):
     mv = view @ _rows(saturn_world)
     pole = mv[:3, 2] / np.linalg.norm(mv[:3, 2])
     a, c, r_in, r_out = rings.radii_km()
-    key = (scene.gl_universe.build_id, float(frame))
-    sun_km = _saturn_distance.get(key)
-    if sun_km is None:                       # once per frame: redraws of a frame need no ephemeris
-        if len(_saturn_distance) > 64:
-            _saturn_distance.clear()
-        sun_km = _saturn_distance[key] = np.linalg.norm(ephemeris.position("Saturn", frame_to_jd(scene, frame)))
+    sun_km = np.linalg.norm(frame_state.heliocentric(scene, frame).helio["Saturn"])   # cached per frame
     return rings.pack(mv[:3, 3], pole, a * s, c * s, r_in * s, r_out * s,
                       bodies.get("Sun").radius_equatorial_km / sun_km)
 

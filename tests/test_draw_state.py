@@ -1,0 +1,114 @@
+"""The draw routine's per-frame state: ephemeris snapshots computed for a window of frames, the exact
+true-scale positions made from them, and the eclipse pre-pass over every pair of bodies at once."""
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from gluniverse_addon.core import bodies, ephemeris, positions, timescale
+
+ECLIPSE_2024 = timescale.iso_to_jd_tdb("2024-04-08T18:17:20Z")
+LUNAR_2025 = timescale.iso_to_jd_tdb("2025-03-14T06:58:43Z")
+
+
+def fake_scene(epoch_jd, days_per_frame=1.0, scale="true", focus="Sun", build_id="b1"):
+    """What frame_to_jd and frame_state read of a built scene, without Blender data."""
+    g = SimpleNamespace(built=True, epoch_jd=epoch_jd, epoch_frame=1, days_per_frame=days_per_frame,
+                        build_id=build_id, preset="solar_system", scale=scale, focus=focus)
+    return SimpleNamespace(name="fake", gl_universe=g)
+
+
+def scalar_candidates(jd):
+    """The eclipse pre-pass written pair by pair (the loop draw.shadow_state replaced)."""
+    from gluniverse_addon.core import shadows
+    helio = {n: ephemeris.position(n, jd) for n in bodies.BODY_NAMES if n != "Sun"}
+    sun_r = bodies.get("Sun").radius_equatorial_km
+    out = {}
+    for body, p in helio.items():
+        d_sun = np.linalg.norm(p)
+        body_r = shadows.sphere_radius(body)
+        found = []
+        for occ, q in helio.items():
+            if occ == body:
+                continue
+            rel = q - p
+            dist = np.linalg.norm(rel)
+            if dist >= d_sun:
+                continue
+            r = shadows.sphere_radius(occ)
+            reach = (sun_r / d_sun + (r + body_r) / max(dist - body_r, r)) * 1.5
+            if float(shadows.separation(-p, rel)) < reach:
+                found.append(occ)
+        if found:
+            out[body] = found
+    return out
+
+
+@pytest.mark.parametrize("focus", ["Sun", "Earth", "Moon", "Jupiter"])
+def test_exact_positions_are_the_cores_world_positions(focus):
+    from gluniverse_addon.draw import frame_state
+    frame_state.clear()
+    scene = fake_scene(ECLIPSE_2024, days_per_frame=0.37, focus=focus)
+    for frame in (1, 2, 31, 32, 33, 70.25, -3):
+        got = frame_state.exact_positions(scene, frame)
+        want = positions.world_positions(ECLIPSE_2024 + (frame - 1) * 0.37, "true", focus)
+        assert set(got) == set(want)
+        for name in want:
+            if name == "Moon" or focus == "Moon":
+                # The Moon's series sums terms with a matrix product: over a window of dates it may round
+                # the last bit differently (1e-11 km), far below anything a frame shows.
+                np.testing.assert_allclose(got[name], want[name], rtol=0, atol=1e-9)
+            else:
+                assert np.array_equal(got[name], want[name]), name
+
+
+def test_a_frames_snapshot_does_not_depend_on_the_frames_drawn_before():
+    from gluniverse_addon.draw import frame_state
+    scene = fake_scene(ECLIPSE_2024, days_per_frame=0.5)
+    frame_state.clear()
+    alone = frame_state.heliocentric(scene, 40.5)
+    frame_state.clear()
+    for frame in (1, 2, 3, 39.5, 41.5, 100):
+        frame_state.heliocentric(scene, frame)
+    after = frame_state.heliocentric(scene, 40.5)
+    assert after.jd == alone.jd == ECLIPSE_2024 + 39.5 * 0.5
+    for name in alone.helio:
+        assert np.array_equal(after.helio[name], alone.helio[name])
+    assert np.array_equal(after.moon_geo, alone.moon_geo)
+    np.testing.assert_allclose(alone.helio["Mars"], ephemeris.position("Mars", alone.jd), rtol=0, atol=1e-6)
+
+
+def test_a_new_build_gets_new_positions_at_the_same_frame():
+    from gluniverse_addon.draw import frame_state
+    frame_state.clear()
+    first = frame_state.exact_positions(fake_scene(ECLIPSE_2024, build_id="a"), 5)["Mars"]
+    later = frame_state.exact_positions(fake_scene(ECLIPSE_2024 + 100.0, build_id="b"), 5)["Mars"]
+    assert np.array_equal(later, positions.world_positions(ECLIPSE_2024 + 104.0, "true")["Mars"])
+    assert np.linalg.norm(later - first) > 1e4              # 100 days of Mars' orbit, in scene units
+
+
+def test_the_window_stops_at_the_ends_of_the_models_range():
+    from gluniverse_addon.draw import frame_state
+    frame_state.clear()
+    hi = ephemeris.TABLE2_RANGE[1]
+    scene = fake_scene(hi - 10.0, days_per_frame=1.0)      # frames 12 .. 31 of the window are past the end
+    snap = frame_state.heliocentric(scene, 5)
+    assert snap.jd == hi - 6.0
+    assert np.array_equal(snap.helio["Venus"], ephemeris.position("Venus", np.array([hi - 6.0]))[0])
+    with pytest.raises(ValueError, match="jd_tdb"):
+        frame_state.heliocentric(scene, 40)
+
+
+def test_the_pair_pass_finds_the_eclipses_and_agrees_with_the_pairwise_loop():
+    from gluniverse_addon.draw import shadow_state
+    assert shadow_state.candidates(ECLIPSE_2024) == {"Earth": ["Moon"]}
+    assert shadow_state.candidates(LUNAR_2025)["Moon"] == ["Earth"]
+    rng = np.random.default_rng(7)
+    dates = np.concatenate([ECLIPSE_2024 + np.linspace(-0.5, 0.5, 41), LUNAR_2025 + np.linspace(-0.5, 0.5, 41),
+                            2451545.0 + rng.uniform(-30000.0, 30000.0, 120)])
+    found = 0
+    for jd in dates:
+        want = scalar_candidates(jd)
+        assert shadow_state.candidates(jd) == want, jd
+        found += bool(want)
+    assert found >= 10                                       # the comparison saw eclipse seasons
