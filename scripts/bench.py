@@ -768,17 +768,18 @@ def bench_engine(rep, quick, plot):
 # ----------------------------------------------------------------------------- draw_scene CPU, matrices
 
 class _TimedBatch:
-    """A body batch whose draw() calls are timed: on llvmpipe the driver's vertex work runs inside them,
-    on the CPU, where a GPU would do it; the benchmark reports the routine's CPU cost without it."""
-    spent = 0.0
+    """A batch whose draw() calls are timed (the bodies', and the rings' annulus and the atmosphere shell): on
+    llvmpipe the driver's vertex work runs inside them, on the CPU, where a GPU would do it; the benchmark
+    reports the routine's CPU cost without it."""
+    spent = {"body": 0.0, "term": 0.0}
 
-    def __init__(self, batch):
-        self.batch = batch
+    def __init__(self, batch, kind):
+        self.batch, self.kind = batch, kind
 
     def draw(self, shader):
         t0 = time.perf_counter()
         self.batch.draw(shader)
-        _TimedBatch.spent += time.perf_counter() - t0
+        _TimedBatch.spent[self.kind] += time.perf_counter() - t0
 
 
 def bench_draw_cpu(rep, quick, plot):
@@ -786,16 +787,34 @@ def bench_draw_cpu(rep, quick, plot):
     from gluniverse_addon.draw import batches
     from gluniverse_addon.scene import build_scene
     from gluniverse_addon.draw.scene_draw import draw_scene
-    real_batch = batches.body_batch
-    batches.body_batch = lambda shader, me: _TimedBatch(real_batch(shader, me))
+    real_batch, real_term = batches.body_batch, getattr(batches, "term_batch", None)
+    batches.body_batch = lambda shader, me: _TimedBatch(real_batch(shader, me), "body")
+    if real_term is not None:        # the rings' annulus and the atmosphere shell: 1k and 16k triangles
+        batches.term_batch = lambda shader, key, make: _TimedBatch(real_term(shader, key, make), "term")
     try:
         _draw_cpu(rep, quick, draw_scene, build_scene, gpu)
     finally:
         batches.body_batch = real_batch
+        if real_term is not None:
+            batches.term_batch = real_term
+
+
+def _timed_draw(draw_scene, scene, dg, view, proj, frame):
+    """(seconds less every timed batch.draw, seconds inside the terms' batch.draw) of one draw_scene call."""
+    _TimedBatch.spent.update(body=0.0, term=0.0)
+    t0 = time.perf_counter()
+    draw_scene(scene, dg, view, proj, **_draw_kwargs(frame))
+    t = time.perf_counter() - t0
+    return t - _TimedBatch.spent["body"] - _TimedBatch.spent["term"], _TimedBatch.spent["term"]
 
 
 def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
+    try:
+        from gluniverse_addon.draw.frame_state import WINDOW_FRAMES as window
+    except ImportError:
+        window = 32
     calls = 20 if quick else 100
+    frames = window if quick else 2 * window     # new frames: whole windows of the draw's per-frame ephemeris
     rows, cpu = [], {}
     for label, opts in (("compressed", {}), ("true, focus Sun", {"scale": "true"}),
                         ("true, focus Earth", {"scale": "true", "focus": "Earth"})):
@@ -803,44 +822,42 @@ def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
         dg = scene.view_layers[0].depsgraph
         n_bodies = sum(1 for ob in scene.objects if ob.type == "MESH")
         off = gpu.types.GPUOffScreen(16, 16, format="RGBA32F")      # 256 pixels: the GPU part is negligible
-        same, moving = [], []
+        same, moving, terms = [], [], []
         with off.bind():
             fb = gpu.state.active_framebuffer_get()
             for i in range(calls + 1):
                 frame = scene.frame_current
                 view, proj = _camera(scene, dg, 16, 16, frame)
-                _TimedBatch.spent = 0.0
-                t0 = time.perf_counter()
-                draw_scene(scene, dg, view, proj, **_draw_kwargs(frame))
-                t1 = time.perf_counter() - _TimedBatch.spent
+                t, t_terms = _timed_draw(draw_scene, scene, dg, view, proj, frame)
                 fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
                 if i:
-                    same.append(t1 - t0)
-            for i in range(calls // 4 + 1):
-                frame = scene.frame_start + 1 + i
+                    same.append(t)
+                    terms.append(t_terms)
+            for i in range(frames):
+                frame = window * (scene.frame_start // window + 1) + i   # from the start of a window
                 scene.frame_set(frame)
                 dg = scene.view_layers[0].depsgraph
                 view, proj = _camera(scene, dg, 16, 16, frame)
-                _TimedBatch.spent = 0.0
-                t0 = time.perf_counter()
-                draw_scene(scene, dg, view, proj, **_draw_kwargs(frame))
-                t1 = time.perf_counter() - _TimedBatch.spent
+                moving.append(_timed_draw(draw_scene, scene, dg, view, proj, frame)[0])
                 fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
-                if i:
-                    moving.append(t1 - t0)
         off.free()
         a, b = statistics.median(same) * 1000, statistics.median(moving) * 1000
+        mean, worst = statistics.mean(moving) * 1000, max(moving) * 1000
         cpu[label] = max(a, b)
-        rows.append((label, n_bodies, f"{a:.2f}", f"{b:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
+        rows.append((label, n_bodies, f"{a:.2f}", f"{b:.2f}", f"{mean:.2f} (worst {worst:.1f})",
+                     f"{statistics.median(terms) * 1000:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
     rep.headline["draw_cpu_ms"] = max(cpu.values())
     rep.table("draw_scene(): CPU cost per call",
               f"solar_system (textures off), draw_scene() into a 16 x 16 offscreen, timed until it returns, less the "
-              f"time inside the bodies' batch.draw() calls (llvmpipe does the vertex work there, on the CPU, where a "
-              f"GPU would; the GPU is synchronised outside the timing); median of {calls} calls on one "
-              f"frame (viewport redraws) and of {calls // 4} calls each on a new frame (playback: exact positions and "
-              "per-frame caches recomputed). Goal: at most 1.5 ms per call in every scale.",
-              ["scale", "bodies", "ms, same frame", "ms, new frame each call", "goal"], rows,
-              f"worst {max(cpu.values()):.2f} ms per call; a 60 Hz viewport has 16 ms per frame.")
+              f"time inside the batch.draw() calls of the bodies and of the rings' and the atmosphere's meshes "
+              f"(llvmpipe does the vertex work there, on the CPU, where a GPU would; the GPU is synchronised outside "
+              f"the timing; the terms' share is shown apart); median of {calls} calls on one frame (viewport "
+              f"redraws) and of {frames} calls each on a new frame (playback from the start of a {window}-frame window of "
+              "the per-frame ephemeris, so the mean carries its share of the window's cost and the worst call is "
+              "the window's first). Goal: at most 1.5 ms per call in every scale (medians).",
+              ["scale", "bodies", "ms, same frame", "ms, new frame each call", "new frame: mean ms",
+               "terms' mesh draws (excluded), ms", "goal"], rows,
+              f"worst median {max(cpu.values()):.2f} ms per call; a 60 Hz viewport has 16 ms per frame.")
 
 
 def bench_matrices(rep, quick, plot):

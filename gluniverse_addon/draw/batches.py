@@ -11,6 +11,7 @@ import numpy as np
 
 _batches = {}
 _textures = {}
+_terms = {}
 _dirty = set()
 
 
@@ -56,6 +57,17 @@ def body_batch(shader, me):
         data = {k: v for k, v in {"pos": co, "nor": nor, "uv": uv}.items() if k in wanted}
         cached = _batches[key] = (shape, batch_for_shader(shader, "TRIS", data))
     return cached[1]
+
+
+def term_batch(shader, key, make):
+    """A batch of generated geometry (the rings' annulus, the atmosphere shell) for `shader`, made once
+    per key from make() -> {attribute: array}."""
+    from gpu_extras.batch import batch_for_shader
+    full = (id(shader), key)
+    batch = _terms.get(full)
+    if batch is None:
+        batch = _terms[full] = batch_for_shader(shader, "TRIS", make())
+    return batch
 
 
 def albedo_texture(ob):

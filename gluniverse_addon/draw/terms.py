@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core import atmosphere, bodies, limb, rings
-from . import frame_state
+from . import batches, frame_state
 
 _gpu = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
@@ -85,12 +85,9 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         body = saturn.gl_universe
         s = body.radii[0] / body.true_radii_km[0]
         shader = term_shaders.ring_draw_shader()
-        key = ("ring_batch", round(s, 12))
-        batch = _gpu.get(key)
-        if batch is None:
-            _, _, r_in, r_out = rings.radii_km()
-            batch = _gpu[key] = batch_for_shader(shader, "TRIS", {"pos": term_shaders.annulus_vertices(r_in * s,
-                                                                                                   r_out * s)})
+        _, _, r_in, r_out = rings.radii_km()
+        batch = batches.term_batch(shader, ("rings", round(s, 12)),
+                                   lambda: {"pos": term_shaders.annulus_vertices(r_in * s, r_out * s)})
         mv = view @ _rows(worlds["Saturn"])
         gpu.state.blend_set("ALPHA_PREMULT")
         gpu.state.face_culling_set("NONE")
@@ -107,10 +104,8 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         s = body.radii[0] / body.true_radii_km[0]
         params = _atmosphere_params(earth)
         shader = term_shaders.atmosphere_draw_shader()
-        key = ("shell_batch", round(s, 12))
-        batch = _gpu.get(key)
-        if batch is None:
-            batch = _gpu[key] = batch_for_shader(shader, "TRIS", {"pos": term_shaders.shell_vertices(params["top"] * s)})
+        batch = batches.term_batch(shader, ("shell", round(s, 12)),
+                                   lambda: {"pos": term_shaders.shell_vertices(params["top"] * s)})
         mv = view @ _rows(worlds["Earth"])
         centre = mv[:3, 3]
         samples = RENDER_ATMOSPHERE_SAMPLES if for_render else VIEWPORT_ATMOSPHERE_SAMPLES
