@@ -170,33 +170,3 @@ def test_gl_frames_carry_the_overlays_and_the_catalogue_sky(gpu_ready):
     lum = levels(bare[..., :3].astype(np.float64)).max(axis=-1)
     sky = lum[:, : W // 4]                                    # left of the system: sky only
     assert np.count_nonzero(sky > 100) >= 3 and np.median(sky) < 40     # the Milky Way peaks near 32 levels
-
-
-def test_engine_supersampling_equals_the_average_of_jittered_frames(helio):
-    """render_pixels averages its jittered passes on the GPU (one readback); the result is the plain
-    average of the same passes read back one by one (antialias.render_supersampled)."""
-    import gpu
-    from gluniverse_addon.draw import antialias, engine, frame_state
-    from gluniverse_addon.draw.scene_draw import draw_scene
-    dg = helio.view_layers[0].depsgraph
-    w, h = 160, 90
-    gpu_frame = engine.render_pixels(helio, dg, w, h, samples=4)
-    cam = helio.camera
-    proj = np.array(cam.evaluated_get(dg).calc_matrix_camera(dg, x=w, y=h), dtype=np.float64)
-    view = np.linalg.inv(frame_state.camera_world(helio, dg, helio.frame_current))
-    off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
-
-    def draw_once(jitter):
-        with off.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-            draw_scene(helio, dg, view, antialias.jitter_projection(proj, jitter))
-            buf = fb.read_color(0, 0, w, h, 4, 0, "FLOAT")
-        buf.dimensions = w * h * 4
-        return np.asarray(buf, dtype=np.float32).reshape(h, w, 4)
-    try:
-        cpu_frame = antialias.render_supersampled(draw_once, w, h, 4)
-    finally:
-        off.free()
-    assert np.abs(gpu_frame[..., :3] - engine.render_pixels(helio, dg, w, h, samples=1)[..., :3]).max() > 0.05
-    np.testing.assert_allclose(gpu_frame[..., :3], cpu_frame[..., :3], atol=1e-5)

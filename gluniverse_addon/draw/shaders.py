@@ -94,17 +94,3 @@ def blit_shader():
     info.vertex_source(source("blit_vert.glsl"))
     info.fragment_source(source("blit_frag.glsl"))
     return gpu.shader.create_from_info(info)
-
-
-@cache
-def accumulate_shader():
-    """Adds a weighted same-size texture into the bound framebuffer (with ADDITIVE_PREMULT blending)."""
-    import gpu
-    info = gpu.types.GPUShaderCreateInfo()
-    info.sampler(0, "FLOAT_2D", "pass_frame")
-    info.push_constant("FLOAT", "weight")
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("blit_vert.glsl"))
-    info.fragment_source(source("accumulate_frag.glsl"))
-    return gpu.shader.create_from_info(info)
