@@ -58,9 +58,18 @@ def test_classic_spin_rates(bpy_mod):
 
 
 # Half a pixel at the default camera (40 degree field, 720 px), worked out here from the framing and
-# not read from the scene: compressed, the camera frames 20 sqrt(49) units -> 2 * 140 / 720 * 0.5;
-# true scale, 8 solar radii (5565.6 units of 1000 km) at distance 5565.6 -> 2 * 5565.6 tan(20 deg) / 720 * 0.5.
-HALF_PIXEL = {"compressed": 0.1945, "true": 2.814}
+# not read from the scene: compressed, the camera frames 20 sqrt(49) units -> 2 * 140 / 720 * 0.5 units.
+# True scale: the angle half a pixel subtends, 0.5 * 2 tan(20 deg) / 720 rad, at a body's distance from the
+# camera, which sits 8 radii of the focus from it (at least |p| - 8 R away from a body |p| from the focus).
+HALF_PIXEL_UNITS = 0.1945
+HALF_PIXEL_RAD = 0.5 * 2 * math.tan(math.radians(20.0)) / 720
+
+
+def fcurve_values(ob, frames):
+    """ob's location as its F-curves evaluate at `frames` (fcurve.evaluate: Blender's own evaluation)."""
+    from gluniverse_addon.scene import fcurves
+    curves = [fcurves.fcurve(ob, "location", i) for i in range(3)]
+    return np.array([[fc.evaluate(float(f)) for fc in curves] for f in frames], dtype=np.float64)
 
 
 @pytest.mark.parametrize("scale_mode", ["compressed", "true"])
@@ -71,23 +80,67 @@ def test_solar_system_matches_the_core_within_budget(bpy_mod, scale_mode):
     scene = build_scene("solar_system", scale=scale_mode, frame_end=400, days_per_frame=2.0, textures=False)
     objs = body_objects(scene)
     assert set(objs) == set(bodies.BODY_NAMES) | {"Stars"}
+    cam = 8 * bodies.get("Sun").radius_equatorial_km / 1000.0          # true scale, focus Sun
     for frame in (1, 77.5, 250, 400):
         jd = frame_to_jd(scene, frame)
         sun = world(scene, objs["Sun"], frame)
         for name in ("Mercury", "Earth", "Mars", "Jupiter", "Neptune"):
             p = world(scene, objs[name], frame) - sun
             helio = ephemeris.position(name, jd)
-            cos = p @ helio / np.linalg.norm(p) / np.linalg.norm(helio)
-            angle = math.acos(min(1.0, cos))
-            # the keys may be off by the budget (in scene units) in any direction
-            assert angle <= HALF_PIXEL[scale_mode] / np.linalg.norm(p) + 1e-6, (name, frame)
             if scale_mode == "compressed":
-                expect = scale.heliocentric(helio, "compressed")
-                assert np.linalg.norm(p - expect) <= HALF_PIXEL[scale_mode]
+                cos = p @ helio / np.linalg.norm(p) / np.linalg.norm(helio)
+                # the keys may be off by the budget (in scene units) in any direction
+                assert math.acos(min(1.0, cos)) <= HALF_PIXEL_UNITS / np.linalg.norm(p) + 1e-6, (name, frame)
+                assert np.linalg.norm(p - scale.heliocentric(helio, "compressed")) <= HALF_PIXEL_UNITS
+            else:
+                exact = helio / 1000.0
+                err = np.linalg.norm(p - exact)
+                assert err <= HALF_PIXEL_RAD * (np.linalg.norm(exact) - cam), (name, frame, err)
         moon = world(scene, objs["Moon"], frame) - world(scene, objs["Earth"], frame)
         geo = ephemeris.position("Moon", jd, center="earth")
-        cos = moon @ geo / np.linalg.norm(moon) / np.linalg.norm(geo)
-        assert math.acos(min(1.0, cos)) <= HALF_PIXEL[scale_mode] / np.linalg.norm(moon) + 1e-6
+        if scale_mode == "compressed":
+            cos = moon @ geo / np.linalg.norm(moon) / np.linalg.norm(geo)
+            assert math.acos(min(1.0, cos)) <= HALF_PIXEL_UNITS / np.linalg.norm(moon) + 1e-6
+        else:
+            # the Moon beside the Earth, seen from the camera at least |Earth| - cam - R_earth away
+            earth = ephemeris.position("Earth", jd) / 1000.0
+            far = np.linalg.norm(earth) - cam - bodies.get("Earth").radius_equatorial_km / 1000.0
+            assert np.linalg.norm(moon - geo / 1000.0) <= HALF_PIXEL_RAD * far
+
+
+def test_true_scale_focus_earth_keys_within_each_bodys_angular_budget(bpy_mod):
+    """Every System empty's F-curves, as Blender evaluates them (fcurve.evaluate) at every frame and 300
+    random subframes of a 500-frame true-scale build about the Earth, against the exact float64 offsets.
+
+    Budgets from first principles, per sampled frame: the camera sits 8 Earth radii from the Earth, so a
+    body |p| from the Earth is at least |p| - 8 R from it, and half a pixel there is HALF_PIXEL_RAD x that.
+    The Moon's shadow on the Earth moves by the Moon's error plus the Sun's x |Moon| / |Sun - Moon|, and
+    must stay within half a pixel at the Earth's near side (8 R - R from the camera)."""
+    from gluniverse_addon.core import bodies, ephemeris
+    from gluniverse_addon.scene import build_scene, frame_to_jd
+    from gluniverse_addon.scene.ownership import anchor
+    scene = build_scene("solar_system", scale="true", focus="Earth", frame_end=500, textures=False)
+    r_earth = bodies.get("Earth").radius_equatorial_km / 1000.0
+    cam = 8 * r_earth
+    rng = np.random.default_rng(14)
+    frames = np.concatenate([np.arange(1, 501), rng.uniform(1, 500, 300)])
+    frames = np.float32(frames).astype(np.float64)                   # what Blender's F-curves are asked
+    jd = np.array([frame_to_jd(scene, f) for f in frames])
+    errors, exact = {}, {}
+    for name in bodies.BODY_NAMES:
+        if name == "Moon":
+            exact[name] = ephemeris.position("Moon", jd, center="earth") / 1000.0
+        else:
+            exact[name] = ephemeris.relative_to(name, "Earth", jd) / 1000.0
+        errors[name] = np.linalg.norm(fcurve_values(anchor(scene, name), frames) - exact[name], axis=1)
+    assert errors["Earth"].max() <= HALF_PIXEL_RAD * (cam - r_earth)          # the focus, at rest
+    for name in bodies.BODY_NAMES:
+        if name not in ("Earth", "Moon"):
+            budget = HALF_PIXEL_RAD * (np.linalg.norm(exact[name], axis=1) - cam)
+            assert np.all(errors[name] <= budget), (name, (errors[name] / budget).max())
+    moon_to_sun = np.linalg.norm(exact["Sun"] - exact["Moon"], axis=1)
+    shadow = errors["Moon"] + errors["Sun"] * np.linalg.norm(exact["Moon"], axis=1) / moon_to_sun
+    assert np.all(shadow <= HALF_PIXEL_RAD * (cam - r_earth)), (shadow / (HALF_PIXEL_RAD * (cam - r_earth))).max()
 
 
 def test_spin_period_is_the_sidereal_period(bpy_mod):

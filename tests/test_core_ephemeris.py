@@ -216,3 +216,23 @@ def test_the_moon_at_meeus_example_47a():
     assert abs(np.degrees(lon[0]) % 360 - 133.162655) < 1e-6
     assert abs(np.degrees(lat[0]) + 3.229126) < 1e-6
     assert abs(dist[0] - 368409.7) < 0.05
+
+
+def test_distance_bounds_hold_over_the_whole_model_range():
+    """positions.distance_bounds (the true-scale key budgets' least distances) from the elements alone:
+    every sampled heliocentric distance over 3000 BC - 3000 AD, the fades included, lies inside them, and
+    they are not loose (within 3 % of what the samples reach; the Moon's geocentric 356,000-407,000 km
+    within 1 %)."""
+    from gluniverse_addon.core import bodies, positions
+    lo, hi = ephemeris.TABLE2_RANGE
+    rng = np.random.default_rng(3)
+    jd = np.sort(np.concatenate([rng.uniform(lo, hi, 40_000), _across_the_switches()]))
+    for body in bodies.BODY_NAMES:
+        if body == "Sun":
+            continue
+        r = np.linalg.norm(ephemeris.position(body, jd), axis=1)
+        least, greatest = positions.distance_bounds(body)
+        assert least <= r.min() <= 1.03 * least and r.max() <= greatest <= 1.03 * r.max(), body
+    geo = np.linalg.norm(ephemeris.position("Moon", jd, center="earth"), axis=1)
+    near, far = positions.MOON_DISTANCE_KM
+    assert near <= geo.min() <= 1.01 * near and geo.max() <= far <= 1.01 * geo.max()

@@ -6,11 +6,16 @@ Blender's float32 transforms would step by 512 km at 30 AU.
 from __future__ import annotations
 
 import math
+from functools import cache
 
 import numpy as np
 
 from . import bodies, ephemeris, scale
-from .constants import J2000
+from .constants import AU_KM, J2000
+
+# The Moon's geocentric distance never leaves 356,000 - 407,000 km (Meeus, Astronomical Algorithms
+# ch. 50: extreme perigee 356,375 km and apogee 406,720 km over 1500-2500).
+MOON_DISTANCE_KM = (356_000.0, 407_000.0)
 
 
 def local_offsets(name, jd, scale_mode, focus="Sun"):
@@ -59,3 +64,46 @@ def period_days(name):
         return 27.321661
     orbit = bodies.get(name).orbit
     return 36525.0 * 360.0 / orbit["t1_rates"][3]
+
+
+
+def _ellipse_bounds(name):
+    """(least a (1 - e), greatest a (1 + e), greatest a) in km of both JPL tables' elements with their
+    rates over the model's range, at every tenth of a century (each is a quadratic in time)."""
+    orbit = bodies.get(name).orbit
+    lo, hi = ((r - J2000) / 36525.0 for r in ephemeris.TABLE2_RANGE)
+    t = np.linspace(lo, hi, 601)
+    q, big_q, a_max = np.inf, 0.0, 0.0
+    for table in ("t1", "t2"):
+        el, rt = np.asarray(orbit[table]), np.asarray(orbit[f"{table}_rates"])
+        a = (el[0] + rt[0] * t) * AU_KM
+        e = el[1] + rt[1] * t
+        q, big_q, a_max = min(q, float(np.min(a * (1 - e)))), max(big_q, float(np.max(a * (1 + e)))), max(
+            a_max, float(np.max(a)))
+    return q, big_q, a_max
+
+
+@cache
+def distance_bounds(name):
+    """(least, greatest) heliocentric distance in km that ephemeris.position(name, ..., model="auto") can
+    give anywhere in its range (3000 BC - 3000 AD), from the orbital elements rather than from dates.
+
+    The ellipses' a (1 - e) and a (1 + e) (_ellipse_bounds), widened by what the model adds to them: the
+    Sun's offset from the barycentre (at most sum a (1 + e) / mass ratio over the giant planets, 0.011 AU)
+    for the orbits about the barycentre, the Earth's offset from the Earth-Moon barycentre (the Moon's
+    greatest distance / (1 + EMRAT)), and 0.1 % of a for the fade between the tables (a mix of two points
+    at least q from the Sun lies within their separation^2 / 8q of that: some 20,000 km at most).  The Moon:
+    the Earth's bounds widened by its greatest geocentric distance; the Sun: (0, 0)."""
+    if name == "Sun":
+        return 0.0, 0.0
+    if name == "Moon":
+        lo, hi = distance_bounds("Earth")
+        return max(0.0, lo - MOON_DISTANCE_KM[1]), hi + MOON_DISTANCE_KM[1]
+    orbit = bodies.get(name).orbit
+    q, big_q, a_max = _ellipse_bounds(name)
+    widen = 1e-3 * a_max
+    if orbit["frame"] == "barycentric":
+        widen += sum(_ellipse_bounds(n)[1] / ratio for n, ratio in ephemeris._SUN_MASS_RATIO.items())
+    if orbit["barycentre"]:
+        widen += MOON_DISTANCE_KM[1] / (1.0 + bodies.EARTH_MOON_MASS_RATIO)
+    return max(0.0, q - widen), big_q + widen
