@@ -373,13 +373,13 @@ def _keys_true_scale(rep, quick):
     from gluniverse_addon.scene import paths
     from gluniverse_addon.scene.options import validate
     o = validate("solar_system", dict(scale="true", focus="Earth", textures=False))
-    budget = o["key_budget"]
+    budgets = paths.budgets(o)
     f0, f1, anchor = float(o["frame_start"]), float(o["frame_end"]), float(o["epoch_frame"])
     rows, tl, th, nl, nh, el, eh = [], 0.0, 0.0, 0, 0, 0.0, 0.0
     for name in bodies.BODY_NAMES:
         if name == "Earth" or not paths.moving(o, name):
             continue                                  # the focus: at rest
-        traj, period = paths.trajectory(o, name), paths.period_frames(o, name)
+        traj, period, budget = paths.trajectory(o, name), paths.period_frames(o, name), budgets[name]
         t = time.perf_counter()
         lin = keyframes.plan(traj, f0, f1, budget)
         tl += time.perf_counter() - t
@@ -388,19 +388,23 @@ def _keys_true_scale(rep, quick):
         th += time.perf_counter() - t
         nl, nh = nl + lin.values.size, nh + her.values_count
         el, eh = max(el, lin.max_error / budget), max(eh, her.max_error / budget)
-    rows.append(("LINEAR (previous planner)", f"{tl:.2f}", f"{nl:,}", f"{el:.1f}"))
-    rows.append(("Hermite, anchored grid", f"{th:.2f}", f"{nh:,}", f"{eh:.1f}"))
+    rows.append(("LINEAR (previous planner)", f"{tl:.2f}", f"{nl:,}", f"{el:.2f}"))
+    rows.append(("Hermite, anchored grid", f"{th:.2f}", f"{nh:,}", f"{eh:.2f}"))
+    far = min(budgets[n] for n in ("Jupiter", "Saturn", "Uranus", "Neptune", "Pluto"))
     rep.table("Keyframes: true scale, focus Earth, default frames",
-              f"Frames {f0:g}-{f1:g}, the builder's budget {budget:.3g} scene units (26 km at the default camera "
-              "next to the Earth). Far bodies sit where float32 spacing exceeds that budget (0.5 units = 500 km "
-              "at 30 AU), so both planners stop at the float32 floor and report it (error / budget > 1): LINEAR "
-              "keeps adding keys until they stop helping (about 1 ulp), Hermite aims at 8 half-ulps of the values "
-              "by design (4 ulps, 2 units at 30 AU) since more keys cannot buy accuracy that float32 positions can "
-              "show. The draw routine uses exact float64 positions in true scale anyway.",
+              f"Frames {f0:g}-{f1:g}, each body with the builder's budget (scene/paths.py budgets): what 0.5 px "
+              f"subtends at the least distance the body can come to the default camera, {far:.0f} units and more "
+              f"for Jupiter to Pluto, {budgets['Venus']:.1f} for Venus; the Moon {budgets['Moon']:.3g} and the Sun "
+              f"{budgets['Sun']:.3g} (their errors move the Moon's shadow on the Earth, held to the half pixel at "
+              f"the Earth's near side). The camera's half pixel for every body ({o['key_budget']:.3g} units, "
+              "26 km) lay below what float32 holds beyond about 0.3 AU and sent the far bodies' keys to the "
+              "float32 floor. Worst error / budget over the bodies' checked frames.",
               ["planner", "planning seconds (10 bodies)", "key values", "worst error / budget"], rows,
-              f"Hermite keys: {nl / max(nh, 1):.0f}x fewer key values and {tl / max(th, 1e-9):.0f}x less planning "
-              "time at the float32 floor; a budget that grows with the body's distance from the camera (an angular "
-              "budget) would take the far bodies off the floor altogether.")
+              f"Hermite keys: {nl / max(nh, 1):.0f}x fewer key values than LINEAR keys for the same budgets, at "
+              + (f"{tl / max(th, 1e-9):.1f}x less planning time" if th < tl else
+                 f"{th / max(tl, 1e-9):.1f}x the planning time (the step search on the canonical window costs more "
+                 "than LINEAR keys where budgets are this loose)")
+              + ("; every body within its budget." if eh <= 1 else f"; worst error {eh:.2f} x its budget."))
 
 
 def _read_back(scene):
