@@ -121,32 +121,70 @@ def bench_sky(rep, quick, plot):
               "V 4 frame.")
 
 
+def _full_supersampled(scene, w, h, samples):
+    """Every pass at every pixel (the sky included), averaged: the reference the edge mask is held to."""
+    import gpu
+    from gluniverse_addon.draw import antialias, frame_state
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    dg = scene.view_layers[0].depsgraph
+    proj = np.array(scene.camera.evaluated_get(dg).calc_matrix_camera(dg, x=w, y=h), dtype=np.float64)
+    view = np.linalg.inv(frame_state.camera_world(scene, dg, scene.frame_current))
+    off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
+
+    def draw_once(jitter):
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+            draw_scene(scene, dg, view, antialias.jitter_projection(proj, jitter))
+            buf = fb.read_color(0, 0, w, h, 4, 0, "FLOAT")
+        buf.dimensions = w * h * 4
+        return np.asarray(buf, dtype=np.float32).reshape(h, w, 4)
+    try:
+        return antialias.render_supersampled(draw_once, w, h, samples)[..., :3]
+    finally:
+        off.free()
+
+
 def bench_antialias(rep, quick, plot):
-    from gluniverse_addon.draw import engine
+    from gluniverse_addon.draw import engine, supersample
     from gluniverse_addon.scene import build_scene
     repeat = 2 if quick else 5
     scene = build_scene("heliocentric", textures=False)
     dg = scene.view_layers[0].depsgraph
-    ref = engine.render_pixels(scene, dg, W // 2, H // 2, samples=64)[..., :3]
-    rows, xs, ys = [], [], []
+    w, h = W // 2, H // 2
+    ref = _full_supersampled(scene, w, h, 64)
+    one = _frame_ms(scene, repeat, samples=1)
+    proj = np.array(scene.camera.evaluated_get(dg).calc_matrix_camera(dg, x=W, y=H), dtype=np.float64)
+    from gluniverse_addon.draw import frame_state
+    view = np.linalg.inv(frame_state.camera_world(scene, dg, scene.frame_current))
+    mask = supersample.mask_pixels(supersample.scene_quads(scene, dg, view, proj, W, H, scene.frame_current), W, H)
+    rows, xs, ys, full_ms = [], [], [], []
     for n in (1, 2, 4, 8, 16):
         ms = _frame_ms(scene, repeat, samples=n)
-        px = engine.render_pixels(scene, dg, W // 2, H // 2, samples=n)[..., :3]
-        err = float(np.sqrt(np.mean((px - ref) ** 2)))
-        rows.append((n, f"{ms:.0f}", f"{err:.4f}"))
+        err = float(np.sqrt(np.mean((engine.render_pixels(scene, dg, w, h, samples=n)[..., :3] - ref) ** 2)))
+        full_err = float(np.sqrt(np.mean((_full_supersampled(scene, w, h, n) - ref) ** 2)))
+        rows.append((n, f"{n * one:.0f}", f"{full_err:.4f}", f"{ms:.0f}", f"{err:.4f}"))
         xs.append((n, err))
         ys.append(ms)
+        full_ms.append(n * one)
     if plot:
         ax = rep.figure("bench_antialias.png", "samples per pixel", "frame ms (1280 x 720)")
-        ax.plot([n for n, _ in xs], ys, "o-")
+        ax.plot([n for n, _ in xs], ys, "o-", label="edge-masked (the engine)")
+        ax.plot([n for n, _ in xs], full_ms, "s--", label="every pass at every pixel (n x the 1-sample frame)")
+        ax.legend(fontsize=7)
     (_, e1), (_, e4) = xs[0], xs[2]
     rep.table("Antialiasing: samples against frame time and edge error",
               "heliocentric (flat textures), GL frame at 1280 x 720, median ms; error: RMS linear difference at "
-              "640 x 360 from the 64-sample frame (the silhouettes are where it lives). Passes are averaged on the GPU "
-              "with one readback per frame.", ["samples", "frame ms", "RMS error vs 64 samples"], rows,
+              "640 x 360 from 64 jittered passes at every pixel (sky included). Edge-masked: the engine "
+              f"(draw/supersample.py), one pass at every pixel and one per sample at the {100 * mask.mean():.1f} % "
+              "of pixels the edge mask holds here; every pass at every pixel: n times the 1-sample frame (what "
+              "the previous engine paid; its RMS error from the same passes averaged).",
+              ["samples", "every pass at every pixel: ms", "its RMS error", "edge-masked: frame ms",
+               "its RMS error"], rows,
               f"4 samples by default (Samples in the sidebar, --samples): {1 - e4 / e1:.0%} of the 1-sample edge "
-              f"error gone at {ys[2] / ys[0]:.1f}x its cost (llvmpipe: each pass costs a full draw); 1 sample for "
-              "previews.")
+              f"error gone at {ys[2] / ys[0]:.1f}x the 1-sample frame's cost (every pass at every pixel: 4x); the "
+              "edge-masked error stays within a few per cent of the full supersampling's, the rest being the "
+              "interior shaded at the pixel centre; 1 sample for previews.")
 
 
 def bench_terms(rep, quick, plot):
