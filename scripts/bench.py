@@ -674,6 +674,20 @@ def _gl_steps(scene, w, h, repeat):
     return med(cpu), med(draw), med(read), med(conv), px
 
 
+def _edge_passes(scene, w, h, repeat):
+    """(seconds per edge pass, share of pixels in the edge mask) of the GL frame at the default samples."""
+    from gluniverse_addon.draw import engine, supersample
+    dg = scene.view_layers[0].depsgraph
+    n = scene.gl_universe.aa_samples
+    engine.render_pixels(scene, dg, w, h, samples=n)
+    t1 = median_time(lambda: engine.render_pixels(scene, dg, w, h, samples=1), repeat)
+    tn = median_time(lambda: engine.render_pixels(scene, dg, w, h, samples=n), repeat)
+    frame = scene.frame_current
+    view, proj = _camera(scene, dg, w, h, frame)
+    mask = supersample.mask_pixels(supersample.scene_quads(scene, dg, view, proj, w, h, frame), w, h)
+    return max(tn - t1, 0.0) / n, float(mask.mean())
+
+
 def bench_engine(rep, quick, plot):
     import bpy
     from gluniverse_addon import registration
@@ -689,6 +703,7 @@ def bench_engine(rep, quick, plot):
     eevee = "BLENDER_EEVEE_NEXT" if "BLENDER_EEVEE_NEXT" in bpy.types.RenderSettings.bl_rna.properties[
         "engine"].enum_items.keys() else "BLENDER_EEVEE"
     t_cpu, t_draw, t_read, t_conv, px = _gl_steps(scene, w, h, repeat)
+    t_edge, mask_share = _edge_passes(scene, w, h, repeat)
     # Result write, both ways, inside a real RenderEngine.render() of the same size.
     cls = _result_engine()
     bpy.utils.register_class(cls)
@@ -736,7 +751,8 @@ def bench_engine(rep, quick, plot):
     labels = [c[0] for c in configs]
     gl, gl1, wb, wb1, ee = (whole[k] for k in labels)
     ms = lambda t: f"{t * 1000:.1f}"      # noqa: E731
-    rows = [(labels[0], f"{ms(t_draw)} per pass, {gl_default} passes", f"{ms(t_read + t_conv)} per pass",
+    rows = [(labels[0], f"{ms(t_draw)} + {gl_default} edge passes of {ms(t_edge)} ({100 * mask_share:.1f} % of "
+             "the pixels)", f"{ms(t_read + t_conv)}",
              f"{ms(t_fe)} (rect = ndarray: {ms(t_as)})", ms(save[labels[0]]), ms(gl), "1.00"),
             (labels[1], f"{ms(t_draw)} (CPU {ms(t_cpu)})", ms(t_read + t_conv), ms(t_fe), ms(save[labels[1]]), ms(gl1),
              f"{gl1 / gl:.2f}")]
@@ -748,8 +764,10 @@ def bench_engine(rep, quick, plot):
                         gl1_vs_workbench1=r_wb1, gl1_vs_eevee=r_ee1, gl_samples=gl_default)
     verdict = lambda r, goal: "met" if r >= goal else "not met"     # noqa: E731
     rep.table(f"Render engines: where a frame's time goes ({w} x {h})",
-              f"heliocentric scene; ms, medians. GL_UNIVERSE parts measured apart, per antialiasing pass: draw = "
-              "draw_scene() into an RGBA32F offscreen until the GPU is done (CPU = until draw_scene returns); "
+              f"heliocentric scene; ms, medians. GL_UNIVERSE parts measured apart: draw = draw_scene() into an "
+              "RGBA32F offscreen until the GPU is done (CPU = until draw_scene returns), and with antialiasing "
+              "one edge pass per sample (draw/supersample.py: (render_pixels at n samples - at 1 sample) / n, "
+              "mask, resolve and the first pass's split from the sky included) at the pixels the edge mask holds; "
               f"readback = read_color FLOAT + ndarray ({ms(t_read)} + {ms(t_conv)}); result write = the pixels into "
               "the render result inside a RenderEngine.render() with rect.foreach_set (the engine's way) against "
               "assigning an ndarray to rect; file write = Render Result save_render as PNG. Whole = "
