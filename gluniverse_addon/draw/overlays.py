@@ -32,12 +32,19 @@ def settings(scene):
 
 
 def body_colour(name):
-    """The body's flat colour from bodies.toml, lifted towards white so it reads on black."""
-    try:
-        c = np.asarray(core_bodies.get(name).flat_color, dtype=np.float64)
-    except (KeyError, ValueError):
-        c = np.ones(3)
-    return 0.35 + 0.65 * c / max(c.max(), 1e-6)
+    """The body's flat colour from bodies.toml, lifted towards white so it reads on black (read-only)."""
+    out = _colours.get(name)
+    if out is None:
+        try:
+            c = np.asarray(core_bodies.get(name).flat_color, dtype=np.float64)
+        except (KeyError, ValueError):
+            c = np.ones(3)
+        out = _colours[name] = 0.35 + 0.65 * c / max(c.max(), 1e-6)
+        out.setflags(write=False)
+    return out
+
+
+_colours = {}
 
 
 # ----------------------------------------------------------------------------- geometry (NumPy)
@@ -116,29 +123,53 @@ def disc_geometry(centre_ndc, radius_px, colour, size):
     return pos, color, shape
 
 
+def discs_geometry(centres_ndc, radius_px, colours, size):
+    """disc_geometry of k discs at once, concatenated in order: centres (k, 3), colours (k, 3)."""
+    w, h = size
+    c = np.asarray(centres_ndc, dtype=np.float64).reshape(-1, 3)
+    k = len(c)
+    ext = radius_px + 1.0
+    offs = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], dtype=np.float64) * ext
+    pos = np.empty((k, 6, 3))
+    pos[..., 0] = c[:, :1] + offs[:, 0] * 2.0 / w
+    pos[..., 1] = c[:, 1:2] + offs[:, 1] * 2.0 / h
+    pos[..., 2] = c[:, 2:]
+    shape = np.empty((k, 6, 3))
+    shape[..., :2] = offs
+    shape[..., 2] = radius_px
+    color = np.ones((k, 6, 4))
+    color[..., :3] = np.asarray(colours, dtype=np.float64).reshape(-1, 3)[:, None, :]
+    return pos.reshape(-1, 3), color.reshape(-1, 4), shape.reshape(-1, 3)
+
+
 def project_bodies(positions, radii, view, projection, size):
     """{name: (x_px, y_px from the top, radius_px, eye distance, ndc_z of the near point)} for the
-    bodies in front of the eye; radius_px is the disc's apparent radius (perspective)."""
+    bodies in front of the eye; radius_px is the disc's apparent radius (perspective).  One NumPy
+    pass over all bodies."""
     w, h = size
+    names = list(positions)
+    if not names:
+        return {}
     view = np.asarray(view, dtype=np.float64)
     proj = np.asarray(projection, dtype=np.float64)
-    out = {}
-    for name, p in positions.items():
-        eye = view[:3, :3] @ np.asarray(p, dtype=np.float64) + view[:3, 3]
-        dist = float(np.linalg.norm(eye))
-        r = float(radii.get(name, 0.0))
-        if eye[2] >= 0 or dist <= r:
-            continue
-        c = proj @ np.append(eye, 1.0)
-        x, y = (c[0] / c[3] + 1) / 2 * w, (1 - c[1] / c[3]) / 2 * h
+    p = np.array([np.asarray(positions[n], dtype=np.float64) for n in names]).reshape(-1, 3)
+    r = np.array([float(radii.get(n, 0.0)) for n in names])
+    eye = p @ view[:3, :3].T + view[:3, 3]
+    dist = np.sqrt(np.einsum("ij,ij->i", eye, eye))
+    front = (eye[:, 2] < 0) & (dist > r)
+    ones = np.ones((len(names), 1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c = np.concatenate([eye, ones], axis=1) @ proj.T
+        x, y = (c[:, 0] / c[:, 3] + 1) / 2 * w, (1 - c[:, 1] / c[:, 3]) / 2 * h
         if proj[3, 3] == 0:      # perspective: the sphere's angular radius on the image plane
-            rad = math.tan(math.asin(min(1.0, r / dist))) * proj[1, 1] * h / 2
+            rad = np.tan(np.arcsin(np.minimum(1.0, r / dist))) * proj[1, 1] * h / 2
         else:
             rad = r * proj[1, 1] * h / 2
-        near = eye * (1.0 - min(1.0, 1.01 * r / dist))                  # the sphere's nearest point
-        cn = proj @ np.append(near, 1.0)
-        out[name] = (x, y, rad, dist, float(np.clip(cn[2] / cn[3], -1.0, 1.0)))
-    return out
+        near = eye * (1.0 - np.minimum(1.0, 1.01 * r / dist))[:, None]      # the sphere's nearest point
+        cn = np.concatenate([near, ones], axis=1) @ proj.T
+        z = np.clip(cn[:, 2] / cn[:, 3], -1.0, 1.0)
+    rows = np.stack([x, y, rad, dist, z], axis=1)[front].tolist()
+    return {n: tuple(row) for n, row in zip([n for n, f in zip(names, front) if f], rows)}
 
 
 def label_layout(projected, text_size, size, *, marker_radius=MARKER_RADIUS_PX):
@@ -243,15 +274,74 @@ _paths = orbits.PathCache()
 _font = {"id": 0}
 
 
+_widths = {}
+
+
 def text_size_fn(font_px):
+    """name -> (width, height) px of a label at font_px (blf measures each text once per font and size)."""
     import blf
     fid = _font["id"]
 
     def measure(name):
-        blf.size(fid, font_px)
-        tw, _ = blf.dimensions(fid, name)
+        key = (fid, font_px, name)
+        tw = _widths.get(key)
+        if tw is None:
+            blf.size(fid, font_px)
+            tw = _widths[key] = blf.dimensions(fid, name)[0]
         return tw, font_px
     return measure
+
+
+def _paths_key(scene):
+    """What _orbit_paths reads of the scene besides the positions."""
+    g = getattr(scene, "gl_universe", None)
+    return (getattr(g, "build_id", None), getattr(g, "preset", None), getattr(g, "scale", None),
+            getattr(g, "focus", None), scene.frame_current + scene.frame_subframe, scene.frame_start,
+            scene.frame_end)
+
+
+_geometry = {}
+_GEOMETRY_ENTRIES = 8
+
+
+def _overlay_geometry(scene, s, positions, radii, view, proj, size):
+    """(projected bodies, batch of the lines and markers or None, label boxes or None), cached by
+    everything they are made of: the settings, the matrices, the size, the bodies' positions and
+    radii, and for orbits the build, frame and timeline the paths come from."""
+    from gpu_extras.batch import batch_for_shader
+    from .overlay_shaders import line_shader
+    key = (s["orbits"], s["labels"], s["markers"], size, view.tobytes(), proj.tobytes(),
+           tuple((n, p.tobytes(), radii.get(n)) for n, p in positions.items()),
+           _paths_key(scene) if s["orbits"] else None)
+    hit = _geometry.get(key)
+    if hit is not None:
+        return hit
+    w, h = size
+    projected = project_bodies(positions, radii, view, proj, size)
+    parts = []
+    if s["orbits"]:
+        for name, (age, pts) in _orbit_paths(scene, positions).items():
+            alpha = LINE_ALPHA * (1.0 - LINE_FADE * age)
+            parts.append(line_geometry(pts, alpha, body_colour(name), view, proj, size))
+    if s["markers"]:
+        small = [(name, v) for name, v in projected.items() if v[2] < MARKER_RADIUS_PX]
+        if small:
+            centres = np.array([(x, y, z) for _, (x, y, _, _, z) in small], dtype=np.float64)
+            centres[:, 0] = 2 * centres[:, 0] / w - 1
+            centres[:, 1] = 1 - 2 * centres[:, 1] / h
+            parts.append(discs_geometry(centres, MARKER_RADIUS_PX, [body_colour(n) for n, _ in small], size))
+    parts = [p for p in parts if len(p[0])]
+    batch = None
+    if parts:
+        data = {"pos": np.concatenate([p[0] for p in parts]).astype(np.float32),
+                "color": np.concatenate([p[1] for p in parts]).astype(np.float32),
+                "shape": np.concatenate([p[2] for p in parts]).astype(np.float32)}
+        batch = batch_for_shader(line_shader(), "TRIS", data)
+    layout = label_layout(projected, text_size_fn(font_px(size)), size) if s["labels"] else None
+    if len(_geometry) >= _GEOMETRY_ENTRIES:
+        _geometry.clear()
+    hit = _geometry[key] = (projected, batch, layout)
+    return hit
 
 
 def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_render):
@@ -260,10 +350,10 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
     positions: {body name: float64 (3,) world position at this frame}; view, projection:
     float64 4x4; size: (width, height) px.  Uses the bound depth buffer (bodies hide lines and
     markers) without writing it; restores Blender's GPU state.  `for_render` picks the frame's
-    visibility (hide_render) over the viewport's.
+    visibility (hide_render) over the viewport's.  The geometry and the label layout are made once
+    for the same inputs (redraws of a frame reuse them).
     """
     import gpu
-    from gpu_extras.batch import batch_for_shader
     from .overlay_shaders import line_shader
     w, h = int(size[0]), int(size[1])
     if w < 1 or h < 1:
@@ -276,35 +366,20 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
     hidden = _hidden(scene, for_render)
     positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars" and n not in hidden}
     radii = body_radii(scene)
-    projected = project_bodies(positions, radii, view, proj, (w, h))
-    parts = []
-    if s["orbits"]:
-        for name, (age, pts) in _orbit_paths(scene, positions).items():
-            alpha = LINE_ALPHA * (1.0 - LINE_FADE * age)
-            parts.append(line_geometry(pts, alpha, body_colour(name), view, proj, (w, h)))
-    if s["markers"]:
-        for name, (x, y, rad, _, z) in projected.items():
-            if rad < MARKER_RADIUS_PX:
-                ndc = (2 * x / w - 1, 1 - 2 * y / h, z)
-                parts.append(disc_geometry(ndc, MARKER_RADIUS_PX, body_colour(name), (w, h)))
+    _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
         gpu.state.depth_mask_set(False)
         gpu.state.blend_set("ALPHA")
-        parts = [p for p in parts if len(p[0])]
-        if parts:
+        if batch is not None:
             gpu.state.depth_test_set("LESS_EQUAL")
             shader = line_shader()
-            data = {"pos": np.concatenate([p[0] for p in parts]).astype(np.float32),
-                    "color": np.concatenate([p[1] for p in parts]).astype(np.float32),
-                    "shape": np.concatenate([p[2] for p in parts]).astype(np.float32)}
-            batch = batch_for_shader(shader, "TRIS", data)
             shader.bind()
             shader.uniform_float("target", (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0))
             batch.draw(shader)
-        if s["labels"]:
+        if layout is not None:
             gpu.state.depth_test_set("NONE")
-            _draw_labels(projected, (w, h))
+            _draw_labels(layout, (w, h))
     finally:
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
@@ -316,14 +391,14 @@ def font_px(size):
     return max(10, round(size[1] / 60))
 
 
-def _draw_labels(projected, size):
+def _draw_labels(layout, size):
+    """Draw label_layout()'s boxes with blf."""
     import blf
     import gpu
     from mathutils import Matrix
     w, h = size
     px = font_px(size)
     fid = _font["id"]
-    layout = label_layout(projected, text_size_fn(px), size)
     with gpu.matrix.push_pop(), gpu.matrix.push_pop_projection():
         gpu.matrix.load_identity()
         gpu.matrix.load_projection_matrix(Matrix(((2 / w, 0, 0, -1), (0, 2 / h, 0, -1), (0, 0, -1, 0),
