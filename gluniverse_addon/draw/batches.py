@@ -11,6 +11,7 @@ import numpy as np
 
 _batches = {}
 _textures = {}
+_flat = {}                 # flat colour as stored -> its texture in _textures (rounded to 6 digits)
 _terms = {}
 _dirty = set()
 
@@ -18,6 +19,7 @@ _dirty = set()
 def invalidate():
     _batches.clear()
     _textures.clear()
+    _flat.clear()
     _dirty.clear()
 
 
@@ -73,15 +75,20 @@ def term_batch(shader, key, make):
 def albedo_texture(ob):
     """The object's texture image, or a 1 x 1 texture of its flat colour."""
     import gpu
-    image = ob.gl_universe.image
+    g = ob.gl_universe
+    image = g.image
     if image is not None:
         return gpu.texture.from_image(image)
-    colour = tuple(round(float(c), 6) for c in ob.gl_universe.flat_color)
-    tex = _textures.get(colour)
+    raw = tuple(g.flat_color)
+    tex = _flat.get(raw)
     if tex is None:
-        data = np.array([*colour, 1.0], dtype=np.float32)
-        buf = gpu.types.Buffer("FLOAT", 4, data)
-        tex = _textures[colour] = gpu.types.GPUTexture((1, 1), format="RGBA32F", data=buf)
+        colour = tuple(round(float(c), 6) for c in raw)
+        tex = _textures.get(colour)
+        if tex is None:
+            data = np.array([*colour, 1.0], dtype=np.float32)
+            buf = gpu.types.Buffer("FLOAT", 4, data)
+            tex = _textures[colour] = gpu.types.GPUTexture((1, 1), format="RGBA32F", data=buf)
+        _flat[raw] = tex
     return tex
 
 

@@ -7,6 +7,8 @@ model-view 3x3, which keeps oblate bodies right.
 """
 from __future__ import annotations
 
+import struct
+
 import numpy as np
 
 from ..core import lighting as params
@@ -36,32 +38,67 @@ def _transform_block(model_view, projection_bytes, encode_srgb, true_scale):
             + true_scale)
 
 
+_VEC4 = struct.Struct("=4f")
+_MATERIAL = struct.Struct("=16f")
+
+
 def _true_scale(ob):
     g = ob.gl_universe
-    return np.array([*(t / r for t, r in zip(g.true_radii_km, g.radii)), 0.0], dtype=np.float32).tobytes()
+    t, r = g.true_radii_km, g.radii
+    return _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0)
 
 
 def _material_block(ob):
     g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
-    values = (*g.emissive, 0.0, *g.ambient, 0.0, *g.diffuse, 0.0, *g.specular, g.shininess)
-    return np.array(values, dtype=np.float32).tobytes()
+    return _MATERIAL.pack(*g.emissive, 0.0, *g.ambient, 0.0, *g.diffuse, 0.0, *g.specular, g.shininess)
 
 
 class _Ubos:
-    """Uniform buffers reused across draws (update() instead of re-creating)."""
+    """Uniform buffers reused across draws: update() instead of re-creating, and no update at all
+    when a buffer would get the bytes it holds (the same bytes, or the same array object: the draw
+    routine never changes an array it has handed over)."""
     def __init__(self):
         import gpu
         self.gpu = gpu
         self.cache = {}
 
     def get(self, key, data):
-        ubo = self.cache.get(key)
-        data = data if isinstance(data, bytes) else data.tobytes()
-        if ubo is None:
-            ubo = self.cache[key] = self.gpu.types.GPUUniformBuf(data)
+        hit = self.cache.get(key)
+        if hit is not None and hit[1] is data:
+            return hit[0]
+        raw = data if isinstance(data, bytes) else data.tobytes()
+        if hit is None:
+            ubo = self.gpu.types.GPUUniformBuf(raw)
         else:
-            ubo.update(data)
+            ubo = hit[0]
+            if hit[2] != raw:
+                ubo.update(raw)
+        self.cache[key] = (ubo, data, raw)
         return ubo
+
+
+_light = {}
+
+
+def _light_block(scene, sun_view):
+    """pack_light(light_dict(scene, sun_view), ...) with the validation and packing of what is not the
+    Sun's place done once per set of values (the scene's light settings)."""
+    g = scene.gl_universe
+    key = (tuple(g.light_ambient), tuple(g.light_color), g.kc, g.kl, g.kq, tuple(g.global_ambient),
+           g.shading_model)
+    template = _light.get(key)
+    if template is None:
+        if len(_light) > 8:
+            _light.clear()
+        light = {"position": np.zeros(3), "ambient": key[0], "color": key[1], "kc": key[2], "kl": key[3],
+                 "kq": key[4], "directional": False}
+        template = _light[key] = params.pack_light(light, key[5], key[6], np.zeros(3))
+    p = np.asarray(sun_view, dtype=np.float64)
+    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        raise ValueError("light.position: every component must be finite")
+    block = template.copy()
+    block[:3] = p                          # pack_light: the position less the eye (the origin)
+    return block.tobytes()
 
 
 _ubos = None
@@ -98,9 +135,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
     sun_view = M.transform_point(view, sun_world)
     g = scene.gl_universe
-    light_block = params.pack_light(light_dict(scene, sun_view), tuple(g.global_ambient), g.shading_model,
-                                    np.zeros(3))
-    light_ubo = _ubos.get("light", light_block)
+    light_ubo = _ubos.get("light", _light_block(scene, sun_view))
 
     size = tuple(gpu.state.viewport_get()[2:])
     view_rows = np.asarray(view_matrix, dtype=np.float64)
