@@ -67,6 +67,26 @@ def check(params):
     return out
 
 
+_valid = {}
+
+
+def _checked(params):
+    """check(params), remembered for the same values (the draw routine packs the same medium every frame);
+    the dict it returns is shared: read it, do not change it."""
+    try:
+        key = tuple(sorted((k, tuple(v) if isinstance(v, (list, tuple, np.ndarray)) else v)
+                           for k, v in params.items()))
+        hash(key)
+    except (AttributeError, TypeError):
+        return check(params)
+    hit = _valid.get(key)
+    if hit is None:
+        if len(_valid) > 16:
+            _valid.clear()
+        hit = _valid[key] = check(params)
+    return hit
+
+
 LUT_SIZE = (256, 128)         # (v, x_r) texels: twice the rows of the 256 x 64 transmittance LUT of Hillaire 2020 ports
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
 
@@ -137,7 +157,7 @@ def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE, eye_km=(
     scale: shading-space units per km (origins passed to the shader are in km after dividing by it);
     lut_size: (x_mu, x_r) texels of the table from transmittance_lut(); eye_km: the eye relative to
     the planet's centre in km, in the shading space's axes (subtracted in float64 by the caller)."""
-    p = check(params)
+    p = _checked(params)
     if not (isinstance(samples, (int, np.integer)) and 1 <= samples <= MAX_SAMPLES):
         raise ValueError(f"samples: must be an integer in [1, {MAX_SAMPLES}], got {samples!r}")
     if not (np.isfinite(scale) and scale > 0):

@@ -39,6 +39,17 @@ def factor(mu):
     return ratio(mu) / disc_mean()[None, :]
 
 
+def _normalised_rows():
+    """a_k / disc mean, (6, 3): the block's first six rows, computed once (COEFFICIENTS is a constant)."""
+    rows = _rows.get("a")
+    if rows is None:
+        rows = _rows["a"] = (COEFFICIENTS / disc_mean()[:, None]).T
+    return rows
+
+
+_rows = {}
+
+
 def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0, -1.0)):
     """The GluLimb uniform block (shaders/limb.glsl), float32 (8, 4): a_k / disc mean per channel,
     then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0), then
@@ -55,7 +66,7 @@ def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0,
     if c.shape != (3,) or not np.all(np.isfinite(c)) or not np.any(c):
         raise ValueError(f"centre: expected 3 finite numbers, not all 0, got {centre!r}")
     block = np.zeros((8, 4), dtype=np.float32)
-    block[:6, :3] = (COEFFICIENTS / disc_mean()[:, None]).T
+    block[:6, :3] = _normalised_rows()
     block[6, :3] = (sun_radius_rad, glare_strength, glare_extent)
     block[7, :3] = c
     return block

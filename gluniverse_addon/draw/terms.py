@@ -48,27 +48,60 @@ def _rows(m):
     return np.array(m, dtype=np.float64).reshape(4, 4)
 
 
+def _raw(m):
+    """The bytes of a matrix of either draw.matrices backend (or any NumPy array): a cheap cache key."""
+    return m.tobytes() if isinstance(m, np.ndarray) else bytes(m)
+
+
+def _raw_translation(m):
+    """The bytes of a matrix's translation column (either backend: pyglm's m[3] is the fourth column)."""
+    return m[:3, 3].tobytes() if isinstance(m, np.ndarray) else bytes(m[3])
+
+
+_memo = {}
+
+
+def _remember(name, key, make):
+    """make() for this key, or the value it gave last time `name` was asked with the same key: the terms'
+    blocks are made once for the same view and frame (redraws and supersampling passes repeat them)."""
+    hit = _memo.get(name)
+    if hit is not None and hit[0] == key:
+        return hit[1]
+    value = make()
+    _memo[name] = (key, value)
+    return value
+
+
 def ring_block(scene, saturn_ob, saturn_world, view, frame):
     """GluRings for Saturn in view space (scene units), or rings.NO_RINGS when there is no Saturn."""
     if saturn_ob is None:
         return rings.NO_RINGS
     g = saturn_ob.gl_universe
     s = g.radii[0] / g.true_radii_km[0]                       # scene units per km
-    mv = view @ _rows(saturn_world)
-    pole = mv[:3, 2] / np.linalg.norm(mv[:3, 2])
-    a, c, r_in, r_out = rings.radii_km()
-    sun_km = np.linalg.norm(frame_state.heliocentric(scene, frame).helio["Saturn"])   # cached per frame
-    return rings.pack(mv[:3, 3], pole, a * s, c * s, r_in * s, r_out * s,
-                      bodies.get("Sun").radius_equatorial_km / sun_km)
+    saturn = frame_state.heliocentric(scene, frame).helio["Saturn"]         # cached per frame
+    view = np.asarray(view)
+
+    def make():
+        mv = view @ _rows(saturn_world)
+        pole = mv[:3, 2] / np.linalg.norm(mv[:3, 2])
+        a, c, r_in, r_out = rings.radii_km()
+        return rings.pack(mv[:3, 3], pole, a * s, c * s, r_in * s, r_out * s,
+                          bodies.get("Sun").radius_equatorial_km / np.linalg.norm(saturn))
+    return _remember("rings", (view.tobytes(), _raw(saturn_world), s, saturn.tobytes()), make)
 
 
 def limb_block(sun_ob, sun_world, view):
     """GluLimb of the Sun as the camera sees it (glare off: the reference checks have none)."""
-    centre = (view @ _rows(sun_world))[:3, 3]
-    dist = np.linalg.norm(centre)
     radius = sun_ob.gl_universe.radius
-    angle = float(np.arcsin(min(radius / dist, 1.0))) if dist > 0 else 0.5
-    return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
+    view = np.asarray(view)
+
+    def make():
+        centre = (view @ _rows(sun_world))[:3, 3]
+        dist = np.linalg.norm(centre)
+        angle = float(np.arcsin(min(radius / dist, 1.0))) if dist > 0 else 0.5
+        return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
+    # The centre depends on the Sun's translation only (its spin changes the matrix every frame).
+    return _remember("limb", (view.tobytes(), _raw_translation(sun_world), radius), make)
 
 
 def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, encode_srgb, for_render, frame,
@@ -109,7 +142,8 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         mv = view @ _rows(worlds["Earth"])
         centre = mv[:3, 3]
         samples = RENDER_ATMOSPHERE_SAMPLES if for_render else VIEWPORT_ATMOSPHERE_SAMPLES
-        block = atmosphere.pack(params, samples, scale=s, eye_km=-centre / s)
+        block = _remember("atmosphere", (params["radius"], samples, s, centre.tobytes()),
+                          lambda: atmosphere.pack(params, samples, scale=s, eye_km=-centre / s))
         inside = np.linalg.norm(centre) < params["top"] * s
         gpu.state.blend_set("ADDITIVE_PREMULT")
         gpu.state.face_culling_set("FRONT" if inside else "BACK")
@@ -127,15 +161,16 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
             radius = float(np.arcsin(sun.gl_universe.radius / dist))
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
-                quad = batch_for_shader(shader, "TRIS", {"pos": term_shaders.glare_vertices(centre, radius,
-                                                                                         GLARE_EXTENT)})
+                quad, glare_block = _remember("glare", (centre.tobytes(), radius, g.sun_glare), lambda: (
+                    batch_for_shader(shader, "TRIS", {"pos": term_shaders.glare_vertices(centre, radius,
+                                                                                      GLARE_EXTENT)}),
+                    limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
                 gpu.state.blend_set("ADDITIVE_PREMULT")
                 gpu.state.face_culling_set("NONE")
                 shader.bind()
                 shader.uniform_block("tv", ubos.get("glare tv", term_shaders.view_block(np.eye(4), proj_rows,
                                                                                         encode_srgb)))
-                shader.uniform_block("u_limb", ubos.get("glare", limb.pack(min(radius, 0.5), g.sun_glare,
-                                                                           GLARE_EXTENT, centre=centre)))
+                shader.uniform_block("u_limb", ubos.get("glare", glare_block))
                 shader.uniform_block("lgt_block", light_ubo)
                 quad.draw(shader)
     gpu.state.face_culling_set("NONE")

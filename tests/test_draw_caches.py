@@ -1,0 +1,155 @@
+"""The draw routine's caches never show a stale frame.  Between two draws of the same frame, each edit
+below reaches the next draw: the frame changes, and it equals the frame drawn after emptying every cache
+(uniform buffers, light and term blocks, overlay geometry, label widths, per-frame ephemeris and shadows)."""
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.gpu
+W, H = 160, 90
+
+
+def empty_caches():
+    from gluniverse_addon.draw import overlays, scene_draw, shadow_state, terms
+    scene_draw._ubos = None
+    scene_draw._light.clear()
+    terms._memo.clear()
+    overlays._geometry.clear()
+    overlays._widths.clear()
+    shadow_state.clear()                      # and frame_state's snapshots
+
+
+def draw(scene, *, for_render=True):
+    """Linear RGBA of draw_scene() through the scene camera into an offscreen."""
+    import gpu
+    from gluniverse_addon.draw import frame_state
+    from gluniverse_addon.draw.scene_draw import draw_scene
+    dg = scene.view_layers[0].depsgraph
+    cam = scene.camera.evaluated_get(dg)
+    proj = np.array(cam.calc_matrix_camera(dg, x=W, y=H), dtype=np.float64)
+    frame = scene.frame_current
+    view = np.linalg.inv(frame_state.camera_world(scene, dg, frame))
+    off = gpu.types.GPUOffScreen(W, H, format="RGBA32F")
+    try:
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+            draw_scene(scene, dg, view, proj, frame=frame, for_render=for_render)
+            buf = fb.read_color(0, 0, W, H, 4, 0, "FLOAT")
+    finally:
+        off.free()
+    buf.dimensions = W * H * 4
+    return np.array(buf, dtype=np.float32).reshape(H, W, 4)
+
+
+def reaches_the_next_frame(scene, edit, *, min_pixels=4, **kw):
+    """Draw twice (the caches warm), edit, draw again: the frame changed and equals a cold draw."""
+    before = draw(scene, **kw)
+    assert np.array_equal(draw(scene, **kw), before)               # a redraw of the same frame is the same
+    edit()
+    scene.view_layers[0].depsgraph.update()
+    warm = draw(scene, **kw)
+    empty_caches()
+    cold = draw(scene, **kw)
+    assert np.array_equal(warm, cold)
+    changed = np.abs(warm - before)[..., :3].max(axis=-1) > 1e-4
+    assert changed.sum() >= min_pixels, changed.sum()
+    return before, warm
+
+
+@pytest.fixture()
+def geo(gpu_ready):
+    from gluniverse_addon.scene import build_scene
+    return build_scene("geocentric")            # the Earth fills a good part of the frame
+
+
+@pytest.fixture()
+def system(gpu_ready):
+    from gluniverse_addon.scene import build_scene
+    return build_scene("solar_system", textures=False, frame_end=40)
+
+
+def test_a_material_edit(geo):
+    from gluniverse_addon.scene import body_objects
+    earth = body_objects(geo)["Earth"].gl_universe
+    reaches_the_next_frame(geo, lambda: setattr(earth, "diffuse", (1.0, 0.2, 0.1)), min_pixels=100)
+    reaches_the_next_frame(geo, lambda: setattr(earth, "emissive", (0.2, 0.2, 0.2)), min_pixels=100)
+
+
+def test_a_light_edit(geo):
+    reaches_the_next_frame(geo, lambda: setattr(geo.gl_universe, "light_color", (0.3, 0.6, 1.0)), min_pixels=100)
+    reaches_the_next_frame(geo, lambda: setattr(geo.gl_universe, "kl", 0.5), min_pixels=100)
+
+
+def test_a_mesh_edit(geo):
+    import bpy
+    from gluniverse_addon.draw import batches
+    from gluniverse_addon.scene import body_objects
+    me = body_objects(geo)["Earth"].data
+    if batches.on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.append(batches.on_depsgraph_update)
+
+    def squash():
+        co = np.empty(3 * len(me.vertices))
+        me.vertices.foreach_get("co", co)
+        me.vertices.foreach_set("co", co * np.tile([1.0, 1.0, 0.5], len(me.vertices)))
+        me.update()
+    try:
+        reaches_the_next_frame(geo, squash, min_pixels=100)
+    finally:
+        bpy.app.handlers.depsgraph_update_post.remove(batches.on_depsgraph_update)
+
+
+def test_the_overlay_toggles_and_back(system):
+    g = system.gl_universe
+    before, _ = reaches_the_next_frame(system, lambda: setattr(g, "show_labels", True), min_pixels=20)
+    reaches_the_next_frame(system, lambda: setattr(g, "show_orbits", True), min_pixels=50)
+    g.show_labels = g.show_orbits = False
+    assert np.array_equal(draw(system), before)
+    reaches_the_next_frame(system, lambda: setattr(g, "show_markers", False))
+
+
+def test_hiding_a_body(system):
+    from gluniverse_addon.scene import body_objects
+    jupiter = body_objects(system)["Jupiter"]
+    system.gl_universe.show_labels = True
+    reaches_the_next_frame(system, lambda: setattr(jupiter, "hide_render", True))
+    reaches_the_next_frame(system, lambda: setattr(jupiter, "hide_viewport", True), for_render=False)
+
+
+def test_moving_the_camera_and_the_frame(system):
+    g = system.gl_universe
+    g.show_orbits = g.show_labels = True
+    cam = system.camera
+    reaches_the_next_frame(system, lambda: setattr(cam, "location", cam.location * 0.8), min_pixels=50)
+    reaches_the_next_frame(system, lambda: system.frame_set(30), min_pixels=20)
+
+
+def test_the_glare_and_the_atmosphere_settings(system):
+    g = system.gl_universe
+    reaches_the_next_frame(system, lambda: setattr(g, "sun_glare", 0.5))
+    from gluniverse_addon.scene import body_objects
+    # The viewport draws the atmosphere with fewer samples than a render: its block is not reused.
+    earth = body_objects(system)["Earth"]
+    cam = system.camera
+    cam.parent = None
+    cam.location = earth.matrix_world.translation + earth.matrix_world.to_3x3() @ type(cam.location)((0, -3 * earth.gl_universe.radius, 0))
+    cam.rotation_euler = (1.5708, 0.0, 0.0)
+    system.view_layers[0].depsgraph.update()
+    render = draw(system)
+    viewport = draw(system, for_render=False)
+    empty_caches()
+    assert np.array_equal(draw(system, for_render=False), viewport)
+    assert np.array_equal(draw(system), render)
+
+
+def test_a_rebuild_with_a_new_date(system):
+    from gluniverse_addon.scene import build_scene
+    g = system.gl_universe
+    g.show_labels = True
+    old_id = g.build_id
+
+    def rebuild():
+        build_scene("solar_system", textures=False, frame_end=40, date="2031-06-01T00:00:00Z")
+        system.gl_universe.show_labels = True
+    reaches_the_next_frame(system, rebuild, min_pixels=20)
+    assert system.gl_universe.build_id != old_id
