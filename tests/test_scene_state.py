@@ -92,8 +92,9 @@ def test_a_frame_shows_the_same_bits_whatever_range_was_built(options):
             assert np.array_equal(p, other[name]), name
 
 
+@pytest.mark.parametrize("options", [{}, {"scale": "true", "focus": "Earth"}])
 @pytest.mark.parametrize("date", [DATE, "1780-01-01T00:00:00Z"])
-def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date):
+def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date, options):
     """A long build crossing the compact ephemeris' fade from JPL Table 1 into Tables 2a/2b (2050-2060 from
     2024, 1790-1800 from 1780; 2 days per frame, 20,000 frames) keys every body on the grid of a 250-frame
     build, within the budget: the fade is smooth enough that the check on the requested range never asks
@@ -102,11 +103,12 @@ def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date)
     from gluniverse_addon.core import bodies
     from gluniverse_addon.scene import paths
     from gluniverse_addon.scene.options import validate
-    short, long = (validate("solar_system", dict(date=date, days_per_frame=2.0, frame_end=end, textures=False))
-                   for end in (250, 20_000))
-    budget = short["key_budget"]
+    short, long = (validate("solar_system", dict(date=date, days_per_frame=2.0, frame_end=end, textures=False,
+                                                 **options)) for end in (250, 20_000))
+    budgets = paths.budgets(short)
+    assert paths.budgets(long) == budgets                     # the budgets do not depend on the range either
     for name in bodies.BODY_NAMES:
         if paths.moving(short, name):
             a, b = paths.plan(short, name), paths.plan(long, name)
             assert [p.step for _, p in a.parts] == [p.step for _, p in b.parts], name
-            assert b.max_error <= budget, name
+            assert b.max_error <= budgets[name], name
