@@ -236,3 +236,25 @@ def test_background_downscale_keeps_full_resolution_where_filtering_would_show()
     assert sky.background_downscale(perspective(120.0, 1280, 720), 720, 128, False) == 1    # 0.16 deg pixels
     ortho = np.diag([0.1, 0.1, -0.01, 1.0])
     assert sky.background_downscale(ortho, 720, 128, False) == 1
+
+
+@pytest.mark.parametrize("fov", [20.0, 90.0, 150.0])
+def test_drawing_only_the_tiles_in_view_changes_no_pixel(j2000_scene, monkeypatch, fov):
+    """Stars are drawn per sky tile (draw/sky.py, 384 cube-map cells) for the tiles whose cone, widened
+    by the largest star quad, meets the view: the frame equals the one with every tile drawn, also with
+    Sirius just outside the frame's side and corner (its halo reaches in) and just inside a corner."""
+    from gluniverse_addon.draw import sky
+    sirius = ecliptic_vector(*BRIGHT["Sirius"][:2])
+    proj = perspective(fov, W, H)
+    tan_x = np.tan(np.radians(fov) / 2)                # the frame's edges in the image plane
+    tan_y = tan_x * H / W
+    right, up = look(sirius)[0, :3], look(sirius)[1, :3]
+    views = [look(sirius), look(ecliptic_vector((12, 0, 0), (1, 60, 0, 0)))]
+    for dx, dy in ((1.03 * tan_x, 0.0), (1.03 * tan_x, 1.03 * tan_y), (0.98 * tan_x, -0.98 * tan_y)):
+        views.append(look(sirius - dx * right - dy * up))   # Sirius past the right edge, the corner, inside it
+    culled = [sky_frame(j2000_scene, v, proj, W, H) for v in views]
+    monkeypatch.setattr(sky, "CULL_TILES", False)
+    for v, c in zip(views, culled):
+        full = sky_frame(j2000_scene, v, proj, W, H)
+        assert np.abs(c - full).max() <= 1e-7 * max(1.0, full.max())
+    assert max(c[..., :3].max() for c in culled) > 0.05                   # stars are in these frames

@@ -76,14 +76,57 @@ def _sky_rotation(scene):
     return u @ vt
 
 
+TILE_CELLS = 8               # cube-map cells per face edge: 384 sky tiles of about 11 degrees
+CULL_TILES = True            # draw only the tiles that can reach the frame (False: all, for checks)
+
+
+def _tile_index(u):
+    """Cube-map tile (0 .. 6 TILE_CELLS^2 - 1) of unit directions (n, 3)."""
+    a = np.abs(u)
+    k = np.argmax(a, axis=1)
+    rows = np.arange(len(u))
+    major = u[rows, k]
+    face = 2 * k + (major < 0)
+    s = np.clip((u[rows, (k + 1) % 3] / a[rows, k] + 1.0) * 0.5 * TILE_CELLS, 0, TILE_CELLS - 1).astype(int)
+    t = np.clip((u[rows, (k + 2) % 3] / a[rows, k] + 1.0) * 0.5 * TILE_CELLS, 0, TILE_CELLS - 1).astype(int)
+    return (face * TILE_CELLS + s) * TILE_CELLS + t
+
+
+def _tile_cones():
+    """(centres (T, 3), angular radii (T,)) of the tiles: the cell centre's direction, and the largest
+    angle from it to a corner of the cell (the farthest point of the spherical quadrilateral)."""
+    n = TILE_CELLS
+    centres, radii = [], []
+    for face in range(6):
+        k, sign = face // 2, (-1.0 if face % 2 else 1.0)
+        for si in range(n):
+            for ti in range(n):
+                def point(sv, tv):
+                    p = np.zeros(3)
+                    p[k], p[(k + 1) % 3], p[(k + 2) % 3] = sign, sv, tv
+                    return p / np.linalg.norm(p)
+                edges = (np.array([si, si + 1]) / n) * 2.0 - 1.0, (np.array([ti, ti + 1]) / n) * 2.0 - 1.0
+                c = point(edges[0].mean(), edges[1].mean())
+                corners = [point(a, b) for a in edges[0] for b in edges[1]]
+                centres.append(c)
+                radii.append(max(np.arccos(np.clip(c @ q, -1.0, 1.0)) for q in corners))
+    return np.array(centres), np.array(radii)
+
+
 def _star_batch(shader, epoch_year):
+    """The stars' batch in tile order (by V within a tile), with where each tile's stars start."""
     from gpu_extras.batch import batch_for_shader
     key = ("stars", epoch_year)
     if key not in _state:
         data = starfield.load()
         u = starfield.directions(data, starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
-        rgb = starfield.blackbody_rgb(starfield.bv_temperature(data["bv"].astype(np.float64)))
-        flux = rgb * 10 ** (-0.4 * data["vmag"].astype(np.float64))[:, None]
+        order = np.argsort(_tile_index(u), kind="stable")        # the catalogue is sorted by V: kept per tile
+        u = u[order]
+        vmag = data["vmag"].astype(np.float64)[order]
+        tiles = _tile_index(u)
+        starts = np.searchsorted(tiles, np.arange(6 * TILE_CELLS ** 2 + 1))
+        rgb = starfield.blackbody_rgb(starfield.bv_temperature(data["bv"].astype(np.float64)[order]))
+        flux = rgb * 10 ** (-0.4 * vmag)[:, None]
         n = len(u)
         corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)
         idx = (np.arange(n, dtype=np.int32)[:, None] * 4 + np.array([0, 1, 2, 0, 2, 3], dtype=np.int32))
@@ -94,8 +137,36 @@ def _star_batch(shader, epoch_year):
         }, indices=idx.reshape(-1, 3))
         for k in [k for k in _state if k[0] == "stars"]:
             del _state[k]
-        _state[key] = batch
+        _state[key] = (batch, starts, vmag)
+        if "cones" not in _state:
+            _state["cones"] = _tile_cones()
     return _state[key]
+
+
+def star_ranges(starts, vmag, limit, rotation, projection, height):
+    """[(first star, count)] to draw: the stars at or brighter than `limit` of the tiles that can reach
+    the frame (their cone, widened by the largest star quad, meets every side plane of the view);
+    every tile for a camera that is not a perspective one."""
+    brighter = vmag <= limit
+    counts = np.add.reduceat(brighter.astype(np.int64), starts[:-1]) * (starts[1:] > starts[:-1])
+    p = np.asarray(projection, dtype=np.float64)
+    visible = counts > 0
+    if CULL_TILES and abs(p[3, 3]) < 0.5 and p[1, 1] > 0.0:
+        centres, radii = _state["cones"]
+        cam = centres @ np.asarray(rotation, dtype=np.float64).T
+        margin = (MAX_RADIUS_PX + 2.0) * 2.0 / (p[1, 1] * height)      # the largest quad, in radians (an upper bound)
+        reach = -np.sin(np.minimum(radii + margin, np.pi / 2))
+        for sign, row in ((1, 0), (-1, 0), (1, 1), (-1, 1)):
+            n = p[3, :3] + sign * p[row, :3]
+            visible &= cam @ (n / np.linalg.norm(n)) >= reach
+    ranges = []
+    for t in np.nonzero(visible)[0]:
+        first, count = int(starts[t]), int(counts[t])
+        if ranges and ranges[-1][0] + ranges[-1][1] == first:
+            ranges[-1] = (ranges[-1][0], ranges[-1][1] + count)
+        else:
+            ranges.append((first, count))
+    return ranges
 
 
 def _background_texture():
@@ -223,7 +294,7 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
         raise ValueError(f"size: width and height must be >= 1, got {size!r}")
     brightness, limit = settings(scene)
     try:
-        data = starfield.load()
+        starfield.load()
     except (OSError, ValueError, KeyError) as exc:       # missing or unreadable: warn once, no sky
         if not _state.get("warned"):
             _state["warned"] = True
@@ -233,8 +304,9 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
     rotation = view[:3, :3] @ _sky_rotation(scene)
     epoch_year = round(2000.0 + (_epoch(scene) - starfield.JD_J2000) / 365.25)
     stars = star_shader()
-    batch = _star_batch(stars, epoch_year)
-    n = starfield.count_brighter(data, limit)
+    batch, starts, vmag = _star_batch(stars, epoch_year)
+    starfield.check_limiting_mag(limit)
+    ranges = star_ranges(starts, vmag, limit, rotation, projection, h)
     block = sky_block(rotation, projection, (w, h), brightness, encode_srgb)
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
@@ -244,10 +316,11 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
         ubo = _ubo("ubo", block)
         _draw_background(ubo, (w, h), projection, encode_srgb)
         gpu.state.blend_set("ADDITIVE_PREMULT")
-        if n:
+        if ranges:
             stars.bind()
             stars.uniform_block("sky", ubo)
-            batch.draw_range(stars, elem_start=0, elem_count=6 * n)
+            for first, count in ranges:
+                batch.draw_range(stars, elem_start=6 * first, elem_count=6 * count)
     finally:
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
