@@ -208,36 +208,6 @@ def test_missing_star_file_warns_once_and_draws_nothing(j2000_scene, monkeypatch
     assert np.all(img[..., :3] == 0)
 
 
-def test_background_drawn_small_and_filtered_up_matches_the_full_resolution_one(j2000_scene, monkeypatch):
-    """The unresolved sky is drawn at up to 1/4 resolution (its map texels span tens of pixels): against
-    the same 1280 x 720 frame at full resolution, within 2e-4 linear (a quarter of an sRGB level at the
-    Milky Way's 0.015; measured 1.1e-4, at the kinks of the map's bilinear filtering) everywhere, the
-    stars included, so the 8-bit frames differ by at most a level, on under 1 % of the pixels (measured
-    0.4 %: values near a rounding boundary)."""
-    from glsl_reference import colour
-    from gluniverse_addon.draw import sky
-    w, h = 1280, 720
-    view, proj = look(ecliptic_vector((17, 45, 40), (-1, 29, 0, 28))), perspective(40.0, w, h)
-    assert sky.background_downscale(proj, h, 128, False) == 4          # 0.03 deg pixels, 1.4 deg texels
-    small = sky_frame(j2000_scene, view, proj, w, h)[..., :3]
-    monkeypatch.setattr(sky, "BACKGROUND_MAX_DOWNSCALE", 1)
-    full = sky_frame(j2000_scene, view, proj, w, h)[..., :3]
-    assert np.median(full) > 0.002                     # the Milky Way is in the frame
-    assert np.abs(small - full).max() < 2e-4
-    levels = np.abs(colour.to_8bit(small).astype(int) - colour.to_8bit(full).astype(int)).max(axis=-1)
-    assert levels.max() <= 1 and np.mean(levels > 0) < 0.01
-
-
-def test_background_downscale_keeps_full_resolution_where_filtering_would_show():
-    from gluniverse_addon.draw import sky
-    assert sky.background_downscale(perspective(40.0, 1280, 720), 720, 128, False) == 4
-    assert sky.background_downscale(perspective(40.0, 1280, 720), 720, 128, True) == 1      # sRGB target
-    assert sky.background_downscale(perspective(40.0, 320, 180), 180, 128, False) == 1      # 0.13 deg pixels
-    assert sky.background_downscale(perspective(120.0, 1280, 720), 720, 128, False) == 1    # 0.16 deg pixels
-    ortho = np.diag([0.1, 0.1, -0.01, 1.0])
-    assert sky.background_downscale(ortho, 720, 128, False) == 1
-
-
 @pytest.mark.parametrize("fov", [20.0, 90.0, 150.0])
 def test_drawing_only_the_tiles_in_view_changes_no_pixel(j2000_scene, monkeypatch, fov):
     """Stars are drawn per sky tile (draw/sky.py, 384 cube-map cells) for the tiles whose cone, widened

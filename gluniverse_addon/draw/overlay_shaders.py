@@ -53,20 +53,6 @@ def sky_background_shader():
 
 
 @cache
-def sky_upsample_shader():
-    """Adds the low-resolution unresolved sky to the frame (bilinear, full-screen triangle)."""
-    import gpu
-    info = gpu.types.GPUShaderCreateInfo()
-    info.sampler(0, "FLOAT_2D", "small_sky")
-    info.push_constant("VEC2", "inv_size")
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("blit_vert.glsl"))
-    info.fragment_source(source("skybg_up_frag.glsl"))
-    return gpu.shader.create_from_info(info)
-
-
-@cache
 def line_shader():
     """Orbit lines and marker discs: NDC positions, RGBA, and shape = (offset px, half width px)."""
     import gpu

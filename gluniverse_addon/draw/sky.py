@@ -32,10 +32,6 @@ BACKGROUND_LEVEL = 0.015
 BACKGROUND_PERCENTILE = 99.0
 BACKGROUND_CONTRAST = 2.0
 BACKGROUND_BV = 0.8          # integrated old-disc starlight is yellowish
-# The background is drawn at up to 1/4 of the frame's resolution and filtered up: its cost is per pixel
-# (15 ms of a 1280 x 720 llvmpipe frame at full size, 1.5 ms at 320 x 180), and a low-resolution
-# pixel stays under an eighth of a map texel (1.4 degrees) wherever the factor is used.
-BACKGROUND_MAX_DOWNSCALE = 4
 
 _state = {}
 
@@ -205,56 +201,14 @@ def _sphere_batch(shader, segments=96, rings=48):
     return _state[key]
 
 
-def background_downscale(projection, height, map_rows, encode_srgb):
-    """The factor (1-4) the unresolved sky may be drawn smaller by: a low-resolution pixel no larger than
-    an eighth of a map texel (180 / map_rows degrees) at the frame's centre, where pixels are largest, so
-    filtering up adds under 0.1 % of the local value (the map is smooth over 1.4 texels); 1 for
-    orthographic or sRGB targets (the filtering wants linear light)."""
-    p = np.asarray(projection, dtype=np.float64)
-    if encode_srgb or abs(p[3, 3]) > 0.5 or not p[1, 1] > 0.0:
-        return 1
-    pixel = 2.0 / (p[1, 1] * height)               # radians per pixel at the centre (tan, an upper bound)
-    texel = math.pi / map_rows
-    return int(max(1, min(BACKGROUND_MAX_DOWNSCALE, math.floor(texel / (8.0 * pixel)))))
-
-
-def _draw_background(ubo, size, projection, encode_srgb):
+def _draw_background(ubo):
     """The diffuse map on the sphere at infinity, added to the bound framebuffer (additive)."""
-    import gpu
-    from gpu_extras.batch import batch_for_shader
-    from .overlay_shaders import sky_background_shader, sky_upsample_shader
-    w, h = size
-    tex = _background_texture()
+    from .overlay_shaders import sky_background_shader
     bg = sky_background_shader()
-    k = background_downscale(projection, h, tex.height, encode_srgb)
-    if k == 1:
-        bg.bind()
-        bg.uniform_block("sky", ubo)
-        bg.uniform_sampler("diffuse_map", tex)
-        _sphere_batch(bg).draw(bg)
-        return
-    # A GPUFrameBuffer, not a GPUOffScreen: leaving an offscreen's bind() restores the context's default
-    # framebuffer, not the one the caller had bound; a framebuffer's bind() restores the caller's.
-    small = gpu.types.GPUTexture((-(-w // k), -(-h // k)), format="RGBA32F")
-    small_fb = gpu.types.GPUFrameBuffer(color_slots=small)
-    viewport = gpu.state.viewport_get()
-    with small_fb.bind():
-        small_fb.clear(color=(0.0, 0.0, 0.0, 0.0))
-        gpu.state.blend_set("NONE")
-        bg.bind()
-        bg.uniform_block("sky", ubo)
-        bg.uniform_sampler("diffuse_map", tex)
-        _sphere_batch(bg).draw(bg)
-    gpu.state.viewport_set(*viewport)
-    gpu.state.blend_set("ADDITIVE_PREMULT")
-    up = sky_upsample_shader()
-    batch = _state.get("up batch")
-    if batch is None:
-        batch = _state["up batch"] = batch_for_shader(up, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
-    up.bind()
-    up.uniform_sampler("small_sky", small)
-    up.uniform_float("inv_size", (1.0 / w, 1.0 / h))
-    batch.draw(up)
+    bg.bind()
+    bg.uniform_block("sky", ubo)
+    bg.uniform_sampler("diffuse_map", _background_texture())
+    _sphere_batch(bg).draw(bg)
 
 
 def _ubo(key, block):
@@ -314,8 +268,7 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
         gpu.state.depth_mask_set(False)
         gpu.state.blend_set("ADDITIVE_PREMULT")
         ubo = _ubo("ubo", block)
-        _draw_background(ubo, (w, h), projection, encode_srgb)
-        gpu.state.blend_set("ADDITIVE_PREMULT")
+        _draw_background(ubo)
         if ranges:
             stars.bind()
             stars.uniform_block("sky", ubo)
