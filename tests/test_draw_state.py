@@ -112,3 +112,37 @@ def test_the_pair_pass_finds_the_eclipses_and_agrees_with_the_pairwise_loop():
         assert shadow_state.candidates(jd) == want, jd
         found += bool(want)
     assert found >= 10                                       # the comparison saw eclipse seasons
+
+
+def test_the_pre_pass_over_a_window_is_the_pre_pass_of_each_date():
+    from gluniverse_addon.draw import shadow_state
+    dates = ECLIPSE_2024 + np.linspace(-0.2, 0.2, 33)
+    helio = {n: ephemeris.position(n, dates) for n in bodies.BODY_NAMES if n != "Sun"}
+    many = shadow_state.candidates_many(helio)
+    assert len(many) == len(dates) and sum(bool(c) for c in many) >= 5
+    assert many == [scalar_candidates(jd) for jd in dates]
+
+
+def test_shadow_blocks_of_a_frame_come_from_its_windows_pre_pass():
+    from gluniverse_addon.core import shadows
+    from gluniverse_addon.draw import shadow_state
+    shadow_state.clear()
+    minute = 1.0 / 1440.0
+    scene = fake_scene(ECLIPSE_2024 - 20 * minute, days_per_frame=minute, scale="compressed")
+    for frame in (21, 5, 40):                           # frame 21 is the greatest eclipse
+        jd = scene.gl_universe.epoch_jd + (frame - 1) * minute           # frame_to_jd's arithmetic
+        blocks = shadow_state.blocks(scene, frame, lambda body: np.eye(3))
+        assert set(blocks) == set(scalar_candidates(jd)) == {"Earth"}
+        assert np.array_equal(blocks["Earth"], shadows.shadow_block("Earth", jd, occluders=["Moon"], axes=np.eye(3)))
+
+
+def test_the_glare_quad_is_the_term_shaders_quad():
+    from gluniverse_addon.draw import term_shaders, terms
+    rng = np.random.default_rng(11)
+    centres = np.concatenate([rng.normal(size=(200, 3)) * rng.uniform(1e-3, 1e9, (200, 1)),
+                              [[0.0, -50.0, 1.0], [0.0, 0.0, -1.0], [-0.0, 3.0, -0.0], [1e-300, 1.0, 0.0]]])
+    for centre in centres:
+        for radius in (1e-6, 0.004, 0.3):
+            want = term_shaders.glare_vertices(centre, radius, 4.0)
+            got = terms.glare_vertices(centre, radius, 4.0)
+            assert got.dtype == want.dtype and np.array_equal(got, want), (centre, radius)

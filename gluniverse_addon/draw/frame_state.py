@@ -28,10 +28,14 @@ _cache = {}
 
 class Snapshot(NamedTuple):
     """The compact ("auto") ephemeris at one frame: heliocentric (3,) km of every body but the Sun
-    (the Moon included), J2000 ecliptic, and the Moon's geocentric (3,) km."""
+    (the Moon included), J2000 ecliptic, and the Moon's geocentric (3,) km.  window: what the frame's
+    window shares ("jds" (w,), "helio" {body: (w, 3)}, and whatever a consumer computes for the whole
+    window at once, e.g. draw.shadow_state's candidates); index: the frame's row in it."""
     jd: float
     helio: dict
     moon_geo: np.ndarray
+    window: dict
+    index: int
 
 
 def clear():
@@ -64,8 +68,10 @@ def heliocentric(scene, frame):
     moon_geo = ephemeris.position("Moon", jds, center="earth")
     if len(_snapshots) + len(frames) > _CACHE_FRAMES:
         _snapshots.clear()
+    window = {"jds": jds, "helio": helio}
     for i, f in enumerate(frames):
-        _snapshots[(g.build_id, f)] = Snapshot(float(jds[i]), {n: helio[n][i] for n in names}, moon_geo[i])
+        _snapshots[(g.build_id, f)] = Snapshot(float(jds[i]), {n: helio[n][i] for n in names}, moon_geo[i],
+                                               window, i)
     return _snapshots[key]
 
 

@@ -24,23 +24,33 @@ def candidates(jd, helio=None):
     """{body: [occluder, ...]} of the spheres that may eclipse the Sun for some point of the body.
 
     helio: {body: (3,) km} heliocentric positions at jd (every body but the Sun), default the compact
-    ephemeris'; every pair is tested in one NumPy pass."""
+    ephemeris'."""
     names = [n for n in bodies.BODY_NAMES if n != "Sun"]
     if helio is None:
         helio = {n: ephemeris.position(n, jd) for n in names}
-    p = np.array([helio[n] for n in names], dtype=np.float64)             # (n, 3)
+    return candidates_many({n: np.asarray(helio[n], dtype=np.float64).reshape(1, 3) for n in names})[0]
+
+
+def candidates_many(helio):
+    """candidates() on w dates at once, every pair of bodies on every date in one NumPy pass:
+    helio {body: (w, 3) km} (every body but the Sun) -> [{body: [occluder, ...]}] * w."""
+    names = [n for n in bodies.BODY_NAMES if n != "Sun"]
+    p = np.stack([np.asarray(helio[n], dtype=np.float64) for n in names], axis=1)     # (w, n, 3)
     radii = np.array([_radius(n) for n in names])
     sun_r = bodies.get("Sun").radius_equatorial_km
-    d_sun = np.sqrt(np.einsum("ij,ij->i", p, p))[:, None]                  # (n, 1): body -> Sun
-    rel = p[None, :, :] - p[:, None, :]                                    # [body, occ]: body -> occluder
-    dist = np.sqrt(np.einsum("ijk,ijk->ij", rel, rel))
+    d_sun = np.sqrt(np.einsum("wij,wij->wi", p, p))[:, :, None]           # (w, n, 1): body -> Sun
+    rel = p[:, None, :, :] - p[:, :, None, :]                              # [w, body, occ]: body -> occluder
+    dist = np.sqrt(np.einsum("wijk,wijk->wij", rel, rel))
     body_r, r = radii[:, None], radii[None, :]
     with np.errstate(divide="ignore", invalid="ignore"):
         reach = (sun_r / d_sun + (r + body_r) / np.maximum(dist - body_r, r)) * _MARGIN
-    sep = shadows.separation(-p[:, None, :], rel)
+    sep = shadows.separation(-p[:, :, None, :], rel)
     hit = (dist < d_sun) & (sep < reach)
-    np.fill_diagonal(hit, False)
-    return {body: [names[j] for j in np.flatnonzero(row)] for body, row in zip(names, hit) if row.any()}
+    hit[:, np.arange(len(names)), np.arange(len(names))] = False
+    out = [{} for _ in range(len(p))]
+    for w, i, j in zip(*np.nonzero(hit)):                                 # in body, then occluder order
+        out[w].setdefault(names[i], []).append(names[j])
+    return out
 
 
 _radii = {}
@@ -64,8 +74,11 @@ def blocks(scene, frame, axes_of):
         if len(_cache) >= _CACHE_FRAMES:
             _cache.clear()
         snap = frame_state.heliocentric(scene, frame)
+        found = snap.window.get("candidates")
+        if found is None:                     # the pre-pass of the frame's whole window at once
+            found = snap.window["candidates"] = candidates_many(snap.window["helio"])
         hit = _cache[key] = {body: shadows.shadow_block(body, snap.jd, occluders=occ, axes=axes_of(body))
-                             for body, occ in candidates(snap.jd, snap.helio).items()}
+                             for body, occ in found[snap.index].items()}
     return hit
 
 

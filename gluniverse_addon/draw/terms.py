@@ -8,6 +8,8 @@ Sun's angular radius from the true distance.  The 2016 scenes have none of them.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..core import atmosphere, bodies, limb, rings
@@ -70,6 +72,27 @@ def _remember(name, key, make):
     value = make()
     _memo[name] = (key, value)
     return value
+
+
+_CORNERS = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], dtype=np.float64)
+
+
+def glare_vertices(centre_view, sun_radius_rad, extent):
+    """term_shaders.glare_vertices, the same arithmetic without NumPy's per-call overhead (np.cross and
+    a list of corners cost 0.1 ms; a moving Sun needs a new quad every frame).  Same float32 vertices
+    (tests/test_draw_state.py)."""
+    c = np.asarray(centre_view, dtype=np.float64)
+    dist = math.sqrt(c.dot(c))                       # np.linalg.norm of a vector: sqrt of its dot
+    f = c / dist
+    f0, f1, f2 = f.tolist()
+    b0, b1, b2 = (0.0, 1.0, 0.0) if abs(f1) < 0.9 else (1.0, 0.0, 0.0)
+    side = np.array([f1 * b2 - f2 * b1, f2 * b0 - f0 * b2, f0 * b1 - f1 * b0])     # np.cross's terms
+    side /= math.sqrt(side.dot(side))
+    s0, s1, s2 = side.tolist()
+    up = np.array([s1 * f2 - s2 * f1, s2 * f0 - s0 * f2, s0 * f1 - s1 * f0])
+    half = dist * np.tan(min(1.5, sun_radius_rad * extent * 1.05))
+    corners = c + half * (_CORNERS[:, :1] * side + _CORNERS[:, 1:] * up)
+    return corners.astype(np.float32)
 
 
 def ring_block(scene, saturn_ob, saturn_world, view, frame):
@@ -162,8 +185,7 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
                 quad, glare_block = _remember("glare", (centre.tobytes(), radius, g.sun_glare), lambda: (
-                    batch_for_shader(shader, "TRIS", {"pos": term_shaders.glare_vertices(centre, radius,
-                                                                                      GLARE_EXTENT)}),
+                    batch_for_shader(shader, "TRIS", {"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
                     limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
                 gpu.state.blend_set("ADDITIVE_PREMULT")
                 gpu.state.face_culling_set("NONE")
