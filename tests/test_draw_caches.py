@@ -153,3 +153,47 @@ def test_a_rebuild_with_a_new_date(system):
         system.gl_universe.show_labels = True
     reaches_the_next_frame(system, rebuild, min_pixels=20)
     assert system.gl_universe.build_id != old_id
+
+
+def count_culled(monkeypatch):
+    """Wrap scene_draw.outside to count the bodies it skips; returns the list of its answers."""
+    from gluniverse_addon.draw import scene_draw
+    real, answers = scene_draw.outside, []
+
+    def counting(*args):
+        answers.append(real(*args))
+        return answers[-1]
+    monkeypatch.setattr(scene_draw, "outside", counting)
+    return answers
+
+
+def without_culling(monkeypatch, scene):
+    from gluniverse_addon.draw import scene_draw
+    with monkeypatch.context() as m:
+        m.setattr(scene_draw, "outside", lambda *args: False)
+        return draw(scene)
+
+
+def test_bodies_outside_the_view_are_skipped_and_nothing_else(geo, monkeypatch):
+    """The Earth slides off the frame's left edge as the lens shifts: at every shift (the Earth whole,
+    half, a sliver, gone) the frame with culling equals the frame drawn with every body, and once the
+    Earth is out of the frame one more body is skipped."""
+    skipped = {}
+    for shift in (0.0, 0.5, 1.0, 1.08, 1.11, 1.12, 1.125, 1.13, 1.135, 1.14, 1.2, 3.0):   # the limb leaves near 1.13
+        geo.camera.data.shift_x = shift
+        geo.view_layers[0].depsgraph.update()
+        answers = count_culled(monkeypatch)
+        culled = draw(geo)
+        assert np.array_equal(culled, without_culling(monkeypatch, geo)), shift
+        skipped[shift] = sum(answers)
+        monkeypatch.undo()
+    assert skipped[3.0] == skipped[0.0] + 1, skipped
+
+
+def test_a_true_scale_frame_skips_what_it_cannot_see(gpu_ready, monkeypatch):
+    from gluniverse_addon.scene import build_scene
+    scene = build_scene("solar_system", textures=False, scale="true", frame_end=5)
+    answers = count_culled(monkeypatch)
+    culled = draw(scene)
+    assert sum(answers) >= 5                       # most planets are far outside a view of the Sun
+    assert np.array_equal(culled, without_culling(monkeypatch, scene))

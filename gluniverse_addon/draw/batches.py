@@ -13,11 +13,13 @@ _batches = {}
 _textures = {}
 _flat = {}                 # flat colour as stored -> its texture in _textures (rounded to 6 digits)
 _terms = {}
+_bounds = {}               # mesh session_uid -> ((vertices, corners), bounding radius) of its last batch
 _dirty = set()
 
 
 def invalidate():
     _batches.clear()
+    _bounds.clear()
     _textures.clear()
     _flat.clear()
     _dirty.clear()
@@ -37,6 +39,8 @@ def _evict_dead():
     live = {me.session_uid for me in bpy.data.meshes}
     for key in [k for k in _batches if k[1] not in live]:
         del _batches[key]
+    for uid in [u for u in _bounds if u not in live]:
+        del _bounds[uid]
 
 
 def body_batch(shader, me):
@@ -49,6 +53,7 @@ def body_batch(shader, me):
     if uid in _dirty:
         for stale in [k for k in _batches if k[1] == uid]:
             del _batches[stale]
+        _bounds.pop(uid, None)
         _dirty.discard(uid)
     cached = _batches.get(key)
     if cached is None or cached[0] != shape:
@@ -58,7 +63,25 @@ def body_batch(shader, me):
         wanted = {name for name, _ in shader.attrs_info_get()}   # the compiler drops unused inputs
         data = {k: v for k, v in {"pos": co, "nor": nor, "uv": uv}.items() if k in wanted}
         cached = _batches[key] = (shape, batch_for_shader(shader, "TRIS", data))
+        _bounds[uid] = (shape, float(np.sqrt(np.max(np.einsum("ij,ij->i", co, co)))) if len(co) else 0.0)
     return cached[1]
+
+
+def last_bound(me):
+    """The bounding radius body_batch() recorded for the mesh's batch: call it right after body_batch(me),
+    which has just checked the batch against the mesh (None if it has none)."""
+    hit = _bounds.get(me.session_uid)
+    return None if hit is None else hit[1]
+
+
+def bound_radius(me):
+    """The largest distance of a vertex of the mesh from its origin, as its current batch was built from
+    (None before the first batch, after a geometry edit, or when the vertex or corner count changed)."""
+    uid = me.session_uid
+    hit = _bounds.get(uid)
+    if hit is None or uid in _dirty or hit[0] != (len(me.vertices), len(me.loops)):
+        return None
+    return hit[1]
 
 
 def term_batch(shader, key, make):
@@ -72,10 +95,11 @@ def term_batch(shader, key, make):
     return batch
 
 
-def albedo_texture(ob):
-    """The object's texture image, or a 1 x 1 texture of its flat colour."""
+def albedo_texture(ob, g=None):
+    """The object's texture image, or a 1 x 1 texture of its flat colour (g: ob.gl_universe, if at hand)."""
     import gpu
-    g = ob.gl_universe
+    if g is None:
+        g = ob.gl_universe
     image = g.image
     if image is not None:
         return gpu.texture.from_image(image)

@@ -69,6 +69,12 @@ class _Glm:
         return a / np.linalg.norm(a, axis=0, keepdims=True)
 
     @staticmethod
+    def centre_and_scale(m):
+        """(x, y, z, s): the translation and the largest length of the 3x3's columns, Python floats."""
+        t = m[3]
+        return t.x, t.y, t.z, max(glm.length(m[0].xyz), glm.length(m[1].xyz), glm.length(m[2].xyz))
+
+    @staticmethod
     def col_major(m):
         return bytes(glm.transpose(glm.mat4(m)))       # pyglm's buffer is row-major
 
@@ -118,6 +124,11 @@ class _Numpy:
     def axes(m):
         a = m[:3, :3]
         return a / np.linalg.norm(a, axis=0, keepdims=True)
+
+    @staticmethod
+    def centre_and_scale(m):
+        x, y, z = m[:3, 3].tolist()
+        return x, y, z, float(np.linalg.norm(m[:3, :3], axis=0).max())
 
     @staticmethod
     def col_major(m):

@@ -7,6 +7,7 @@ model-view 3x3, which keeps oblate bodies right.
 """
 from __future__ import annotations
 
+import math
 import struct
 
 import numpy as np
@@ -40,17 +41,6 @@ def _transform_block(model_view, projection_bytes, encode_srgb, true_scale):
 
 _VEC4 = struct.Struct("=4f")
 _MATERIAL = struct.Struct("=16f")
-
-
-def _true_scale(ob):
-    g = ob.gl_universe
-    t, r = g.true_radii_km, g.radii
-    return _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0)
-
-
-def _material_block(ob):
-    g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
-    return _MATERIAL.pack(*g.emissive, 0.0, *g.ambient, 0.0, *g.diffuse, 0.0, *g.specular, g.shininess)
 
 
 class _Ubos:
@@ -131,12 +121,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     if frame is None:
         frame = scene.frame_current + scene.frame_subframe
     worlds = frame_state.world_matrices(scene, depsgraph, objs, frame)
-    sun_world = M.translation(worlds["Sun"]) if "Sun" in worlds else np.zeros(3)
-    # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
-    sun_view = M.transform_point(view, sun_world)
     g = scene.gl_universe
-    light_ubo = _ubos.get("light", _light_block(scene, sun_view))
-
     size = tuple(gpu.state.viewport_get()[2:])
     view_rows = np.asarray(view_matrix, dtype=np.float64)
     proj_rows = np.asarray(projection_matrix, dtype=np.float64)
@@ -145,6 +130,9 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         if sky_layer and g.textures and "Stars" in objs:
             sky.draw_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb)
         if scene_layer:
+            sun_world = M.translation(worlds["Sun"]) if "Sun" in worlds else np.zeros(3)
+            # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
+            light_ubo = _ubos.get("light", _light_block(scene, M.transform_point(view, sun_world)))
             _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, encode_srgb, for_render, frame)
         if overlay_layer:
             gpu.state.depth_mask_set(False)
@@ -159,11 +147,33 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         gpu.state.blend_set(saved[2])
 
 
+def frustum_planes(proj_rows):
+    """The six clip planes (a, b, c, d) of a projection (rows), normalised: a view-space point p is
+    inside where a p.x + b p.y + c p.z + d >= 0 for all six."""
+    p = np.asarray(proj_rows, dtype=np.float64)
+    planes = np.array([p[3] + p[0], p[3] - p[0], p[3] + p[1], p[3] - p[1], p[3] + p[2], p[3] - p[2]])
+    return (planes / np.linalg.norm(planes[:, :3], axis=1)[:, None]).tolist()
+
+
+def outside(planes, bound, model_view):
+    """True when a mesh of vertex radius `bound` (batches.bound_radius / last_bound) lies wholly outside the view:
+    its bounding sphere (times the model-view's largest axis scale, widened by 1 % and by 1e-5 of its
+    distance, far more than float32 rounding on the GPU) is behind one of the planes.  False for an
+    unknown bound.  A body drawn there would put no fragment in the frame, so skipping it changes nothing."""
+    if bound is None:
+        return False
+    x, y, z, s = M.centre_and_scale(model_view)
+    reach = -(1.01 * bound * s + 1e-5 * math.sqrt(x * x + y * y + z * z))
+    return any(a * x + b * y + c * z + d < reach for a, b, c, d in planes)
+
+
 def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, encode_srgb, for_render, frame):
-    """The bodies (depth-tested and written), then the transparent terms over them."""
+    """The bodies (depth-tested and written; those wholly outside the view are skipped), then the
+    transparent terms over them."""
     import gpu
     g = scene.gl_universe
     proj_bytes = M.col_major(M.from_rows(proj_rows))
+    planes = frustum_planes(proj_rows)
     shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
     lit, unlit, sun_lit = lit_shader(), unlit_shader(), sun_shader()
     with_terms = terms.wanted(scene)
@@ -182,6 +192,7 @@ def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, enc
                    None, ("u_rings", terms.rings.NO_RINGS), terms.ring_table())
         gpu.state.depth_mask_set(True)
     gpu.state.face_culling_set("BACK")
+    ring_table = terms.ring_table()
     for name, ob in objs.items():
         if name == "Stars":
             continue
@@ -190,15 +201,15 @@ def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, enc
             # The 2016 Sun's unlit core alone; where the lit surface is drawn it hides the core
             # entirely, so the core is not drawn under it.
             core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
-            _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None)
+            _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None, planes=planes)
             continue
         if name == "Sun" and with_terms and g.limb_darkening:
             extra = ("u_limb", terms.limb_block(ob, worlds[name], view_rows))
-            _draw_body(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra)
+            _draw_body(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra, planes=planes)
             continue
         rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
         _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
-                   ("u_rings", rings_block), terms.ring_table())
+                   ("u_rings", rings_block), ring_table, planes=planes)
     gpu.state.depth_mask_set(False)
     if with_terms:
         terms.draw_transparent(scene, objs, worlds, view_rows, proj_rows, light_ubo, _ubos,
@@ -207,12 +218,21 @@ def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, enc
 
 
 def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
-               term_block=None, ring_table=None):
-    batch = batches.body_batch(shader, ob.data)
-    tex = batches.albedo_texture(ob)
-    material_ubo = _ubos.get(("material", key), _material_block(ob))
-    xf_ubo = _ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb, _true_scale(ob)))
-    shadow_ubo = _ubos.get(("shadows", key), shadow_state.NO_SHADOW if shadow_block is None else shadow_block)
+               term_block=None, ring_table=None, planes=None):
+    """Draw one body, unless `planes` (frustum_planes) show it wholly outside the view."""
+    me = ob.data
+    batch = batches.body_batch(shader, me)
+    if planes is not None and outside(planes, batches.last_bound(me), model_view):
+        return
+    g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
+    tex = batches.albedo_texture(ob, g)
+    ubos = _ubos
+    material_ubo = ubos.get(("material", key), _MATERIAL.pack(*g.emissive, 0.0, *g.ambient, 0.0, *g.diffuse, 0.0,
+                                                                 *g.specular, g.shininess))
+    t, r = g.true_radii_km, g.radii
+    xf_ubo = ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb,
+                                                    _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0)))
+    shadow_ubo = ubos.get(("shadows", key), shadow_state.NO_SHADOW if shadow_block is None else shadow_block)
     shader.bind()
     shader.uniform_block("light", light_ubo)
     shader.uniform_block("material", material_ubo)
@@ -221,7 +241,7 @@ def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
     shader.uniform_sampler("albedo", tex)
     if term_block is not None:
         name, block = term_block
-        shader.uniform_block(name, _ubos.get((name, key), block))
+        shader.uniform_block(name, ubos.get((name, key), block))
     if ring_table is not None:
         shader.uniform_sampler("ring_table", ring_table)
     batch.draw(shader)
