@@ -152,24 +152,32 @@ def project_bodies(positions, radii, view, projection, size):
         return {}
     view = np.asarray(view, dtype=np.float64)
     proj = np.asarray(projection, dtype=np.float64)
-    p = np.array([np.asarray(positions[n], dtype=np.float64) for n in names]).reshape(-1, 3)
-    r = np.array([float(radii.get(n, 0.0)) for n in names])
+    p = np.array([positions[n] for n in names], dtype=np.float64).reshape(-1, 3)
     eye = p @ view[:3, :3].T + view[:3, 3]
-    dist = np.sqrt(np.einsum("ij,ij->i", eye, eye))
-    front = (eye[:, 2] < 0) & (dist > r)
-    ones = np.ones((len(names), 1))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        c = np.concatenate([eye, ones], axis=1) @ proj.T
-        x, y = (c[:, 0] / c[:, 3] + 1) / 2 * w, (1 - c[:, 1] / c[:, 3]) / 2 * h
-        if proj[3, 3] == 0:      # perspective: the sphere's angular radius on the image plane
-            rad = np.tan(np.arcsin(np.minimum(1.0, r / dist))) * proj[1, 1] * h / 2
+    dist = np.sqrt(np.einsum("ij,ij->i", eye, eye)).tolist()
+    front, rows, near = [], [], []
+    for name, (ex, ey, ez), d in zip(names, eye.tolist(), dist):
+        r = float(radii.get(name, 0.0))
+        if ez >= 0 or d <= r:
+            continue
+        k = 1.0 - min(1.0, 1.01 * r / d)                               # the sphere's nearest point
+        front.append((name, r, d))
+        rows.append((ex, ey, ez, 1.0))
+        near.append((ex * k, ey * k, ez * k, 1.0))
+    if not front:
+        return {}
+    clip = (np.array(rows + near) @ proj.T).tolist()                  # one product for both
+    perspective = proj[3, 3] == 0
+    p11 = float(proj[1, 1])
+    out = {}
+    for (name, r, d), c, cn in zip(front, clip, clip[len(front):]):
+        x, y = (c[0] / c[3] + 1) / 2 * w, (1 - c[1] / c[3]) / 2 * h
+        if perspective:      # the sphere's angular radius on the image plane
+            rad = math.tan(math.asin(min(1.0, r / d))) * p11 * h / 2
         else:
-            rad = r * proj[1, 1] * h / 2
-        near = eye * (1.0 - np.minimum(1.0, 1.01 * r / dist))[:, None]      # the sphere's nearest point
-        cn = np.concatenate([near, ones], axis=1) @ proj.T
-        z = np.clip(cn[:, 2] / cn[:, 3], -1.0, 1.0)
-    rows = np.stack([x, y, rad, dist, z], axis=1)[front].tolist()
-    return {n: tuple(row) for n, row in zip([n for n, f in zip(names, front) if f], rows)}
+            rad = r * p11 * h / 2
+        out[name] = (x, y, rad, d, min(max(cn[2] / cn[3], -1.0), 1.0))
+    return out
 
 
 def label_layout(projected, text_size, size, *, marker_radius=MARKER_RADIUS_PX):
@@ -245,6 +253,21 @@ def _hidden(scene, for_render):
     """Names of the bodies hidden in this kind of drawing (hide_render / hide_viewport)."""
     from ..scene import body_objects
     return {n for n, ob in body_objects(scene).items() if (ob.hide_render if for_render else ob.hide_viewport)}
+
+
+def _radii_and_hidden(scene, for_render):
+    """(body_radii(scene), _hidden(scene, for_render)) in one pass over the bodies."""
+    from ..scene import body_objects
+    radii, hidden = {}, set()
+    for name, ob in body_objects(scene).items():
+        if ob.hide_render if for_render else ob.hide_viewport:
+            hidden.add(name)
+        if name == "Stars":
+            continue
+        g = getattr(ob, "gl_universe", None)
+        r = g.radii[0] if g is not None else None
+        radii[name] = float(r) if r else float(max(ob.dimensions)) / 2.0
+    return radii, hidden
 
 
 def _orbit_paths(scene, positions):
@@ -363,9 +386,8 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
         return
     view = np.asarray(view, dtype=np.float64)
     proj = np.asarray(projection, dtype=np.float64)
-    hidden = _hidden(scene, for_render)
+    radii, hidden = _radii_and_hidden(scene, for_render)
     positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars" and n not in hidden}
-    radii = body_radii(scene)
     _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
