@@ -103,7 +103,7 @@ def albedo_texture(ob, g=None):
     image = g.image
     if image is not None:
         return gpu.texture.from_image(image)
-    raw = tuple(g.flat_color)
+    raw = tuple(g.flat_color[:])
     tex = _flat.get(raw)
     if tex is None:
         colour = tuple(round(float(c), 6) for c in raw)

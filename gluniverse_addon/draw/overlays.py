@@ -255,19 +255,22 @@ def _hidden(scene, for_render):
     return {n for n, ob in body_objects(scene).items() if (ob.hide_render if for_render else ob.hide_viewport)}
 
 
+def _radii(objs):
+    """body_radii() of these objects."""
+    out = {}
+    for name, ob in objs.items():
+        g = getattr(ob, "gl_universe", None)
+        r = g.radii[0] if g is not None else None
+        out[name] = float(r) if r else float(max(ob.dimensions)) / 2.0
+    return out
+
+
 def _radii_and_hidden(scene, for_render):
     """(body_radii(scene), _hidden(scene, for_render)) in one pass over the bodies."""
     from ..scene import body_objects
-    radii, hidden = {}, set()
-    for name, ob in body_objects(scene).items():
-        if ob.hide_render if for_render else ob.hide_viewport:
-            hidden.add(name)
-        if name == "Stars":
-            continue
-        g = getattr(ob, "gl_universe", None)
-        r = g.radii[0] if g is not None else None
-        radii[name] = float(r) if r else float(max(ob.dimensions)) / 2.0
-    return radii, hidden
+    objs = body_objects(scene)
+    hidden = {n for n, ob in objs.items() if (ob.hide_render if for_render else ob.hide_viewport)}
+    return _radii({n: ob for n, ob in objs.items() if n != "Stars"}), hidden
 
 
 def _orbit_paths(scene, positions):
@@ -325,6 +328,7 @@ def _paths_key(scene):
 
 _geometry = {}
 _GEOMETRY_ENTRIES = 8
+_marker_colours = {}       # the marker bodies' names -> their colours (k, 3)
 
 
 def _overlay_geometry(scene, s, positions, radii, view, proj, size):
@@ -347,18 +351,21 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
             alpha = LINE_ALPHA * (1.0 - LINE_FADE * age)
             parts.append(line_geometry(pts, alpha, body_colour(name), view, proj, size))
     if s["markers"]:
-        small = [(name, v) for name, v in projected.items() if v[2] < MARKER_RADIUS_PX]
+        small = [(name, 2 * x / w - 1, 1 - 2 * y / h, z) for name, (x, y, rad, _, z) in projected.items()
+                 if rad < MARKER_RADIUS_PX]
         if small:
-            centres = np.array([(x, y, z) for _, (x, y, _, _, z) in small], dtype=np.float64)
-            centres[:, 0] = 2 * centres[:, 0] / w - 1
-            centres[:, 1] = 1 - 2 * centres[:, 1] / h
-            parts.append(discs_geometry(centres, MARKER_RADIUS_PX, [body_colour(n) for n, _ in small], size))
+            names = tuple(n for n, *_ in small)
+            colours = _marker_colours.get(names)
+            if colours is None:
+                if len(_marker_colours) > 64:
+                    _marker_colours.clear()
+                colours = _marker_colours[names] = np.array([body_colour(n) for n in names])
+            parts.append(discs_geometry([c for _, *c in small], MARKER_RADIUS_PX, colours, size))
     parts = [p for p in parts if len(p[0])]
     batch = None
     if parts:
-        data = {"pos": np.concatenate([p[0] for p in parts]).astype(np.float32),
-                "color": np.concatenate([p[1] for p in parts]).astype(np.float32),
-                "shape": np.concatenate([p[2] for p in parts]).astype(np.float32)}
+        data = {k: (parts[0][i] if len(parts) == 1 else np.concatenate([p[i] for p in parts])).astype(np.float32)
+                for i, k in enumerate(("pos", "color", "shape"))}
         batch = batch_for_shader(line_shader(), "TRIS", data)
     layout = label_layout(projected, text_size_fn(font_px(size)), size) if s["labels"] else None
     if len(_geometry) >= _GEOMETRY_ENTRIES:
@@ -367,14 +374,15 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     return hit
 
 
-def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_render):
+def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_render, shown=None):
     """Orbit lines, markers and labels into the bound framebuffer, over the bodies.
 
     positions: {body name: float64 (3,) world position at this frame}; view, projection:
     float64 4x4; size: (width, height) px.  Uses the bound depth buffer (bodies hide lines and
     markers) without writing it; restores Blender's GPU state.  `for_render` picks the frame's
-    visibility (hide_render) over the viewport's.  The geometry and the label layout are made once
-    for the same inputs (redraws of a frame reuse them).
+    visibility (hide_render) over the viewport's; `shown`: {name: object} of the bodies that
+    visibility leaves, when the caller has them (draw_scene).  The geometry and the label layout are
+    made once for the same inputs (redraws of a frame reuse them).
     """
     import gpu
     from .overlay_shaders import line_shader
@@ -386,8 +394,13 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
         return
     view = np.asarray(view, dtype=np.float64)
     proj = np.asarray(projection, dtype=np.float64)
-    radii, hidden = _radii_and_hidden(scene, for_render)
-    positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars" and n not in hidden}
+    if shown is None:
+        radii, hidden = _radii_and_hidden(scene, for_render)
+        positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items()
+                     if n != "Stars" and n not in hidden}
+    else:
+        radii = _radii({n: ob for n, ob in shown.items() if n != "Stars"})
+        positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars" and n in shown}
     _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:

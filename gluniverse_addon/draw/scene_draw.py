@@ -139,7 +139,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
             gpu.state.face_culling_set("NONE")          # overlay quads have either winding
             positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
             overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
-                                   for_render=for_render)
+                                   for_render=for_render, shown=objs)
     finally:                                  # give Blender back the state it had
         gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(saved[0])
@@ -227,9 +227,10 @@ def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
     g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
     tex = batches.albedo_texture(ob, g)
     ubos = _ubos
-    material_ubo = ubos.get(("material", key), _MATERIAL.pack(*g.emissive, 0.0, *g.ambient, 0.0, *g.diffuse, 0.0,
-                                                                 *g.specular, g.shininess))
-    t, r = g.true_radii_km, g.radii
+    # Slices: one RNA call per vector ([:] is a third faster than unpacking the property array).
+    material_ubo = ubos.get(("material", key), _MATERIAL.pack(*g.emissive[:], 0.0, *g.ambient[:], 0.0,
+                                                                 *g.diffuse[:], 0.0, *g.specular[:], g.shininess))
+    t, r = g.true_radii_km[:], g.radii[:]
     xf_ubo = ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb,
                                                     _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0)))
     shadow_ubo = ubos.get(("shadows", key), shadow_state.NO_SHADOW if shadow_block is None else shadow_block)
