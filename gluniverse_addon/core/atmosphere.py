@@ -18,6 +18,8 @@ glsl_reference/atmosphere.py integrates the same equation finely and measures th
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 # Earth (km, 1/km).  Rayleigh scattering at 680 / 550 / 440 nm, H_R = 8 km; Mie scattering 3.996e-3,
@@ -163,7 +165,7 @@ def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE, eye_km=(
     if not (np.isfinite(scale) and scale > 0):
         raise ValueError(f"scale: must be a finite number > 0, got {scale!r}")
     eye = np.asarray(eye_km, dtype=np.float64)
-    if eye.shape != (3,) or not np.all(np.isfinite(eye)):
+    if eye.shape != (3,) or not all(map(math.isfinite, eye.tolist())):
         raise ValueError(f"eye_km: expected 3 finite numbers, got {eye_km!r}")
     block = np.zeros((5, 4), dtype=np.float32)
     block[0] = (p["radius"], p["top"], p["rayleigh_height"], p["mie_height"])

@@ -16,6 +16,8 @@ Direct transmission along a slant path: exp(-tau/mu).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import bodies, rotation
@@ -215,11 +217,11 @@ def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXEL
     centre = np.asarray(centre, dtype=np.float64)
     pole_dir = np.asarray(pole_dir, dtype=np.float64)
     for name, v in (("centre", centre), ("pole", pole_dir)):
-        if v.shape != (3,) or not np.all(np.isfinite(v)):
+        if v.shape != (3,) or not all(map(math.isfinite, v.tolist())):     # plain floats: the draw's hot path
             raise ValueError(f"{name}: expected 3 finite numbers, got {v!r}")
-    if abs(np.linalg.norm(pole_dir) - 1.0) > 1e-6:
+    if abs(math.sqrt(pole_dir.dot(pole_dir)) - 1.0) > 1e-6:
         raise ValueError("pole: must be a unit vector (|pole| within 1e-6 of 1)")
-    if not (0 < c <= a < r_in < r_out) or not np.all(np.isfinite([a, c, r_in, r_out])):
+    if not (0 < c <= a < r_in < r_out) or not all(map(math.isfinite, (a, c, r_in, r_out))):
         raise ValueError(f"radii: need 0 < c <= a < r_in < r_out, got a={a}, c={c}, r_in={r_in}, r_out={r_out}")
     if not (0.0 <= sun_radius_rad < 0.1):
         raise ValueError(f"sun_radius_rad: must be in [0, 0.1), got {sun_radius_rad!r}")

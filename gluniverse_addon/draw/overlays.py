@@ -328,7 +328,6 @@ def _paths_key(scene):
 
 _geometry = {}
 _GEOMETRY_ENTRIES = 8
-_marker_colours = {}       # the marker bodies' names -> their colours (k, 3)
 
 
 def _overlay_geometry(scene, s, positions, radii, view, proj, size):
@@ -354,13 +353,7 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
         small = [(name, 2 * x / w - 1, 1 - 2 * y / h, z) for name, (x, y, rad, _, z) in projected.items()
                  if rad < MARKER_RADIUS_PX]
         if small:
-            names = tuple(n for n, *_ in small)
-            colours = _marker_colours.get(names)
-            if colours is None:
-                if len(_marker_colours) > 64:
-                    _marker_colours.clear()
-                colours = _marker_colours[names] = np.array([body_colour(n) for n in names])
-            parts.append(discs_geometry([c for _, *c in small], MARKER_RADIUS_PX, colours, size))
+            parts.append(_markers(small, size))
     parts = [p for p in parts if len(p[0])]
     batch = None
     if parts:
@@ -424,6 +417,32 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
 def font_px(size):
     """Label size: 12 px at 720 lines, at least 10 px."""
     return max(10, round(size[1] / 60))
+
+
+def _markers(small, size):
+    """discs_geometry of the markers [(name, x_ndc, y_ndc, z_ndc)]: the colours and shapes, which depend
+    only on which bodies have markers, are kept per set of names; the positions are made each time."""
+    names = tuple(m[0] for m in small)
+    fixed = _marker_parts.get(names)
+    if fixed is None:
+        if len(_marker_parts) > 64:
+            _marker_parts.clear()
+        _, color, shape = discs_geometry(np.zeros((len(names), 3)), MARKER_RADIUS_PX,
+                                         [body_colour(n) for n in names], size)
+        fixed = _marker_parts[names] = (color, shape)
+    w, h = size
+    ext = MARKER_RADIUS_PX + 1.0
+    offs = _OFFSETS * ext
+    c = np.array([m[1:] for m in small], dtype=np.float64)
+    pos = np.empty((len(names), 6, 3))
+    pos[..., 0] = c[:, :1] + offs[:, 0] * 2.0 / w             # discs_geometry's arithmetic
+    pos[..., 1] = c[:, 1:2] + offs[:, 1] * 2.0 / h
+    pos[..., 2] = c[:, 2:]
+    return pos.reshape(-1, 3), fixed[0], fixed[1]
+
+
+_OFFSETS = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], dtype=np.float64)
+_marker_parts = {}
 
 
 def _draw_labels(layout, size):
