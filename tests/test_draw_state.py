@@ -141,7 +141,9 @@ def test_the_glare_quad_is_the_term_shaders_quad():
     rng = np.random.default_rng(11)
     centres = np.concatenate([rng.normal(size=(200, 3)) * rng.uniform(1e-3, 1e9, (200, 1)),
                               [[0.0, -50.0, 1.0], [0.0, 0.0, -1.0], [-0.0, 3.0, -0.0], [1e-300, 1.0, 0.0]]])
-    for centre in centres:
+    strided = np.zeros((4, 4))
+    strided[:3, 3] = (3.0e-3, -1.7, -25.0)                 # as the draw passes it: a column of a matrix
+    for centre in [*centres, strided[:3, 3]]:
         for radius in (1e-6, 0.004, 0.3):
             want = term_shaders.glare_vertices(centre, radius, 4.0)
             got = terms.glare_vertices(centre, radius, 4.0)

@@ -45,8 +45,6 @@ def _evict_dead():
 
 def body_batch(shader, me):
     """The mesh's batch for `shader`, rebuilt only when the geometry changed."""
-    from gpu_extras.batch import batch_for_shader
-    from ..scene.mesh import mesh_arrays
     uid = me.session_uid
     key = (id(shader), uid)
     shape = (len(me.vertices), len(me.loops))
@@ -57,6 +55,8 @@ def body_batch(shader, me):
         _dirty.discard(uid)
     cached = _batches.get(key)
     if cached is None or cached[0] != shape:
+        from gpu_extras.batch import batch_for_shader     # here, not per call: an import costs 1-2 us
+        from ..scene.mesh import mesh_arrays
         if cached is None:
             _evict_dead()
         co, nor, uv = mesh_arrays(me)
@@ -87,25 +87,26 @@ def bound_radius(me):
 def term_batch(shader, key, make):
     """A batch of generated geometry (the rings' annulus, the atmosphere shell) for `shader`, made once
     per key from make() -> {attribute: array}."""
-    from gpu_extras.batch import batch_for_shader
     full = (id(shader), key)
     batch = _terms.get(full)
     if batch is None:
+        from gpu_extras.batch import batch_for_shader
         batch = _terms[full] = batch_for_shader(shader, "TRIS", make())
     return batch
 
 
 def albedo_texture(ob, g=None):
     """The object's texture image, or a 1 x 1 texture of its flat colour (g: ob.gl_universe, if at hand)."""
-    import gpu
     if g is None:
         g = ob.gl_universe
     image = g.image
     if image is not None:
+        import gpu
         return gpu.texture.from_image(image)
     raw = tuple(g.flat_color[:])
     tex = _flat.get(raw)
     if tex is None:
+        import gpu
         colour = tuple(round(float(c), 6) for c in raw)
         tex = _textures.get(colour)
         if tex is None:

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..core import bodies as core_bodies
 from ..core import orbits
+from .overlay_shaders import line_shader
 
 LINE_HALF_WIDTH_PX = 0.75
 LINE_ALPHA = 0.85
@@ -334,8 +335,6 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     """(projected bodies, batch of the lines and markers or None, label boxes or None), cached by
     everything they are made of: the settings, the matrices, the size, the bodies' positions and
     radii, and for orbits the build, frame and timeline the paths come from."""
-    from gpu_extras.batch import batch_for_shader
-    from .overlay_shaders import line_shader
     key = (s["orbits"], s["labels"], s["markers"], size, view.tobytes(), proj.tobytes(),
            tuple((n, p.tobytes(), radii.get(n)) for n, p in positions.items()),
            _paths_key(scene) if s["orbits"] else None)
@@ -357,6 +356,7 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     parts = [p for p in parts if len(p[0])]
     batch = None
     if parts:
+        from gpu_extras.batch import batch_for_shader
         data = {k: (parts[0][i] if len(parts) == 1 else np.concatenate([p[i] for p in parts])).astype(np.float32)
                 for i, k in enumerate(("pos", "color", "shape"))}
         batch = batch_for_shader(line_shader(), "TRIS", data)
@@ -378,7 +378,6 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
     made once for the same inputs (redraws of a frame reuse them).
     """
     import gpu
-    from .overlay_shaders import line_shader
     w, h = int(size[0]), int(size[1])
     if w < 1 or h < 1:
         raise ValueError(f"size: width and height must be >= 1, got {size!r}")

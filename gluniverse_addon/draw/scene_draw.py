@@ -164,7 +164,10 @@ def outside(planes, bound, model_view):
         return False
     x, y, z, s = M.centre_and_scale(model_view)
     reach = -(1.01 * bound * s + 1e-5 * math.sqrt(x * x + y * y + z * z))
-    return any(a * x + b * y + c * z + d < reach for a, b, c, d in planes)
+    for a, b, c, d in planes:
+        if a * x + b * y + c * z + d < reach:
+            return True
+    return False
 
 
 def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, encode_srgb, for_render, frame):

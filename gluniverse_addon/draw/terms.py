@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ..core import atmosphere, bodies, limb, rings
-from . import batches, frame_state
+from . import batches, frame_state, term_shaders
 
 _gpu = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
@@ -81,8 +81,8 @@ def glare_vertices(centre_view, sun_radius_rad, extent):
     """term_shaders.glare_vertices, the same arithmetic without NumPy's per-call overhead (np.cross and
     a list of corners cost 0.1 ms; a moving Sun needs a new quad every frame).  Same float32 vertices
     (tests/test_draw_state.py)."""
-    c = np.asarray(centre_view, dtype=np.float64)
-    dist = math.sqrt(c.dot(c))                       # np.linalg.norm of a vector: sqrt of its dot
+    c = np.ascontiguousarray(centre_view, dtype=np.float64)
+    dist = math.sqrt(c.dot(c))             # np.linalg.norm of a vector: sqrt of its (contiguous) dot
     f = c / dist
     f0, f1, f2 = f.tolist()
     b0, b1, b2 = (0.0, 1.0, 0.0) if abs(f1) < 0.9 else (1.0, 0.0, 0.0)
@@ -127,12 +127,25 @@ def limb_block(sun_ob, sun_world, view):
     return _remember("limb", (view.tobytes(), _raw_translation(sun_world), radius), make)
 
 
+_EYE = np.eye(4)
+
+
+def _view_block(name, model_view, proj_rows, encode_srgb):
+    """term_shaders.view_block, made once for the same matrices."""
+    proj_rows = np.asarray(proj_rows)
+    return _remember(name, (model_view.tobytes(), proj_rows.tobytes(), bool(encode_srgb)),
+                     lambda: term_shaders.view_block(model_view, proj_rows, encode_srgb))
+
+
+def _batch_for_shader(shader, content):
+    from gpu_extras.batch import batch_for_shader
+    return batch_for_shader(shader, "TRIS", content)
+
+
 def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, encode_srgb, for_render, frame,
                      ring_block_value=None):
     """The rings and the atmosphere shell, after the opaque bodies (depth test on, no depth writes)."""
     import gpu
-    from gpu_extras.batch import batch_for_shader
-    from . import term_shaders
     g = scene.gl_universe
     saturn = objs.get("Saturn") if g.show_rings else None
     earth = objs.get("Earth") if g.show_atmosphere else None
@@ -148,7 +161,7 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         gpu.state.blend_set("ALPHA_PREMULT")
         gpu.state.face_culling_set("NONE")
         shader.bind()
-        shader.uniform_block("tv", ubos.get("ring tv", term_shaders.view_block(mv, proj_rows, encode_srgb)))
+        shader.uniform_block("tv", ubos.get("ring tv", _view_block("ring tv", mv, proj_rows, encode_srgb)))
         block = ring_block_value if ring_block_value is not None else ring_block(scene, saturn, worlds["Saturn"],
                                                                                  view, frame)
         shader.uniform_block("u_rings", ubos.get("rings", block))
@@ -171,27 +184,26 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         gpu.state.blend_set("ADDITIVE_PREMULT")
         gpu.state.face_culling_set("FRONT" if inside else "BACK")
         shader.bind()
-        shader.uniform_block("tv", ubos.get("atm tv", term_shaders.view_block(mv, proj_rows, encode_srgb)))
+        shader.uniform_block("tv", ubos.get("atm tv", _view_block("atm tv", mv, proj_rows, encode_srgb)))
         shader.uniform_block("u_atmosphere", ubos.get("atmosphere", block))
         shader.uniform_block("lgt_block", light_ubo)
         shader.uniform_sampler("atm_lut", atmosphere_lut(earth))
         batch.draw(shader)
     sun = objs.get("Sun")
     if sun is not None and g.sun_glare > 0:
-        centre = (view @ _rows(worlds["Sun"]))[:3, 3]
-        dist = np.linalg.norm(centre)
+        centre = np.ascontiguousarray((view @ _rows(worlds["Sun"]))[:3, 3])
+        dist = math.sqrt(centre.dot(centre))                   # np.linalg.norm's value
         if dist > sun.gl_universe.radius * 1.01:            # the eye outside the Sun
             radius = float(np.arcsin(sun.gl_universe.radius / dist))
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
                 quad, glare_block = _remember("glare", (centre.tobytes(), radius, g.sun_glare), lambda: (
-                    batch_for_shader(shader, "TRIS", {"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
+                    _batch_for_shader(shader, {"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
                     limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
                 gpu.state.blend_set("ADDITIVE_PREMULT")
                 gpu.state.face_culling_set("NONE")
                 shader.bind()
-                shader.uniform_block("tv", ubos.get("glare tv", term_shaders.view_block(np.eye(4), proj_rows,
-                                                                                        encode_srgb)))
+                shader.uniform_block("tv", ubos.get("glare tv", _view_block("glare tv", _EYE, proj_rows, encode_srgb)))
                 shader.uniform_block("u_limb", ubos.get("glare", glare_block))
                 shader.uniform_block("lgt_block", light_ubo)
                 quad.draw(shader)
