@@ -20,7 +20,7 @@ from ..scene.build import frame_to_jd
 from ..scene.ownership import is_owned
 from .matrices import ops as M
 
-WINDOW_FRAMES = 32
+WINDOW_FRAMES = 64
 _CACHE_FRAMES = 4 * WINDOW_FRAMES
 _snapshots = {}
 _cache = {}

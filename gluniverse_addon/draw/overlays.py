@@ -429,19 +429,21 @@ def _markers(small, size):
         _, color, shape = discs_geometry(np.zeros((len(names), 3)), MARKER_RADIUS_PX,
                                          [body_colour(n) for n in names], size)
         fixed = _marker_parts[names] = (color, shape)
-    w, h = size
-    ext = MARKER_RADIUS_PX + 1.0
-    offs = _OFFSETS * ext
+    step = _marker_steps.get(size)
+    if step is None:                                           # discs_geometry's offsets * 2 / w, * 2 / h
+        offs = _OFFSETS * (MARKER_RADIUS_PX + 1.0)
+        step = _marker_steps[size] = (offs[:, 0] * 2.0 / size[0], offs[:, 1] * 2.0 / size[1])
     c = np.array([m[1:] for m in small], dtype=np.float64)
     pos = np.empty((len(names), 6, 3))
-    pos[..., 0] = c[:, :1] + offs[:, 0] * 2.0 / w             # discs_geometry's arithmetic
-    pos[..., 1] = c[:, 1:2] + offs[:, 1] * 2.0 / h
+    pos[..., 0] = c[:, :1] + step[0]
+    pos[..., 1] = c[:, 1:2] + step[1]
     pos[..., 2] = c[:, 2:]
     return pos.reshape(-1, 3), fixed[0], fixed[1]
 
 
 _OFFSETS = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], dtype=np.float64)
 _marker_parts = {}
+_marker_steps = {}
 
 
 def _draw_labels(layout, size):

@@ -149,10 +149,19 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
 
 def frustum_planes(proj_rows):
     """The six clip planes (a, b, c, d) of a projection (rows), normalised: a view-space point p is
-    inside where a p.x + b p.y + c p.z + d >= 0 for all six."""
+    inside where a p.x + b p.y + c p.z + d >= 0 for all six (remembered for the last projections)."""
     p = np.asarray(proj_rows, dtype=np.float64)
-    planes = np.array([p[3] + p[0], p[3] - p[0], p[3] + p[1], p[3] - p[1], p[3] + p[2], p[3] - p[2]])
-    return (planes / np.linalg.norm(planes[:, :3], axis=1)[:, None]).tolist()
+    key = p.tobytes()
+    hit = _planes.get(key)
+    if hit is None:
+        planes = np.array([p[3] + p[0], p[3] - p[0], p[3] + p[1], p[3] - p[1], p[3] + p[2], p[3] - p[2]])
+        if len(_planes) > 16:
+            _planes.clear()
+        hit = _planes[key] = tuple(map(tuple, (planes / np.linalg.norm(planes[:, :3], axis=1)[:, None]).tolist()))
+    return hit
+
+
+_planes = {}
 
 
 def outside(planes, bound, model_view):
