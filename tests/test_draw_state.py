@@ -148,3 +148,23 @@ def test_the_glare_quad_is_the_term_shaders_quad():
             want = term_shaders.glare_vertices(centre, radius, 4.0)
             got = terms.glare_vertices(centre, radius, 4.0)
             assert got.dtype == want.dtype and np.array_equal(got, want), (centre, radius)
+
+
+def test_the_light_block_is_pack_light_of_the_scenes_light():
+    from gluniverse_addon.core import lighting
+    from gluniverse_addon.draw import scene_draw
+    g = SimpleNamespace(light_ambient=(0.1, 0.2, 0.3), light_color=(1.0, 0.9, 0.8), kc=1.0, kl=0.01, kq=0.0,
+                        global_ambient=(0.05, 0.05, 0.05), shading_model="phong")
+    scene = SimpleNamespace(gl_universe=g)
+    rng = np.random.default_rng(5)
+    for i, p in enumerate(rng.normal(size=(300, 3)) * 10.0 ** rng.uniform(-20, 20, (300, 1))):
+        if i == 150:                                        # an edit: the next block follows it
+            g.light_color, g.kq, g.shading_model = (0.2, 0.4, 1.0), 0.5, "blinn"
+        want = lighting.pack_light(scene_draw.light_dict(scene, p), g.global_ambient, g.shading_model, np.zeros(3))
+        assert scene_draw._light_block(scene, p) == want.tobytes()
+    with pytest.raises(ValueError, match="light.position"):
+        scene_draw._light_block(scene, (0.0, float("nan"), 1.0))
+    g.kc = 0.0                                              # kc = kl = kq = 0 is refused, as pack_light does
+    g.kl = g.kq = 0.0
+    with pytest.raises(ValueError, match="light.kc"):
+        scene_draw._light_block(scene, (1.0, 2.0, 3.0))

@@ -39,6 +39,7 @@ def _transform_block(model_view, projection_bytes, encode_srgb, true_scale):
             + true_scale)
 
 
+_VEC3 = struct.Struct("=3f")
 _VEC4 = struct.Struct("=4f")
 _MATERIAL = struct.Struct("=16f")
 
@@ -74,21 +75,19 @@ def _light_block(scene, sun_view):
     """pack_light(light_dict(scene, sun_view), ...) with the validation and packing of what is not the
     Sun's place done once per set of values (the scene's light settings)."""
     g = scene.gl_universe
-    key = (tuple(g.light_ambient), tuple(g.light_color), g.kc, g.kl, g.kq, tuple(g.global_ambient),
+    key = (tuple(g.light_ambient[:]), tuple(g.light_color[:]), g.kc, g.kl, g.kq, tuple(g.global_ambient[:]),
            g.shading_model)
-    template = _light.get(key)
-    if template is None:
+    rest = _light.get(key)
+    if rest is None:
         if len(_light) > 8:
             _light.clear()
         light = {"position": np.zeros(3), "ambient": key[0], "color": key[1], "kc": key[2], "kl": key[3],
                  "kq": key[4], "directional": False}
-        template = _light[key] = params.pack_light(light, key[5], key[6], np.zeros(3))
-    p = np.asarray(sun_view, dtype=np.float64)
-    if p.shape != (3,) or not np.all(np.isfinite(p)):
+        rest = _light[key] = params.pack_light(light, key[5], key[6], np.zeros(3)).tobytes()[12:]
+    x, y, z = np.asarray(sun_view, dtype=np.float64).tolist()
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
         raise ValueError("light.position: every component must be finite")
-    block = template.copy()
-    block[:3] = p                          # pack_light: the position less the eye (the origin)
-    return block.tobytes()
+    return _VEC3.pack(x, y, z) + rest          # pack_light: the position less the eye (the origin), float32
 
 
 _ubos = None
