@@ -1,6 +1,7 @@
 """The draw routine's caches never show a stale frame.  Between two draws of the same frame, each edit
 below reaches the next draw: the frame changes, and it equals the frame drawn after emptying every cache
-(uniform buffers, light and term blocks, overlay geometry, label widths, per-frame ephemeris and shadows)."""
+(uniform buffers, light and term blocks, overlay geometry, label widths, orbit paths, per-frame ephemeris and
+shadows)."""
 import numpy as np
 import pytest
 
@@ -15,6 +16,8 @@ def empty_caches():
     terms._memo.clear()
     overlays._geometry.clear()
     overlays._widths.clear()
+    overlays._path_frames.clear()
+    overlays._paths._grids.clear()
     shadow_state.clear()                      # and frame_state's snapshots
 
 

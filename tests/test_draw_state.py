@@ -168,3 +168,21 @@ def test_the_light_block_is_pack_light_of_the_scenes_light():
     g.kl = g.kq = 0.0
     with pytest.raises(ValueError, match="light.kc"):
         scene_draw._light_block(scene, (1.0, 2.0, 3.0))
+
+
+@pytest.mark.parametrize("mode, focus", [("compressed", "Sun"), ("true", "Earth")])
+def test_paths_of_a_window_are_the_paths_of_each_date(mode, focus):
+    from gluniverse_addon.core import orbits
+    jds = ECLIPSE_2024 + np.arange(12) * 0.75
+    for name in ("Mercury", "Earth", "Moon", "Neptune", "Sun"):
+        span = 90.0 if name == "Sun" else None
+        together = orbits.PathCache().paths(name, jds, mode=mode, focus=focus, span_days=span)
+        alone = orbits.PathCache()
+        assert len(together) == len(jds)
+        for jd, (age, pts) in zip(jds, together):
+            want_age, want = alone.path(name, jd, mode=mode, focus=focus, span_days=span)
+            assert np.array_equal(age, want_age)
+            if name == "Moon":                 # the Moon's series over many dates: last-bit differences
+                np.testing.assert_allclose(pts, want, rtol=0, atol=1e-9)
+            else:
+                assert np.array_equal(pts, want), (name, jd)

@@ -63,6 +63,15 @@ def _anchor(name, jd_now, mode, focus):
     return np.zeros(3)
 
 
+def _anchors(name, jds, mode, focus):
+    """_anchor on 1-D dates at once: (n, 3)."""
+    if name == "Moon":
+        return _relative("Earth", jds, mode, focus) + _anchors("Earth", jds, mode, focus)
+    if mode == "true" and focus != "Sun" and name != "Sun":
+        return -ephemeris.position(focus, jds) / scale.TRUE_KM_PER_UNIT
+    return np.zeros((len(jds), 3))
+
+
 def _check(name, jd_tdb, mode, focus, span_days):
     name = bodies.canonical(name)
     focus = bodies.canonical(focus, "focus")
@@ -112,10 +121,34 @@ class PathCache:
         name, focus, span = _check(name, jd_tdb, mode, focus, span_days)
         if span is None:
             return np.zeros(0), np.zeros((0, 3))
+        step, near, grid, k_lo, k_hi = self._grid(name, mode, focus, span, jd_tdb, jd_tdb)
+        fresh_age = np.concatenate([[0.0], near])
+        fresh = _relative(name, jd_tdb - fresh_age * span, mode, focus)
+        return self._assemble(jd_tdb, span, step, grid, fresh_age, fresh, _anchor(name, jd_tdb, mode, focus))
+
+    def paths(self, name, jds, *, mode="compressed", focus="Sun", span_days=None):
+        """[path(name, jd) for jd in jds], the ephemeris asked once for all of them (the fresh samples and
+        anchors of every date in one vectorised call): frames of a window at the cost of about one."""
+        jds = [float(j) for j in jds]
+        if not jds:
+            return []
+        name, focus, span = _check(name, min(jds), mode, focus, span_days)
+        _check(name, max(jds), mode, focus, span_days)
+        if span is None:
+            return [(np.zeros(0), np.zeros((0, 3))) for _ in jds]
+        step, near, grid, _, _ = self._grid(name, mode, focus, span, min(jds), max(jds))
+        fresh_age = np.concatenate([[0.0], near])
+        dates = np.array(jds)[:, None] - fresh_age[None, :] * span
+        fresh = _relative(name, dates.ravel(), mode, focus).reshape(len(jds), len(fresh_age), 3)
+        anchors = _anchors(name, np.array(jds), mode, focus)
+        return [self._assemble(jd, span, step, grid, fresh_age, f, a) for jd, f, a in zip(jds, fresh, anchors)]
+
+    def _grid(self, name, mode, focus, span, jd_first, jd_last):
+        """(step, near ages, grid, k_lo, k_hi of jd_first): the date grid, made to cover both dates."""
         step = span / self.samples
         near = np.geomspace(1e-7, 1.0 / self.samples, NEAR_SAMPLES)
-        k_lo = math.ceil((jd_tdb - span) / step)
-        k_hi = math.floor((jd_tdb - near[-1] * span) / step)
+        k_lo = math.ceil((jd_first - span) / step)
+        k_hi = math.floor((jd_last - near[-1] * span) / step)
         key = (name, mode, focus, span)
         grid = self._grids.get(key)
         if grid is None or k_lo < grid[0] or k_hi >= grid[0] + len(grid[1]):
@@ -126,11 +159,16 @@ class PathCache:
             if len(self._grids) > 64:
                 self._grids.clear()
             grid = self._grids[key] = (first, _relative(name, dates, mode, focus))
+        return step, near, grid, k_lo, k_hi
+
+    @staticmethod
+    def _assemble(jd_tdb, span, step, grid, fresh_age, fresh, anchor):
+        near_end = fresh_age[-1]
+        k_lo = math.ceil((jd_tdb - span) / step)
+        k_hi = math.floor((jd_tdb - near_end * span) / step)
         old = grid[1][k_lo - grid[0]:k_hi - grid[0] + 1][::-1]          # newest first
         old_age = (jd_tdb - np.arange(k_hi, k_lo - 1, -1) * step) / span
-        fresh_age = np.concatenate([[0.0], near])
-        fresh = _relative(name, jd_tdb - fresh_age * span, mode, focus)
         age = np.concatenate([fresh_age, old_age])
-        pts = np.concatenate([fresh, old]) + _anchor(name, jd_tdb, mode, focus)
+        pts = np.concatenate([fresh, old]) + anchor
         order = np.argsort(age, kind="stable")
         return age[order], pts[order]

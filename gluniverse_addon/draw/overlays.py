@@ -75,12 +75,33 @@ def line_geometry(points, alphas, colour, view, projection, size, half_width=LIN
     segments of a smooth path are not covered twice) whose shape.x runs from -(half_width + 1)
     to +(half_width + 1) px across the line.
     """
+    return lines_geometry([(points, alphas, colour)], view, projection, size, half_width)
+
+
+def lines_geometry(lines, view, projection, size, half_width=LINE_HALF_WIDTH_PX):
+    """line_geometry of several polylines [(points, alphas, colour)] in one NumPy pass, concatenated in
+    order (the same arithmetic per segment; no segment joins the end of one line to the next)."""
     w, h = size
-    c = to_clip(points, view, projection)
-    a, b, keep = _clip_near(c[:-1], c[1:])
-    al = np.asarray(alphas, dtype=np.float64)
-    aa, ab = al[:-1][keep], al[1:][keep]
+    pts, first, alphas, colours = [], [], [], []
+    n = 0
+    for points, al, colour in lines:
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        m = len(points)
+        pts.append(points)
+        alphas.append(np.broadcast_to(np.asarray(al, dtype=np.float64), (m,)))
+        if m > 1:
+            first.append(np.arange(n, n + m - 1))
+            colours.append(np.broadcast_to(np.asarray(colour, dtype=np.float64)[:3], (m - 1, 3)))
+        n += m
+    if not first:
+        return np.zeros((0, 3)), np.zeros((0, 4)), np.zeros((0, 3))
+    c = to_clip(np.concatenate(pts), view, projection)
+    start = np.concatenate(first)
+    a, b, keep = _clip_near(c[start], c[start + 1])
+    al = np.concatenate(alphas)
+    aa, ab = al[start][keep], al[start + 1][keep]
     a, b = a[keep], b[keep]
+    seg_colour = np.concatenate(colours)[keep]
     if not len(a):
         return np.zeros((0, 3)), np.zeros((0, 4)), np.zeros((0, 3))
     na, nb = a[:, :3] / a[:, 3:], b[:, :3] / b[:, 3:]
@@ -92,22 +113,23 @@ def line_geometry(points, alphas, colour, view, projection, size, half_width=LIN
     d = np.where(ok[:, None], d / np.where(ok, length, 1.0)[:, None], np.array([1.0, 0.0]))
     n = np.stack([-d[:, 1], d[:, 0]], axis=1)
     ext = half_width + 1.0
-    corners = []
-    for end, p, z in ((0, pa, na[:, 2]), (1, pb, nb[:, 2])):
+    k = len(a)
+    corners = {}
+    for end, p in ((0, pa), (1, pb)):
         for side in (-1.0, 1.0):
-            xy = p + side * ext * n
-            corners.append((np.concatenate([xy / half, z[:, None]], axis=1), side * ext, end))
-    order = (0, 1, 3, 0, 3, 2)                                         # two triangles per quad
-    pos = np.stack([corners[i][0] for i in order], axis=1).reshape(-1, 3)
-    across = np.array([corners[i][1] for i in order])
-    shape = np.zeros((len(a), 6, 3))
-    shape[..., 0] = across
+            corners[end, side] = (p + side * ext * n) / half
+    pos = np.empty((k, 6, 3))
+    shape = np.zeros((k, 6, 3))
+    color = np.empty((k, 6, 4))
+    color[..., :3] = seg_colour[:, None, :]
+    # Two triangles per quad: (start, -), (start, +), (end, +), (start, -), (end, +), (end, -).
+    for slot, (end, side) in enumerate(((0, -1.0), (0, 1.0), (1, 1.0), (0, -1.0), (1, 1.0), (1, -1.0))):
+        pos[:, slot, :2] = corners[end, side]
+        pos[:, slot, 2] = (na if end == 0 else nb)[:, 2]
+        shape[:, slot, 0] = side * ext
+        color[:, slot, 3] = aa if end == 0 else ab
     shape[..., 2] = half_width
-    alpha = np.stack([aa if corners[i][2] == 0 else ab for i in order], axis=1)
-    color = np.empty((len(a), 6, 4))
-    color[..., :3] = colour
-    color[..., 3] = alpha
-    return pos, color.reshape(-1, 4), shape.reshape(-1, 3)
+    return pos.reshape(-1, 3), color.reshape(-1, 4), shape.reshape(-1, 3)
 
 
 def disc_geometry(centre_ndc, radius_px, colour, size):
@@ -275,13 +297,14 @@ def _radii_and_hidden(scene, for_render):
 
 
 def _orbit_paths(scene, positions):
-    """{name: (age, points)} for the bodies in `positions`, shifted so point 0 is the body."""
+    """{name: (age, points)} for the bodies in `positions`, shifted so point 0 is the body.  The paths of
+    PATH_WINDOW frames are made at once (PathCache.paths: one ephemeris call per body for all of them) and
+    kept by (build, frame, scale, focus, span), so playback pays for one frame of a window in about one."""
     g = getattr(scene, "gl_universe", None)
     if getattr(g, "preset", None) != "solar_system":
         return {}
     from ..scene import frame_to_jd
-    frame = scene.frame_current + scene.frame_subframe
-    jd = frame_to_jd(scene, frame)
+    frame = float(scene.frame_current + scene.frame_subframe)
     span = abs(frame_to_jd(scene, scene.frame_end) - frame_to_jd(scene, scene.frame_start))
     mode, focus = getattr(g, "scale", "compressed"), getattr(g, "focus", "Sun") or "Sun"
     out = {}
@@ -290,13 +313,32 @@ def _orbit_paths(scene, positions):
             continue
         # The Sun about a true-scale focus is no ellipse: its path over the animation.  The Moon
         # gets one sidereal month (over a long animation its precessing loops become a rope).
-        cached = _paths.path(name, jd, mode=mode, focus=focus, span_days=span if name == "Sun" else None)
+        span_days = span if name == "Sun" else None
+        head = (getattr(g, "build_id", None), mode, focus, span_days, name)
+        cached = _path_frames.get(head + (frame,))
+        if cached is None:
+            base = math.floor(frame)
+            frames = [float(base - base % PATH_WINDOW + i) + (frame - base) for i in range(PATH_WINDOW)]
+            try:
+                made = _paths.paths(name, [frame_to_jd(scene, f) for f in frames], mode=mode, focus=focus,
+                                    span_days=span_days)
+            except ValueError:                 # a frame of the window beyond the model's range: this one alone
+                frames = [frame]
+                made = [_paths.path(name, frame_to_jd(scene, frame), mode=mode, focus=focus, span_days=span_days)]
+            if len(_path_frames) + len(frames) > _PATH_ENTRIES:
+                _path_frames.clear()
+            for f, path in zip(frames, made):
+                _path_frames[head + (f,)] = path
+            cached = _path_frames[head + (frame,)]
         age, pts = cached
         if len(pts):
             out[name] = (age, pts + (np.asarray(p, dtype=np.float64) - pts[0]))
     return out
 
 
+PATH_WINDOW = 32
+_PATH_ENTRIES = 4 * PATH_WINDOW * len(core_bodies.BODY_NAMES)
+_path_frames = {}
 _paths = orbits.PathCache()
 _font = {"id": 0}
 
@@ -345,9 +387,10 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     projected = project_bodies(positions, radii, view, proj, size)
     parts = []
     if s["orbits"]:
-        for name, (age, pts) in _orbit_paths(scene, positions).items():
-            alpha = LINE_ALPHA * (1.0 - LINE_FADE * age)
-            parts.append(line_geometry(pts, alpha, body_colour(name), view, proj, size))
+        lines = [(pts, LINE_ALPHA * (1.0 - LINE_FADE * age), body_colour(name))
+                 for name, (age, pts) in _orbit_paths(scene, positions).items()]
+        if lines:
+            parts.append(lines_geometry(lines, view, proj, size))
     if s["markers"]:
         small = [(name, 2 * x / w - 1, 1 - 2 * y / h, z) for name, (x, y, rad, _, z) in projected.items()
                  if rad < MARKER_RADIUS_PX]
