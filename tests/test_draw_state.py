@@ -133,7 +133,13 @@ def test_shadow_blocks_of_a_frame_come_from_its_windows_pre_pass():
         jd = scene.gl_universe.epoch_jd + (frame - 1) * minute           # frame_to_jd's arithmetic
         blocks = shadow_state.blocks(scene, frame, lambda body: np.eye(3))
         assert set(blocks) == set(scalar_candidates(jd)) == {"Earth"}
-        assert np.array_equal(blocks["Earth"], shadows.shadow_block("Earth", jd, occluders=["Moon"], axes=np.eye(3)))
+        assert len(shadows._fetched["positions"]) >= 3 * 3 * 20     # light-time positions of the window's eclipse frames
+        fetched, shadows._fetched["positions"] = shadows._fetched["positions"], {}
+        try:                                           # against the block computed from the ephemeris directly
+            want = shadows.shadow_block("Earth", jd, occluders=["Moon"], axes=np.eye(3))
+        finally:
+            shadows._fetched["positions"] = fetched
+        assert np.array_equal(blocks["Earth"], want)
 
 
 def test_the_glare_quad_is_the_term_shaders_quad():

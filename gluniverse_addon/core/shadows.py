@@ -262,12 +262,11 @@ def shadow_blocks(receivers, jd_tdb, model="auto", *, occluders=None, axes=None,
     casters = bodies.BODY_NAMES[1:] if occluders is None else tuple(
         bodies.canonical(n, field="occluders") for n in occluders if str(n).lower() != "sun")
     axes = {} if axes is None else {bodies.canonical(k, field="axes"): v for k, v in axes.items()}
-    step = 300.0 / 86400.0
-    dates = np.array([jd - step, jd, jd + step])
+    dates = np.array(_light_time_dates(jd))
     pos, vel = {}, {}
     for n in set(names) | set(casters) | {"Sun"}:
-        p = ephemeris.position(n, dates, model=model)
-        pos[n], vel[n] = p[1], (p[2] - p[0]) / (2 * step * 86400.0)
+        p = _positions(n, dates, model)
+        pos[n], vel[n] = p[1], (p[2] - p[0]) / (2 * _STEP * 86400.0)
     sun_r = bodies.get("Sun").radius_equatorial_km
 
     def seen_from(source, receiver):
@@ -306,6 +305,44 @@ def shadow_blocks(receivers, jd_tdb, model="auto", *, occluders=None, axes=None,
         block[5, 0] = min(len(ranked), MAX_OCCLUDERS)
         out[body] = block.astype(np.float32)
     return out
+
+
+_STEP = 300.0 / 86400.0                  # the light-time step of shadow_blocks: 5 minutes each side
+_fetched = {"source": None, "positions": {}}
+
+
+def _light_time_dates(jd):
+    """The three dates shadow_blocks evaluates positions at for a date."""
+    return jd - _STEP, jd, jd + _STEP
+
+
+def _positions(name, dates, model):
+    """ephemeris.position(name, dates, model=model) (model resolved), from what prefetch() computed when
+    it holds all of these dates, else directly."""
+    store = _fetched["positions"]
+    if store and _fetched["source"] is ephemeris.position:
+        rows = [store.get((name, model, d)) for d in dates.tolist()]
+        if all(r is not None for r in rows):
+            return np.array(rows)
+    return ephemeris.position(name, dates, model=model)
+
+
+def prefetch(names, jds, model="auto"):
+    """Compute, in one ephemeris call per body, the positions shadow_blocks will ask for at each of the
+    dates `jds` (three per date, for light-time) and keep them: the draw routine calls this once per
+    window of frames, so each frame's blocks need no ephemeris of their own.  Returns nothing."""
+    jds = [float(j) for j in jds]
+    if _fetched["source"] is not ephemeris.position or len(_fetched["positions"]) > 20_000:
+        _fetched.update(source=ephemeris.position, positions={})
+    store = _fetched["positions"]
+    by_model = {}
+    for jd in jds:
+        by_model.setdefault(resolve_model(model, jd), []).extend(_light_time_dates(jd))
+    for resolved, dates in by_model.items():
+        for name in names:
+            rows = ephemeris.position(bodies.canonical(name, field="names"), np.array(dates), model=resolved)
+            for d, row in zip(dates, rows):
+                store[(bodies.canonical(name, field="names"), resolved, d)] = row
 
 
 def shadow_block(body, jd_tdb, model="auto", *, occluders=None, axes=None, light_time=True):

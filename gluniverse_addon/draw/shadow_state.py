@@ -5,7 +5,8 @@ holds the Sun and its possible occluders in the body's own frame (km), and the f
 object-space point to true km.  A cheap first pass on the compact heliocentric positions picks, for
 each body, the spheres that can touch the Sun's disc as seen from it (the Moon for the Earth in an
 eclipse season, the Earth for the Moon); only those get the full light-time computation.  Blocks
-are cached by (build, frame).  The 2016 scenes have no date and no shadows.
+are cached by (build, frame); the pre-pass and the light-time positions are computed for a whole
+window of frames at once (draw.frame_state).  The 2016 scenes have no date and no shadows.
 """
 from __future__ import annotations
 
@@ -77,9 +78,27 @@ def blocks(scene, frame, axes_of):
         found = snap.window.get("candidates")
         if found is None:                     # the pre-pass of the frame's whole window at once
             found = snap.window["candidates"] = candidates_many(snap.window["helio"])
+            _prefetch(snap.window["jds"], found)
         hit = _cache[key] = {body: shadows.shadow_block(body, snap.jd, occluders=occ, axes=axes_of(body))
                              for body, occ in found[snap.index].items()}
     return hit
+
+
+def _prefetch(jds, found):
+    """The light-time positions of every frame of the window that has candidates, in one ephemeris call
+    per body (core.shadows.prefetch): the frames' shadow_block() calls then find them."""
+    frames = [i for i, occ in enumerate(found) if occ]
+    if not frames:
+        return
+    names = {"Sun"}
+    for i in frames:
+        for body, occ in found[i].items():
+            names.add(body)
+            names.update(occ)
+    try:
+        shadows.prefetch(sorted(names), [float(jds[i]) for i in frames])
+    except ValueError:                        # a date the model cannot give: each frame on its own
+        pass
 
 
 def clear():
