@@ -192,3 +192,20 @@ def test_paths_of_a_window_are_the_paths_of_each_date(mode, focus):
                 np.testing.assert_allclose(pts, want, rtol=0, atol=1e-9)
             else:
                 assert np.array_equal(pts, want), (name, jd)
+
+
+def test_the_normal_block_is_the_inverse_transpose_column_major():
+    from gluniverse_addon.draw import matrices
+    if matrices.glm is None:
+        pytest.skip("pyglm is not installed")
+    glm = matrices.glm
+    rng = np.random.default_rng(9)
+    for _ in range(200):
+        rows = np.eye(4)
+        rows[:3, :3] = rng.normal(size=(3, 3)) * rng.uniform(1e-3, 1e3)
+        rows[:3, 3] = rng.normal(size=3) * 1e8
+        m = matrices._Glm.from_rows(rows)
+        spelled_out = bytes(glm.transpose(glm.mat4(glm.dmat4(glm.transpose(glm.inverse(glm.dmat3(m)))))))
+        assert matrices._Glm.normal_block(m) == spelled_out
+        np.testing.assert_allclose(np.frombuffer(spelled_out, np.float32).reshape(4, 4)[:3, :3],
+                                   np.linalg.inv(rows[:3, :3]), rtol=1e-5, atol=1e-5 * np.abs(np.linalg.inv(rows[:3, :3])).max())

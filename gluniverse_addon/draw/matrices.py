@@ -80,7 +80,9 @@ class _Glm:
 
     @staticmethod
     def normal_block(m):
-        return bytes(glm.transpose(glm.mat4(glm.dmat4(glm.transpose(glm.inverse(glm.dmat3(m)))))))
+        # The inverse-transpose, column-major: transpose(mat4(dmat4(transpose(inv)))) is mat4(dmat4(inv))
+        # (a cast and the identity padding commute with transposing), two calls fewer per body.
+        return bytes(glm.mat4(glm.dmat4(glm.inverse(glm.dmat3(m)))))
 
 
 class _Numpy:
