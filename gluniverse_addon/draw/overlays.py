@@ -337,7 +337,7 @@ def _orbit_paths(scene, positions):
 
 
 PATH_WINDOW = 32
-_PATH_ENTRIES = 4 * PATH_WINDOW * len(core_bodies.BODY_NAMES)
+_PATH_ENTRIES = 2 * PATH_WINDOW * len(core_bodies.BODY_NAMES)      # two windows: about 12 MB of paths
 _path_frames = {}
 _paths = orbits.PathCache()
 _font = {"id": 0}
@@ -474,6 +474,8 @@ def _markers(small, size):
         fixed = _marker_parts[names] = (color, shape)
     step = _marker_steps.get(size)
     if step is None:                                           # discs_geometry's offsets * 2 / w, * 2 / h
+        if len(_marker_steps) > 64:                            # a viewport resized again and again
+            _marker_steps.clear()
         offs = _OFFSETS * (MARKER_RADIUS_PX + 1.0)
         step = _marker_steps[size] = (offs[:, 0] * 2.0 / size[0], offs[:, 1] * 2.0 / size[1])
     c = np.array([m[1:] for m in small], dtype=np.float64)
