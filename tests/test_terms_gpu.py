@@ -103,8 +103,8 @@ def _ring_check(P, V, L, rg, block, table):
     """(gpu, ref, worst distance of the GPU value from the reference's envelope / tolerance).
 
     Tolerance: the reference's envelope over float32 input errors - positions 8 eps (|P| + |centre|)
-    along the radius, V and L tilted by 4 eps across the ring plane (either side of the plane is
-    accepted within it) - widened by 1e-6 + RING_REL |ref| and, in the planet's penumbra, by
+    along the radius, V and L tilted by 4 eps across the ring plane (either side of the plane, and L in
+    it, accepted within it) - widened by 1e-6 + RING_REL |ref| and, in the planet's penumbra, by
     16 eps / R_sun |ref| (the penumbra is ~1e-3 rad wide: angle errors of ~eps become fraction
     errors of eps / R_sun)."""
     g = terms().ring_shade(P, V, L, block, table)
@@ -124,6 +124,10 @@ def _ring_check(P, V, L, rg, block, table):
     vals = np.stack(vals)
     r = vals[13]                                     # the unperturbed reference
     lo, hi = vals.min(axis=0), vals.max(axis=0)
+    # A Sun within the tilt of the plane may be exactly in it in float32 (mu_s = 0), where the rings
+    # reflect nothing; just off it the back-lit form still gives ~1e-6: both are within the envelope.
+    in_plane = np.abs(L @ pole) <= 4 * EPS
+    lo[in_plane, :3] = np.minimum(lo[in_plane, :3], 0.0)
     shadow = ref_rings.planet_shadow(P, L, rg)
     penumbra = (shadow > 0) & (shadow < 1)
     tol = 1e-6 + RING_REL * np.abs(r) + np.where(penumbra, 16 * EPS / rg["sun_radius"], 0.0)[:, None] * np.abs(r)
