@@ -147,8 +147,9 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
 
 
 def frustum_planes(proj_rows):
-    """The six clip planes (a, b, c, d) of a projection (rows), normalised: a view-space point p is
-    inside where a p.x + b p.y + c p.z + d >= 0 for all six (remembered for the last projections)."""
+    """The clip planes (a, b, c, d) of a projection (rows), normalised: a view-space point p is inside
+    where a p.x + b p.y + c p.z + d >= 0 for all of them (six, or five with an infinite far plane;
+    remembered for the last projections)."""
     p = np.asarray(proj_rows, dtype=np.float64)
     key = p.tobytes()
     hit = _planes.get(key)
@@ -156,7 +157,9 @@ def frustum_planes(proj_rows):
         planes = np.array([p[3] + p[0], p[3] - p[0], p[3] + p[1], p[3] - p[1], p[3] + p[2], p[3] - p[2]])
         if len(_planes) > 16:
             _planes.clear()
-        hit = _planes[key] = tuple(map(tuple, (planes / np.linalg.norm(planes[:, :3], axis=1)[:, None]).tolist()))
+        norms = np.linalg.norm(planes[:, :3], axis=1)
+        keep = norms > 0.0                        # an infinite far plane (p[3] = p[2]) bounds nothing
+        hit = _planes[key] = tuple(map(tuple, (planes[keep] / norms[keep][:, None]).tolist()))
     return hit
 
 
