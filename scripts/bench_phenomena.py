@@ -58,17 +58,25 @@ def bench_shadows(rep, quick, plot):
     finally:
         shadow_state.blocks = saved
     jd = frame_to_jd(scene, 1)
-    t0 = time.perf_counter()
+    cold, warm = [], []
     for _ in range(repeat):
         shadow_state.clear()
-        shadow_state.blocks(scene, 1.0, lambda body: np.eye(3))
-    first_ms = (time.perf_counter() - t0) / repeat * 1000
+        t0 = time.perf_counter()
+        shadow_state.blocks(scene, 1.0, lambda body: np.eye(3))      # a window's first frame
+        t1 = time.perf_counter()
+        for f in range(2, 34):                                       # the next new frames of that window
+            shadow_state.blocks(scene, float(f), lambda body: np.eye(3))
+        cold.append(t1 - t0)
+        warm.append((time.perf_counter() - t1) / 32)
+    first_ms, next_ms = statistics.median(cold) * 1000, statistics.median(warm) * 1000
     rows.append(("frame at 1280 x 720, 1 sample, Earth close-up", f"{without_ms:.0f}", f"{with_ms:.0f}",
                  f"{with_ms / without_ms:.2f}"))
     rep.table("Eclipse shadows: cost per frame",
               "solar_system at the 2024-04-08 greatest eclipse, the camera on the Earth's day side; GL frame with "
-              "and without the shadow term (ms, median). The shadow blocks for a new frame (occluder pre-pass and "
-              f"light-time positions of the candidates) cost {first_ms:.1f} ms once per frame (cached by frame).",
+              "and without the shadow term (ms, median). The shadow blocks (occluder pre-pass and light-time "
+              f"positions of the candidates) cost {first_ms:.1f} ms on the first frame of an ephemeris window (the "
+              f"pre-pass and the light-time positions for all of the window's frames) and {next_ms:.2f} ms on each "
+              "further new frame of it; redraws of a frame reuse its blocks.",
               ["frame", "without shadows, ms", "with shadows, ms", "ratio"], rows,
               "shadows always on in solar_system: the fragment cost is a few arithmetic operations per occluder slot "
               "in use, and bodies with no possible occluder get an empty block.")
