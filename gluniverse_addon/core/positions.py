@@ -34,8 +34,14 @@ def world_positions(jd, scale_mode, focus="Sun"):
     """{body: (3,) world position} of every body at one TDB date, from one ephemeris pass."""
     jd = np.atleast_1d(np.asarray(jd, dtype=np.float64))[:1]
     helio = {n: ephemeris.position(n, jd)[0] for n in bodies.BODY_NAMES if n not in ("Sun", "Moon")}
+    return world_positions_from(helio, ephemeris.position("Moon", jd, center="earth")[0], scale_mode, focus)
+
+
+def world_positions_from(helio, geo_moon, scale_mode, focus="Sun"):
+    """world_positions() from heliocentric km positions of the planets (`helio`, the Moon left out) and
+    the Moon's geocentric one (the draw routine's per-window snapshots hand these over)."""
+    helio = {n: p for n, p in helio.items() if n != "Moon"}
     helio["Sun"] = np.zeros(3)
-    geo_moon = ephemeris.position("Moon", jd, center="earth")[0]
     if scale_mode == "true":
         origin = helio[focus] if focus != "Moon" else helio["Earth"] + geo_moon
         out = {n: (p - origin) / scale.TRUE_KM_PER_UNIT for n, p in helio.items()}

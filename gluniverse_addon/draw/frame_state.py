@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..core import bodies, ephemeris, scale
+from ..core import bodies, ephemeris, positions
 from ..scene.build import frame_to_jd
 from ..scene.ownership import is_owned
 from .matrices import ops as M
@@ -75,20 +75,6 @@ def heliocentric(scene, frame):
     return _snapshots[key]
 
 
-def _world_positions(snap, scale_mode, focus):
-    """core.positions.world_positions from a snapshot (same arithmetic, tests/test_draw_state.py)."""
-    helio = {n: p for n, p in snap.helio.items() if n != "Moon"}
-    helio["Sun"] = np.zeros(3)
-    geo_moon = snap.moon_geo
-    if scale_mode == "true":
-        origin = helio[focus] if focus != "Moon" else helio["Earth"] + geo_moon
-        out = {n: (p - origin) / scale.TRUE_KM_PER_UNIT for n, p in helio.items()}
-    else:
-        out = {n: scale.heliocentric(p, scale_mode) for n, p in helio.items()}
-    out["Moon"] = out["Earth"] + scale.satellite(geo_moon, bodies.get("Earth").radius_equatorial_km, scale_mode)
-    return out
-
-
 def exact_positions(scene, frame):
     """{body: (3,) float64 world position} for true-scale solar_system scenes, else None."""
     g = scene.gl_universe
@@ -99,7 +85,8 @@ def exact_positions(scene, frame):
     if hit is None:
         if len(_cache) >= _CACHE_FRAMES:
             _cache.clear()
-        hit = _cache[key] = _world_positions(heliocentric(scene, frame), g.scale, g.focus)
+        snap = heliocentric(scene, frame)
+        hit = _cache[key] = positions.world_positions_from(snap.helio, snap.moon_geo, g.scale, g.focus)
     return hit
 
 
