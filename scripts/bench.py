@@ -790,10 +790,11 @@ def bench_engine(rep, quick, plot):
 # ----------------------------------------------------------------------------- draw_scene CPU, matrices
 
 class _TimedBatch:
-    """A batch whose draw() calls are timed (the bodies', and the rings' annulus and the atmosphere shell): on
-    llvmpipe the driver's vertex work runs inside them, on the CPU, where a GPU would do it; the benchmark
-    reports the routine's CPU cost without it."""
-    spent = {"body": 0.0, "term": 0.0}
+    """A batch whose draw() calls are timed (the bodies', the rings' annulus and the atmosphere shell's, and the
+    overlays' lines and markers): on llvmpipe the driver's work runs inside them, on the CPU, where a GPU would
+    do it - the vertex work, and the wait for the queued draws before it when a new vertex buffer is drawn; the
+    benchmark reports the routine's CPU cost without it."""
+    spent = {"body": 0.0, "term": 0.0, "other": 0.0}
 
     def __init__(self, batch, kind):
         self.batch, self.kind = batch, kind
@@ -803,31 +804,44 @@ class _TimedBatch:
         self.batch.draw(shader)
         _TimedBatch.spent[self.kind] += time.perf_counter() - t0
 
+    def __getattr__(self, name):
+        return getattr(self.batch, name)
+
 
 def bench_draw_cpu(rep, quick, plot):
     import gpu
     from gluniverse_addon.draw import batches
     from gluniverse_addon.scene import build_scene
     from gluniverse_addon.draw.scene_draw import draw_scene
+    from gluniverse_addon.draw import overlays
     real_batch, real_term = batches.body_batch, getattr(batches, "term_batch", None)
+    real_geometry = getattr(overlays, "_overlay_geometry", None)
     batches.body_batch = lambda shader, me: _TimedBatch(real_batch(shader, me), "body")
     if real_term is not None:        # the rings' annulus and the atmosphere shell: 1k and 16k triangles
         batches.term_batch = lambda shader, key, make: _TimedBatch(real_term(shader, key, make), "term")
+    if real_geometry is not None:    # the overlays' one batch of lines and markers
+
+        def timed_geometry(*args, **kwargs):
+            projected, batch, layout = real_geometry(*args, **kwargs)
+            return projected, (None if batch is None else _TimedBatch(batch, "other")), layout
+        overlays._overlay_geometry = timed_geometry
     try:
         _draw_cpu(rep, quick, draw_scene, build_scene, gpu)
     finally:
         batches.body_batch = real_batch
         if real_term is not None:
             batches.term_batch = real_term
+        if real_geometry is not None:
+            overlays._overlay_geometry = real_geometry
 
 
 def _timed_draw(draw_scene, scene, dg, view, proj, frame):
     """(seconds less every timed batch.draw, seconds inside the terms' batch.draw) of one draw_scene call."""
-    _TimedBatch.spent.update(body=0.0, term=0.0)
+    _TimedBatch.spent.update(body=0.0, term=0.0, other=0.0)
     t0 = time.perf_counter()
     draw_scene(scene, dg, view, proj, **_draw_kwargs(frame))
     t = time.perf_counter() - t0
-    return t - _TimedBatch.spent["body"] - _TimedBatch.spent["term"], _TimedBatch.spent["term"]
+    return t - sum(_TimedBatch.spent.values()), _TimedBatch.spent["term"] + _TimedBatch.spent["other"]
 
 
 def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
@@ -871,14 +885,16 @@ def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
     rep.headline["draw_cpu_ms"] = max(cpu.values())
     rep.table("draw_scene(): CPU cost per call",
               f"solar_system (textures off), draw_scene() into a 16 x 16 offscreen, timed until it returns, less the "
-              f"time inside the batch.draw() calls of the bodies and of the rings' and the atmosphere's meshes "
-              f"(llvmpipe does the vertex work there, on the CPU, where a GPU would; the GPU is synchronised outside "
-              f"the timing; the terms' share is shown apart); median of {calls} calls on one frame (viewport "
+              f"time inside the batch.draw() calls of the bodies, of the rings' and the atmosphere's meshes and of "
+              f"the overlays' lines and markers (llvmpipe does the vertex work there, on the CPU, where a GPU would, "
+              f"and the first draw of a new vertex buffer waits there for the draws queued before it; the GPU is "
+              f"synchronised outside the timing; the terms' and overlays' share is shown apart); median of {calls} "
+              f"calls on one frame (viewport "
               f"redraws) and of {frames} calls each on a new frame (playback from the start of a {window}-frame window of "
               "the per-frame ephemeris, so the mean carries its share of the window's cost and the worst call is "
               "the window's first). Goal: at most 1.5 ms per call in every scale (medians).",
               ["scale", "bodies", "ms, same frame", "ms, new frame each call", "new frame: mean ms",
-               "terms' mesh draws (excluded), ms", "goal"], rows,
+               "terms' and overlays' draws (excluded), ms", "goal"], rows,
               f"worst median {max(cpu.values()):.2f} ms per call; a 60 Hz viewport has 16 ms per frame.")
 
 
