@@ -42,13 +42,9 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
             fb = gpu.state.active_framebuffer_get()
             fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
             draw_scene(scene, depsgraph, view, proj, encode_srgb=False, frame=frame)
-            buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+            return supersample.read_frame(fb, width, height)
     finally:
         offscreen.free()
-    buf.dimensions = width * height * 4
-    px = np.asarray(buf, dtype=np.float32).reshape(height, width, 4).copy()
-    px[..., 3] = 1.0
-    return px
 
 
 class GLU_RE_engine(bpy.types.RenderEngine):

@@ -321,11 +321,17 @@ def render(draw_layers, quads, width, height, offsets):
             with frame_fb.bind():
                 draw_layers((0.0, 0.0), sky=False, scene_layer=True, overlays=True)
         with frame_fb.bind():
-            buf = frame_fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
+            px = read_frame(frame_fb, width, height)
     finally:
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
+    return px
+
+
+def read_frame(fb, width, height):
+    """The bound framebuffer `fb` as linear float32 (height, width, 4), row 0 at the bottom, alpha 1."""
+    buf = fb.read_color(0, 0, width, height, 4, 0, "FLOAT")
     buf.dimensions = width * height * 4
     px = np.asarray(buf, dtype=np.float32).reshape(height, width, 4).copy()
     px[..., 3] = 1.0
