@@ -236,3 +236,29 @@ def test_distance_bounds_hold_over_the_whole_model_range():
     geo = np.linalg.norm(ephemeris.position("Moon", jd, center="earth"), axis=1)
     near, far = positions.MOON_DISTANCE_KM
     assert near <= geo.min() <= 1.01 * near and geo.max() <= far <= 1.01 * geo.max()
+
+
+def test_remembered_solutions_are_the_ones_computed_afresh_and_cannot_be_changed_by_a_caller():
+    """A window of dates asked again (the draw's per-window ephemeris) gets the positions computed with
+    nothing remembered, bit for bit, for every body and model that remembers; changing an array it was given
+    changes nothing it gives later; date arrays over MEMO_DATES are not kept."""
+    jd = 2461000.5 + np.arange(64) * 0.37
+    names = ("Mercury", "Earth", "Moon", "Jupiter", "Saturn", "Uranus", "Neptune", "Pluto")
+    for model in ("auto", "kepler_rates", "table2", "kepler"):
+        ephemeris._memo.clear()
+        cold = {n: ephemeris.position(n, jd, model=model) for n in names}
+        geo = ephemeris.position("Moon", jd, center="earth", model=model)
+        for n in names:
+            warm = ephemeris.position(n, jd, model=model)
+            assert np.array_equal(warm, cold[n]), (model, n)
+            warm += 1e9                                  # a caller changing what it got
+        assert np.array_equal(ephemeris.position("Moon", jd, center="earth", model=model), geo), model
+        for n in names:
+            assert np.array_equal(ephemeris.position(n, jd, model=model), cold[n]), (model, n)
+        ephemeris.sun_from_barycentre(jd, "table2")[:] = 0.0
+        ephemeris._planet("Saturn", jd, "table2")[:] = 0.0
+        assert np.array_equal(ephemeris.position("Neptune", jd, model=model), cold["Neptune"]), model
+    ephemeris._memo.clear()
+    long = 2461000.5 + np.arange(ephemeris.MEMO_DATES + 1, dtype=np.float64)
+    ephemeris.position("Uranus", long)
+    assert not ephemeris._memo

@@ -34,18 +34,46 @@ _MOON_A_KM, _MOON_E, _MOON_I = 384_400.0, 0.0549, np.radians(5.145)
 _SUN_MASS_RATIO = {"Jupiter": 1047.348644, "Saturn": 3497.9018, "Uranus": 22902.98, "Neptune": 19412.26}
 
 
+_memo = {}
+MEMO_DATES = 1024           # arrays of up to this many dates are remembered (a draw window's, not a build's)
+_MEMO_ENTRIES = 64
+
+
+def _remembered(key, jd, make):
+    """make() for (key, these dates), remembered for small date arrays: one window of frames asks for the
+    same Kepler solutions several times (the giant planets for themselves and for the Sun's offset from the
+    barycentre, the Moon's series for the Moon, the Earth and the Earth-Moon barycentre).  A copy is
+    returned, so a caller may change what it gets."""
+    if jd.size > MEMO_DATES:
+        return make()
+    full = key + (jd.tobytes(),)
+    hit = _memo.get(full)
+    if hit is None:
+        if len(_memo) >= _MEMO_ENTRIES:
+            _memo.clear()
+        hit = _memo[full] = make()
+    return hit.copy()
+
+
+def _planet(name, jd, model):
+    """_kepler_planet of a body by name (remembered: _remembered)."""
+    return _remembered(("planet", name, model), jd, lambda: _kepler_planet(bodies.get(name).orbit, jd, model))
+
+
 def sun_from_barycentre(jd, model):
     """The Sun's offset from the solar-system barycentre (n, 3) km, from the giant planets.
 
     S = -sum(mu_i r_i) / (1 + sum(mu_i)), mu_i = m_i / m_sun; the inner planets move the
     Sun by under 500 km and are left out.
     """
-    total = np.zeros((jd.size, 3))
-    mus = 0.0
-    for name, ratio in _SUN_MASS_RATIO.items():
-        total += _kepler_planet(bodies.get(name).orbit, jd, model) / ratio
-        mus += 1.0 / ratio
-    return -total / (1.0 + mus)
+    def make():
+        total = np.zeros((jd.size, 3))
+        mus = 0.0
+        for name, ratio in _SUN_MASS_RATIO.items():
+            total += _planet(name, jd, model) / ratio
+            mus += 1.0 / ratio
+        return -total / (1.0 + mus)
+    return _remembered(("sun offset", model), jd, make)
 
 
 def _dates(jd_tdb):
@@ -97,7 +125,7 @@ def _kepler_planet(orbit, jd, model):
 
 def _moon_geocentric(jd, model):
     if model in ("auto", "meeus47", "kepler_rates", "table2"):
-        return moon.geocentric(jd)
+        return _remembered(("moon",), jd, lambda: moon.geocentric(jd))
     T = (jd - J2000) / 36525.0
     L = np.radians(218.3164477 + 481267.88123421 * T)
     if model == "circular":
@@ -153,7 +181,7 @@ def heliocentric(name, jd, model="auto"):
         return _blended(name, jd)
     chosen = "kepler_rates" if model == "meeus47" else model
     orbit = bodies.get(name).orbit
-    pos = _kepler_planet(orbit, jd, chosen)
+    pos = _planet(name, jd, chosen)
     if orbit["frame"] == "barycentric" and model in ("auto", "kepler_rates", "table2"):
         pos = pos - sun_from_barycentre(jd, chosen)
     if orbit["barycentre"] and model in ("auto", "kepler_rates", "table2"):
