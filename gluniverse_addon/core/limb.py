@@ -9,6 +9,8 @@ The shader's factor is I(mu) / (disc mean of I), so the disc's total brightness 
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 WAVELENGTHS_NM = (669.40, 541.76, 445.125)
@@ -54,16 +56,18 @@ def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0,
     """The GluLimb uniform block (shaders/limb.glsl), float32 (8, 4): a_k / disc mean per channel,
     then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0), then
     the Sun's centre in view space (for the glare draw)."""
-    if not (np.isfinite(sun_radius_rad) and 0.0 < sun_radius_rad <= 0.5):
+    # Range checks with plain floats (NaN fails every comparison): the draw packs a block each frame.
+    if not 0.0 < sun_radius_rad <= 0.5:
         raise ValueError(f"sun_radius_rad: must be in (0, 0.5], got {sun_radius_rad!r}")
-    if not (np.isfinite(glare_strength) and 0.0 <= glare_strength <= 1.0):
+    if not 0.0 <= glare_strength <= 1.0:
         raise ValueError(f"glare_strength: must be in [0, 1], got {glare_strength!r}")
-    if not (np.isfinite(glare_extent) and 1.0 <= glare_extent <= 1000.0):
+    if not 1.0 <= glare_extent <= 1000.0:
         raise ValueError(f"glare_extent: must be in [1, 1000], got {glare_extent!r}")
     if glare_strength > 0 and glare_extent <= 1.0:
         raise ValueError("glare_extent: must be > 1 when glare_strength > 0")
     c = np.asarray(centre, dtype=np.float64)
-    if c.shape != (3,) or not np.all(np.isfinite(c)) or not np.any(c):
+    xyz = c.tolist() if c.shape == (3,) else ()
+    if len(xyz) != 3 or not all(map(math.isfinite, xyz)) or not any(xyz):
         raise ValueError(f"centre: expected 3 finite numbers, not all 0, got {centre!r}")
     block = np.zeros((8, 4), dtype=np.float32)
     block[:6, :3] = _normalised_rows()

@@ -95,6 +95,26 @@ def term_batch(shader, key, make):
     return batch
 
 
+_formats = {}
+
+
+def triangles(content):
+    """A TRIS batch of float32 attributes {name: (n, k) array}, for geometry made anew every frame (the
+    Sun's glare quad, the overlays' markers and lines): batch_for_shader's work less its shader
+    introspection, with the vertex format made once per set of attributes (a tenth of its cost)."""
+    import gpu
+    layout = tuple((name, int(data.shape[1])) for name, data in content.items())
+    fmt = _formats.get(layout)
+    if fmt is None:
+        fmt = _formats[layout] = gpu.types.GPUVertFormat()
+        for name, width in layout:
+            fmt.attr_add(id=name, comp_type="F32", len=width, fetch_mode="FLOAT")
+    vbo = gpu.types.GPUVertBuf(fmt, len(next(iter(content.values()))))
+    for name, data in content.items():
+        vbo.attr_fill(name, data)
+    return gpu.types.GPUBatch(type="TRIS", buf=vbo)
+
+
 def albedo_texture(ob, g=None):
     """The object's texture image, or a 1 x 1 texture of its flat colour (g: ob.gl_universe, if at hand)."""
     if g is None:

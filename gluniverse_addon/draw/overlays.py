@@ -15,6 +15,7 @@ import numpy as np
 
 from ..core import bodies as core_bodies
 from ..core import orbits
+from . import batches
 from .overlay_shaders import line_shader
 
 LINE_HALF_WIDTH_PX = 0.75
@@ -399,10 +400,9 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     parts = [p for p in parts if len(p[0])]
     batch = None
     if parts:
-        from gpu_extras.batch import batch_for_shader
         data = {k: (parts[0][i] if len(parts) == 1 else np.concatenate([p[i] for p in parts])).astype(np.float32)
                 for i, k in enumerate(("pos", "color", "shape"))}
-        batch = batch_for_shader(line_shader(), "TRIS", data)
+        batch = batches.triangles(data)          # line_shader's attributes
     layout = label_layout(projected, text_size_fn(font_px(size)), size) if s["labels"] else None
     if len(_geometry) >= _GEOMETRY_ENTRIES:
         _geometry.clear()

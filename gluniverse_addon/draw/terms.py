@@ -38,8 +38,18 @@ def ring_table():
 
 
 def _atmosphere_params(earth_ob):
+    """The Earth's medium at the body's true radius (one dict per radius: read it, do not change it)."""
     r_km = float(earth_ob.gl_universe.true_radii_km[0])
-    return dict(atmosphere.EARTH, radius=r_km, top=r_km + (atmosphere.EARTH["top"] - atmosphere.EARTH["radius"]))
+    hit = _params.get(r_km)
+    if hit is None:
+        if len(_params) > 8:
+            _params.clear()
+        hit = _params[r_km] = dict(atmosphere.EARTH, radius=r_km,
+                                   top=r_km + (atmosphere.EARTH["top"] - atmosphere.EARTH["radius"]))
+    return hit
+
+
+_params = {}
 
 
 def atmosphere_lut(earth_ob):
@@ -74,25 +84,24 @@ def _remember(name, key, make):
     return value
 
 
-_CORNERS = np.array([(-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1)], dtype=np.float64)
+_CORNERS = ((-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0))
 
 
 def glare_vertices(centre_view, sun_radius_rad, extent):
-    """term_shaders.glare_vertices, the same arithmetic without NumPy's per-call overhead (np.cross and
-    a list of corners cost 0.1 ms; a moving Sun needs a new quad every frame).  Same float32 vertices
-    (tests/test_draw_state.py)."""
-    c = np.ascontiguousarray(centre_view, dtype=np.float64)
-    dist = math.sqrt(c.dot(c))             # np.linalg.norm of a vector: sqrt of its (contiguous) dot
-    f = c / dist
-    f0, f1, f2 = f.tolist()
+    """term_shaders.glare_vertices, the same float64 arithmetic in the same order on plain floats (NumPy's
+    per-call overhead on 3-vectors cost 40 us, and a moving Sun needs a new quad every frame).  Same
+    float32 vertices (tests/test_draw_state.py)."""
+    c0, c1, c2 = np.asarray(centre_view, dtype=np.float64).tolist()
+    dist = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+    f0, f1, f2 = c0 / dist, c1 / dist, c2 / dist
     b0, b1, b2 = (0.0, 1.0, 0.0) if abs(f1) < 0.9 else (1.0, 0.0, 0.0)
-    side = np.array([f1 * b2 - f2 * b1, f2 * b0 - f0 * b2, f0 * b1 - f1 * b0])     # np.cross's terms
-    side /= math.sqrt(side.dot(side))
-    s0, s1, s2 = side.tolist()
-    up = np.array([s1 * f2 - s2 * f1, s2 * f0 - s0 * f2, s0 * f1 - s1 * f0])
-    half = dist * np.tan(min(1.5, sun_radius_rad * extent * 1.05))
-    corners = c + half * (_CORNERS[:, :1] * side + _CORNERS[:, 1:] * up)
-    return corners.astype(np.float32)
+    s0, s1, s2 = f1 * b2 - f2 * b1, f2 * b0 - f0 * b2, f0 * b1 - f1 * b0          # np.cross's terms
+    n = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    s0, s1, s2 = s0 / n, s1 / n, s2 / n
+    u0, u1, u2 = s1 * f2 - s2 * f1, s2 * f0 - s0 * f2, s0 * f1 - s1 * f0
+    half = dist * float(np.tan(min(1.5, sun_radius_rad * extent * 1.05)))
+    return np.array([(c0 + half * (x * s0 + y * u0), c1 + half * (x * s1 + y * u1), c2 + half * (x * s2 + y * u2))
+                     for x, y in _CORNERS], dtype=np.float32)
 
 
 def ring_block(scene, saturn_ob, saturn_world, view, frame):
@@ -135,11 +144,6 @@ def _view_block(name, model_view, proj_rows, encode_srgb):
     proj_rows = np.asarray(proj_rows)
     return _remember(name, (model_view.tobytes(), proj_rows.tobytes(), bool(encode_srgb)),
                      lambda: term_shaders.view_block(model_view, proj_rows, encode_srgb))
-
-
-def _batch_for_shader(shader, content):
-    from gpu_extras.batch import batch_for_shader
-    return batch_for_shader(shader, "TRIS", content)
 
 
 def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, encode_srgb, for_render, frame,
@@ -198,7 +202,7 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
                 quad, glare_block = _remember("glare", (centre.tobytes(), radius, g.sun_glare), lambda: (
-                    _batch_for_shader(shader, {"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
+                    batches.triangles({"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
                     limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
                 gpu.state.blend_set("ADDITIVE_PREMULT")
                 gpu.state.face_culling_set("NONE")
