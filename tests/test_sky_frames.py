@@ -228,3 +228,61 @@ def test_drawing_only_the_tiles_in_view_changes_no_pixel(j2000_scene, monkeypatc
         full = sky_frame(j2000_scene, v, proj, W, H)
         assert np.abs(c - full).max() <= 1e-7 * max(1.0, full.max())
     assert max(c[..., :3].max() for c in culled) > 0.05                   # stars are in these frames
+
+
+def test_remembered_views_and_star_batches_never_show_a_stale_sky(j2000_scene):
+    """draw_sky keeps the tile ranges and the uniform block per view and an index buffer per limiting
+    magnitude: each change between two draws (the view turning, the limit, the brightness, the frame size,
+    the sRGB target) reaches the next frame, which equals the frame drawn with nothing remembered; going
+    back to an earlier view gives that view's frame again, bit for bit."""
+    from gluniverse_addon.draw import sky
+    g = j2000_scene.gl_universe
+
+    def cold(view, proj, w=W, h=H, **kw):
+        sky._views.clear()
+        for key in [k for k in sky._state if k[0] in ("star batch", "ubo")]:
+            del sky._state[key]
+        return sky_frame(j2000_scene, view, proj, w, h, **kw)
+
+    sirius = ecliptic_vector(*BRIGHT["Sirius"][:2])
+    a, b = look(sirius), look(ecliptic_vector(*BRIGHT["Vega"][:2]))
+    proj = perspective(40.0, W, H)
+    first = sky_frame(j2000_scene, a, proj, W, H)
+    assert first[..., :3].max() > 0.05
+    steps = [("turned", lambda: None, dict(view=b)),
+             ("back", lambda: None, dict(view=a)),
+             ("limit", lambda: setattr(g, "limiting_magnitude", 3.0), dict(view=a)),
+             ("brightness", lambda: setattr(g, "star_brightness", 2.5), dict(view=a)),
+             ("limit back", lambda: setattr(g, "limiting_magnitude", 8.0), dict(view=a)),
+             ("srgb", lambda: None, dict(view=a, encode_srgb=True)),
+             ("size", lambda: None, dict(view=a, w=2 * W, h=2 * H))]
+    try:
+        last = first
+        for name, edit, kw in steps:
+            edit()
+            view, w, h = kw.pop("view"), kw.pop("w", W), kw.pop("h", H)
+            p = perspective(40.0, w, h)
+            warm = sky_frame(j2000_scene, view, p, w, h, **kw)
+            assert np.array_equal(warm, cold(view, p, w, h, **kw)), name
+            if warm.shape == last.shape:
+                assert np.abs(warm - last).max() > 1e-3, name
+            last = warm
+        g.star_brightness = 1.0
+        assert np.array_equal(sky_frame(j2000_scene, a, proj, W, H), first)
+        assert np.array_equal(sky_frame(j2000_scene, b, proj, W, H), cold(b, proj))
+    finally:
+        g.limiting_magnitude, g.star_brightness = 8.0, 1.0
+
+
+def test_a_limit_brighter_than_every_star_draws_the_background_alone(j2000_scene):
+    from gluniverse_addon.draw import sky
+    g = j2000_scene.gl_universe
+    view, proj = look(ecliptic_vector(*BRIGHT["Sirius"][:2])), perspective(40.0, W, H)
+    try:
+        g.limiting_magnitude = -2.0                 # Sirius is V = -1.46
+        batch, starts = sky._star_batch(2000, -2.0)
+        assert batch is None and not starts.any()
+        img = sky_frame(j2000_scene, view, proj, W, H)
+        assert np.isfinite(img).all() and 0.0 < img[..., :3].max() < 0.05       # the Milky Way's faint light
+    finally:
+        g.limiting_magnitude = 8.0

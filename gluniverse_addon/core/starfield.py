@@ -199,6 +199,9 @@ _cache: dict = {}
 def load(path=None) -> dict:
     """The star file's arrays (cached per path); path defaults to textures/stars.npz."""
     from pathlib import Path
+    if path is None and _default and _default[0] in _cache:     # read before: no file-system calls per draw
+        return _cache[_default[0]]
+    default = path is None
     if path is None:
         here = Path(__file__).resolve().parent.parent
         for folder in (here / "textures", here.parent / "textures"):
@@ -212,7 +215,12 @@ def load(path=None) -> dict:
     if key not in _cache:
         with np.load(path, allow_pickle=False) as z:
             _cache[key] = {k: z[k] for k in z.files}
+    if default:
+        _default[:] = [key]
     return _cache[key]
+
+
+_default = []              # the key of the default file in _cache, once read
 
 
 def directions(data: dict, jd_tdb: float) -> np.ndarray:

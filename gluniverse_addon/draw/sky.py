@@ -62,14 +62,23 @@ def _epoch(scene):
 
 
 def _sky_rotation(scene):
-    """The Stars object's world rotation (the textured sphere's frame), identity without one."""
+    """The Stars object's world rotation (the textured sphere's frame), identity without one (the
+    polar factor of its 3x3, remembered for the same matrix: the sky object does not move)."""
     from ..scene import body_objects
     ob = body_objects(scene).get("Stars")
     if ob is None:
         return np.eye(3)
-    m = np.array([list(r) for r in ob.matrix_world], dtype=np.float64)[:3, :3]
-    u, _, vt = np.linalg.svd(m)
-    return u @ vt
+    rows = tuple(tuple(r[:3]) for r in ob.matrix_world[:3])
+    hit = _rotations.get(rows)
+    if hit is None:
+        if len(_rotations) > 8:
+            _rotations.clear()
+        u, _, vt = np.linalg.svd(np.array(rows, dtype=np.float64))
+        hit = _rotations[rows] = u @ vt
+    return hit
+
+
+_rotations = {}
 
 
 TILE_CELLS = 8               # cube-map cells per face edge: 384 sky tiles of about 11 degrees
@@ -109,9 +118,10 @@ def _tile_cones():
     return np.array(centres), np.array(radii)
 
 
-def _star_batch(shader, epoch_year):
-    """The stars' batch in tile order (by V within a tile), with where each tile's stars start."""
-    from gpu_extras.batch import batch_for_shader
+def _star_vertices(epoch_year):
+    """(vertex buffer of every catalogue star's quad in tile order, by V within a tile; each star's tile;
+    each star's V), made once per epoch year."""
+    import gpu
     key = ("stars", epoch_year)
     if key not in _state:
         data = starfield.load()
@@ -119,32 +129,53 @@ def _star_batch(shader, epoch_year):
         order = np.argsort(_tile_index(u), kind="stable")        # the catalogue is sorted by V: kept per tile
         u = u[order]
         vmag = data["vmag"].astype(np.float64)[order]
-        tiles = _tile_index(u)
-        starts = np.searchsorted(tiles, np.arange(6 * TILE_CELLS ** 2 + 1))
         rgb = starfield.blackbody_rgb(starfield.bv_temperature(data["bv"].astype(np.float64)[order]))
         flux = rgb * 10 ** (-0.4 * vmag)[:, None]
         n = len(u)
         corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)
-        idx = (np.arange(n, dtype=np.int32)[:, None] * 4 + np.array([0, 1, 2, 0, 2, 3], dtype=np.int32))
-        batch = batch_for_shader(shader, "TRIS", {
-            "dir": np.repeat(u.astype(np.float32), 4, axis=0),
-            "corner": np.tile(corners, (n, 1)),
-            "flux": np.repeat(flux.astype(np.float32), 4, axis=0),
-        }, indices=idx.reshape(-1, 3))
-        for k in [k for k in _state if k[0] == "stars"]:
+        fmt = gpu.types.GPUVertFormat()                         # star_shader's inputs
+        fmt.attr_add(id="dir", comp_type="F32", len=3, fetch_mode="FLOAT")
+        fmt.attr_add(id="corner", comp_type="F32", len=2, fetch_mode="FLOAT")
+        fmt.attr_add(id="flux", comp_type="F32", len=3, fetch_mode="FLOAT")
+        vbo = gpu.types.GPUVertBuf(fmt, 4 * n)
+        vbo.attr_fill("dir", np.repeat(u.astype(np.float32), 4, axis=0))
+        vbo.attr_fill("corner", np.tile(corners, (n, 1)))
+        vbo.attr_fill("flux", np.repeat(flux.astype(np.float32), 4, axis=0))
+        for k in [k for k in _state if k[0] in ("stars", "star batch")]:
             del _state[k]
-        _state[key] = (batch, starts, vmag)
+        _state[key] = (vbo, _tile_index(u), vmag)
         if "cones" not in _state:
             _state["cones"] = _tile_cones()
     return _state[key]
 
 
-def star_ranges(starts, vmag, limit, rotation, projection, height):
-    """[(first star, count)] to draw: the stars at or brighter than `limit` of the tiles that can reach
-    the frame (their cone, widened by the largest star quad, meets every side plane of the view);
-    every tile for a camera that is not a perspective one."""
-    brighter = vmag <= limit
-    counts = np.add.reduceat(brighter.astype(np.int64), starts[:-1]) * (starts[1:] > starts[:-1])
+def _star_batch(epoch_year, limit):
+    """(batch of the stars at or brighter than `limit` in tile order, or None when there are none; where
+    each tile's stars start in it (T + 1,)): an index buffer per limit over the epoch's vertices, so the
+    stars of neighbouring tiles are contiguous and a view's tiles take a few draw calls, not one each."""
+    import gpu
+    vbo, tiles, vmag = _star_vertices(epoch_year)
+    key = ("star batch", epoch_year, limit)
+    hit = _state.get(key)
+    if hit is None or hit[0] is not vbo:
+        for k in [k for k in _state if k[0] == "star batch"]:
+            del _state[k]
+        keep = np.nonzero(vmag <= limit)[0]
+        starts = np.searchsorted(tiles[keep], np.arange(6 * TILE_CELLS ** 2 + 1))
+        batch = None
+        if len(keep):
+            idx = keep[:, None].astype(np.int32) * 4 + np.array([0, 1, 2, 0, 2, 3], dtype=np.int32)
+            ibo = gpu.types.GPUIndexBuf(type="TRIS", seq=idx.reshape(-1, 3))
+            batch = gpu.types.GPUBatch(type="TRIS", buf=vbo, elem=ibo)
+        hit = _state[key] = (vbo, batch, starts)
+    return hit[1], hit[2]
+
+
+def star_ranges(starts, rotation, projection, height):
+    """[(first star, count)] of a _star_batch to draw: the tiles that can reach the frame (their cone,
+    widened by the largest star quad, meets every side plane of the view), neighbours joined into one
+    range; every tile for a camera that is not a perspective one."""
+    counts = np.diff(starts)
     p = np.asarray(projection, dtype=np.float64)
     visible = counts > 0
     if CULL_TILES and abs(p[3, 3]) < 0.5 and p[1, 1] > 0.0:
@@ -155,14 +186,14 @@ def star_ranges(starts, vmag, limit, rotation, projection, height):
         for sign, row in ((1, 0), (-1, 0), (1, 1), (-1, 1)):
             n = p[3, :3] + sign * p[row, :3]
             visible &= cam @ (n / np.linalg.norm(n)) >= reach
-    ranges = []
-    for t in np.nonzero(visible)[0]:
-        first, count = int(starts[t]), int(counts[t])
-        if ranges and ranges[-1][0] + ranges[-1][1] == first:
-            ranges[-1] = (ranges[-1][0], ranges[-1][1] + count)
-        else:
-            ranges.append((first, count))
-    return ranges
+    tiles = np.nonzero(visible)[0]
+    if not len(tiles):
+        return []
+    first, count = starts[tiles], counts[tiles]
+    joins = np.ones(len(tiles), dtype=bool)                # where a range starts: not right after the last
+    joins[1:] = first[1:] != first[:-1] + count[:-1]
+    at = np.nonzero(joins)[0]
+    return list(zip(first[at].tolist(), np.add.reduceat(count, at).tolist()))
 
 
 def _background_texture():
@@ -212,13 +243,15 @@ def _draw_background(ubo):
 
 
 def _ubo(key, block):
+    """The sky's uniform buffer, updated only when `block` is another array than the one it holds."""
     import gpu
-    ubo = _state.get(key)
-    if ubo is None:
-        ubo = _state[key] = gpu.types.GPUUniformBuf(block.tobytes())
-    else:
-        ubo.update(block.tobytes())
-    return ubo
+    hit = _state.get(key)
+    if hit is None:
+        hit = _state[key] = (gpu.types.GPUUniformBuf(block.tobytes()), block)
+    elif hit[1] is not block:
+        hit[0].update(block.tobytes())
+        hit = _state[key] = (hit[0], block)
+    return hit[0]
 
 
 def sky_block(rotation, projection, size, brightness, encode_srgb):
@@ -232,6 +265,9 @@ def sky_block(rotation, projection, size, brightness, encode_srgb):
                             [energy_scale(brightness), CORE_SIGMA_PX, HALO_SIGMA_PX, HALO_FRACTION],
                             [1.0 if encode_srgb else 0.0, FOOTPRINT_THRESHOLD, MAX_RADIUS_PX, brightness]])
     return block.astype(np.float32)
+
+
+_views = {}
 
 
 def draw_sky(scene, view, projection, size, *, encode_srgb):
@@ -258,10 +294,18 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
     rotation = view[:3, :3] @ _sky_rotation(scene)
     epoch_year = round(2000.0 + (_epoch(scene) - starfield.JD_J2000) / 365.25)
     stars = star_shader()
-    batch, starts, vmag = _star_batch(stars, epoch_year)
     starfield.check_limiting_mag(limit)
-    ranges = star_ranges(starts, vmag, limit, rotation, projection, h)
-    block = sky_block(rotation, projection, (w, h), brightness, encode_srgb)
+    batch, starts = _star_batch(epoch_year, limit)
+    # The ranges and the block depend on the rotation, not the eye's place: made once while the view turns not.
+    key = (rotation.tobytes(), np.asarray(projection, dtype=np.float64).tobytes(), w, h, limit, brightness,
+           bool(encode_srgb), epoch_year, CULL_TILES)
+    hit = _views.get(key)
+    if hit is None or hit[0] is not batch:
+        if len(_views) > 8:
+            _views.clear()
+        hit = _views[key] = (batch, star_ranges(starts, rotation, projection, h) if batch is not None else [],
+                             sky_block(rotation, projection, (w, h), brightness, encode_srgb))
+    _, ranges, block = hit
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
         gpu.state.depth_test_set("NONE")
