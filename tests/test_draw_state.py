@@ -156,6 +156,29 @@ def test_the_glare_quad_is_the_term_shaders_quad():
             assert got.dtype == want.dtype and np.array_equal(got, want), (centre, radius)
 
 
+def test_the_atmosphere_block_is_pack_of_the_eye_and_the_view_block_is_term_shaders():
+    """terms.atmosphere_block (the medium's rows packed once, the eye each frame) is atmosphere.pack's bytes,
+    and terms.view_bytes is term_shaders.view_block's, over eyes and matrices from 1e-20 to 1e20."""
+    from gluniverse_addon.core import atmosphere
+    from gluniverse_addon.draw import term_shaders, terms
+    from gluniverse_addon.draw.matrices import ops as M
+    rng = np.random.default_rng(7)
+    params = dict(atmosphere.EARTH)
+    for i, c in enumerate(rng.normal(size=(300, 3)) * 10.0 ** rng.uniform(-20, 20, (300, 1))):
+        samples, scale = (8, 1.0) if i % 2 else (16, 10.0 ** rng.uniform(-7, 2))
+        if i == 150:
+            params = dict(atmosphere.EARTH, radius=6000.0, top=6100.0)     # another medium: other rows
+        want = atmosphere.pack(params, samples, scale=scale, eye_km=-c / scale).tobytes()
+        assert terms.atmosphere_block(params, samples, scale, c) == want, i
+        rows = rng.normal(size=(4, 4)) * 10.0 ** rng.uniform(-20, 20)
+        proj = rng.normal(size=(4, 4))
+        for srgb in (False, True):
+            got = terms.view_bytes(M.from_rows(rows), M.col_major(M.from_rows(proj)), srgb)
+            assert got == term_shaders.view_block(rows, proj, srgb), i
+    with pytest.raises(ValueError, match="eye_km"):
+        terms.atmosphere_block(params, 8, 1.0, (0.0, float("inf"), 1.0))
+
+
 def test_the_light_block_is_pack_light_of_the_scenes_light():
     from gluniverse_addon.core import lighting
     from gluniverse_addon.draw import scene_draw

@@ -127,12 +127,13 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
         if sky_layer and g.textures and "Stars" in objs:
-            sky.draw_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb)
+            sky.draw_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb, frame=frame,
+                         sky_object=objs["Stars"])
         if scene_layer:
             sun_world = M.translation(worlds["Sun"]) if "Sun" in worlds else np.zeros(3)
             # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
             light_ubo = _ubos.get("light", _light_block(scene, M.transform_point(view, sun_world)))
-            _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, encode_srgb, for_render, frame)
+            _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render, frame)
         if overlay_layer:
             gpu.state.depth_mask_set(False)
             gpu.state.face_culling_set("NONE")          # overlay quads have either winding
@@ -181,7 +182,7 @@ def outside(planes, bound, model_view):
     return False
 
 
-def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, encode_srgb, for_render, frame):
+def _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render, frame):
     """The bodies (depth-tested and written; those wholly outside the view are skipped), then the
     transparent terms over them."""
     import gpu
@@ -191,7 +192,8 @@ def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, enc
     shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
     lit, unlit, sun_lit = lit_shader(), unlit_shader(), sun_shader()
     with_terms = terms.wanted(scene)
-    ring_block = terms.ring_block(scene, objs.get("Saturn"), worlds.get("Saturn"), view_rows, frame) \
+    mvs = {name: M.mul(view, worlds[name]) for name in objs if name != "Stars"}
+    ring_block = terms.ring_block(scene, objs.get("Saturn"), mvs.get("Saturn"), frame) \
         if with_terms and g.show_rings else terms.rings.NO_RINGS
     gpu.state.depth_test_set("LESS_EQUAL")
     gpu.state.depth_mask_set(True)
@@ -210,7 +212,7 @@ def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, enc
     for name, ob in objs.items():
         if name == "Stars":
             continue
-        mv = M.mul(view, worlds[name])
+        mv = mvs[name]
         if name == "Sun" and ob.gl_universe.unlit_only:
             # The 2016 Sun's unlit core alone; where the lit surface is drawn it hides the core
             # entirely, so the core is not drawn under it.
@@ -218,7 +220,7 @@ def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, enc
             _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None, planes=planes)
             continue
         if name == "Sun" and with_terms and g.limb_darkening:
-            extra = ("u_limb", terms.limb_block(ob, worlds[name], view_rows))
+            extra = ("u_limb", terms.limb_block(ob, mv))
             _draw_body(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra, planes=planes)
             continue
         rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
@@ -226,7 +228,7 @@ def _draw_bodies(scene, objs, worlds, view, view_rows, proj_rows, light_ubo, enc
                    ("u_rings", rings_block), ring_table, planes=planes)
     gpu.state.depth_mask_set(False)
     if with_terms:
-        terms.draw_transparent(scene, objs, worlds, view_rows, proj_rows, light_ubo, _ubos,
+        terms.draw_transparent(scene, objs, mvs, proj_bytes, light_ubo, _ubos,
                                encode_srgb=encode_srgb, for_render=for_render, frame=frame,
                                ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None)
 

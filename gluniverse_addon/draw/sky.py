@@ -53,19 +53,24 @@ def energy_scale(brightness):
     return brightness * 2 * math.pi * CORE_SIGMA_PX ** 2 / ((1 - HALO_FRACTION) * 10 ** (-0.4 * SATURATION_MAG))
 
 
-def _epoch(scene):
+def _epoch(scene, frame=None):
     try:
         from ..scene import frame_to_jd
-        return frame_to_jd(scene, scene.frame_current + scene.frame_subframe)
+        return frame_to_jd(scene, scene.frame_current + scene.frame_subframe if frame is None else frame)
     except (ValueError, KeyError, AttributeError):
         return starfield.JD_J2000
 
 
-def _sky_rotation(scene):
+_NOT_GIVEN = object()
+
+
+def _sky_rotation(scene, ob=_NOT_GIVEN):
     """The Stars object's world rotation (the textured sphere's frame), identity without one (the
-    polar factor of its 3x3, remembered for the same matrix: the sky object does not move)."""
-    from ..scene import body_objects
-    ob = body_objects(scene).get("Stars")
+    polar factor of its 3x3, remembered for the same matrix: the sky object does not move).
+    ob: the scene's Stars object (or None) when the caller has it."""
+    if ob is _NOT_GIVEN:
+        from ..scene import body_objects
+        ob = body_objects(scene).get("Stars")
     if ob is None:
         return np.eye(3)
     rows = tuple(tuple(r[:3]) for r in ob.matrix_world[:3])
@@ -270,10 +275,12 @@ def sky_block(rotation, projection, size, brightness, encode_srgb):
 _views = {}
 
 
-def draw_sky(scene, view, projection, size, *, encode_srgb):
+def draw_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_object=_NOT_GIVEN):
     """Draw the diffuse background and the stars into the bound framebuffer.
 
     view, projection: float64 4x4 (world -> camera, camera -> clip); size: (width, height) px.
+    frame: the frame whose date places the stars (proper motion; default the scene's current frame);
+    sky_object: the scene's Stars object (or None), when the caller has it at hand (default: looked up).
     Additive blending, no depth test or writes; Blender's GPU state is restored.  Without a
     readable textures/stars.npz it warns once and draws nothing.
     """
@@ -291,8 +298,8 @@ def draw_sky(scene, view, projection, size, *, encode_srgb):
             warnings.warn(f"GL-Universe: no star sky ({exc})")
         return
     view = np.asarray(view, dtype=np.float64)
-    rotation = view[:3, :3] @ _sky_rotation(scene)
-    epoch_year = round(2000.0 + (_epoch(scene) - starfield.JD_J2000) / 365.25)
+    rotation = view[:3, :3] @ _sky_rotation(scene, sky_object)
+    epoch_year = round(2000.0 + (_epoch(scene, frame) - starfield.JD_J2000) / 365.25)
     stars = star_shader()
     starfield.check_limiting_mag(limit)
     batch, starts = _star_batch(epoch_year, limit)

@@ -9,11 +9,14 @@ Sun's angular radius from the true distance.  The 2016 scenes have none of them.
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 
 from ..core import atmosphere, bodies, limb, rings
 from . import batches, frame_state, term_shaders
+from .matrices import ops as M
+from .matrices import target_block
 
 _gpu = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
@@ -56,18 +59,9 @@ def atmosphere_lut(earth_ob):
     return _texture("atm_lut", lambda: atmosphere.transmittance_lut(_atmosphere_params(earth_ob)))
 
 
-def _rows(m):
-    return np.array(m, dtype=np.float64).reshape(4, 4)
-
-
 def _raw(m):
     """The bytes of a matrix of either draw.matrices backend (or any NumPy array): a cheap cache key."""
     return m.tobytes() if isinstance(m, np.ndarray) else bytes(m)
-
-
-def _raw_translation(m):
-    """The bytes of a matrix's translation column (either backend: pyglm's m[3] is the fourth column)."""
-    return m[:3, 3].tobytes() if isinstance(m, np.ndarray) else bytes(m[3])
 
 
 _memo = {}
@@ -104,56 +98,75 @@ def glare_vertices(centre_view, sun_radius_rad, extent):
                      for x, y in _CORNERS], dtype=np.float32)
 
 
-def ring_block(scene, saturn_ob, saturn_world, view, frame):
-    """GluRings for Saturn in view space (scene units), or rings.NO_RINGS when there is no Saturn."""
+def ring_block(scene, saturn_ob, saturn_mv, frame):
+    """GluRings for Saturn in view space (scene units), or rings.NO_RINGS when there is no Saturn.
+    saturn_mv: Saturn's model-view (draw.matrices backend), as its body is drawn with."""
     if saturn_ob is None:
         return rings.NO_RINGS
     g = saturn_ob.gl_universe
     s = g.radii[0] / g.true_radii_km[0]                       # scene units per km
     saturn = frame_state.heliocentric(scene, frame).helio["Saturn"]         # cached per frame
-    view = np.asarray(view)
 
     def make():
-        mv = view @ _rows(saturn_world)
-        pole = mv[:3, 2] / np.linalg.norm(mv[:3, 2])
         a, c, r_in, r_out = rings.radii_km()
-        return rings.pack(mv[:3, 3], pole, a * s, c * s, r_in * s, r_out * s,
-                          bodies.get("Sun").radius_equatorial_km / np.linalg.norm(saturn))
-    return _remember("rings", (view.tobytes(), _raw(saturn_world), s, saturn.tobytes()), make)
+        return rings.pack(M.translation(saturn_mv), M.axes(saturn_mv)[:, 2], a * s, c * s, r_in * s, r_out * s,
+                          bodies.get("Sun").radius_equatorial_km / math.sqrt(saturn.dot(saturn)))
+    return _remember("rings", (_raw(saturn_mv), s, saturn.tobytes()), make)
 
 
-def limb_block(sun_ob, sun_world, view):
-    """GluLimb of the Sun as the camera sees it (glare off: the reference checks have none)."""
+def limb_block(sun_ob, sun_mv):
+    """GluLimb of the Sun as the camera sees it (glare off: the reference checks have none);
+    sun_mv: the Sun's model-view (draw.matrices backend)."""
     radius = sun_ob.gl_universe.radius
-    view = np.asarray(view)
+    centre = M.translation(sun_mv)
 
     def make():
-        centre = (view @ _rows(sun_world))[:3, 3]
-        dist = np.linalg.norm(centre)
+        dist = math.sqrt(centre.dot(centre))
         angle = float(np.arcsin(min(radius / dist, 1.0))) if dist > 0 else 0.5
         return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
     # The centre depends on the Sun's translation only (its spin changes the matrix every frame).
-    return _remember("limb", (view.tobytes(), _raw_translation(sun_world), radius), make)
+    return _remember("limb", (centre.tobytes(), radius), make)
 
 
-_EYE = np.eye(4)
+_EYE = M.from_rows(np.eye(4))
 
 
-def _view_block(name, model_view, proj_rows, encode_srgb):
-    """term_shaders.view_block, made once for the same matrices."""
-    proj_rows = np.asarray(proj_rows)
-    return _remember(name, (model_view.tobytes(), proj_rows.tobytes(), bool(encode_srgb)),
-                     lambda: term_shaders.view_block(model_view, proj_rows, encode_srgb))
+def view_bytes(model_view, projection_bytes, encode_srgb):
+    """GluTermView (term_shaders.view_block's bytes) of a model-view (draw.matrices backend) and the
+    column-major float32 projection the bodies are drawn with."""
+    return M.col_major(model_view) + projection_bytes + target_block(encode_srgb)
 
 
-def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, encode_srgb, for_render, frame,
-                     ring_block_value=None):
-    """The rings and the atmosphere shell, after the opaque bodies (depth test on, no depth writes)."""
+_VEC4 = struct.Struct("=4f")
+
+
+def atmosphere_block(params, samples, scale, centre):
+    """atmosphere.pack(params, samples, scale=scale, eye_km=-centre / scale) as bytes, the part that is not
+    the eye packed once per medium, sample count and scale (the eye moves every frame)."""
+    key = (params["radius"], params["top"], samples, scale)
+    head = _atmosphere_heads.get(key)
+    if head is None:
+        if len(_atmosphere_heads) > 8:
+            _atmosphere_heads.clear()
+        head = _atmosphere_heads[key] = atmosphere.pack(params, samples, scale=scale).tobytes()[:-16]
+    e = (-np.asarray(centre, dtype=np.float64) / scale).tolist()
+    if not all(map(math.isfinite, e)):
+        raise ValueError(f"eye_km: expected 3 finite numbers, got {e!r}")
+    return head + _VEC4.pack(e[0], e[1], e[2], 0.0)
+
+
+_atmosphere_heads = {}
+
+
+def draw_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos, *, encode_srgb, for_render,
+                     frame, ring_block_value=None):
+    """The rings, the atmosphere shell and the Sun's glare, after the opaque bodies (depth test on, no depth
+    writes).  model_views: {body: model-view (draw.matrices backend)} as the bodies were drawn with;
+    projection_bytes: their column-major float32 projection."""
     import gpu
     g = scene.gl_universe
     saturn = objs.get("Saturn") if g.show_rings else None
     earth = objs.get("Earth") if g.show_atmosphere else None
-    view = _rows(view)
     if saturn is not None:
         body = saturn.gl_universe
         s = body.radii[0] / body.true_radii_km[0]
@@ -161,13 +174,12 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         _, _, r_in, r_out = rings.radii_km()
         batch = batches.term_batch(shader, ("rings", round(s, 12)),
                                    lambda: {"pos": term_shaders.annulus_vertices(r_in * s, r_out * s)})
-        mv = view @ _rows(worlds["Saturn"])
+        mv = model_views["Saturn"]
         gpu.state.blend_set("ALPHA_PREMULT")
         gpu.state.face_culling_set("NONE")
         shader.bind()
-        shader.uniform_block("tv", ubos.get("ring tv", _view_block("ring tv", mv, proj_rows, encode_srgb)))
-        block = ring_block_value if ring_block_value is not None else ring_block(scene, saturn, worlds["Saturn"],
-                                                                                 view, frame)
+        shader.uniform_block("tv", ubos.get("ring tv", view_bytes(mv, projection_bytes, encode_srgb)))
+        block = ring_block_value if ring_block_value is not None else ring_block(scene, saturn, mv, frame)
         shader.uniform_block("u_rings", ubos.get("rings", block))
         shader.uniform_block("lgt_block", light_ubo)
         shader.uniform_sampler("ring_table", ring_table())
@@ -179,23 +191,21 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
         shader = term_shaders.atmosphere_draw_shader()
         batch = batches.term_batch(shader, ("shell", round(s, 12)),
                                    lambda: {"pos": term_shaders.shell_vertices(params["top"] * s)})
-        mv = view @ _rows(worlds["Earth"])
-        centre = mv[:3, 3]
+        mv = model_views["Earth"]
+        centre = M.translation(mv)
         samples = RENDER_ATMOSPHERE_SAMPLES if for_render else VIEWPORT_ATMOSPHERE_SAMPLES
-        block = _remember("atmosphere", (params["radius"], samples, s, centre.tobytes()),
-                          lambda: atmosphere.pack(params, samples, scale=s, eye_km=-centre / s))
-        inside = np.linalg.norm(centre) < params["top"] * s
+        inside = math.sqrt(centre.dot(centre)) < params["top"] * s
         gpu.state.blend_set("ADDITIVE_PREMULT")
         gpu.state.face_culling_set("FRONT" if inside else "BACK")
         shader.bind()
-        shader.uniform_block("tv", ubos.get("atm tv", _view_block("atm tv", mv, proj_rows, encode_srgb)))
-        shader.uniform_block("u_atmosphere", ubos.get("atmosphere", block))
+        shader.uniform_block("tv", ubos.get("atm tv", view_bytes(mv, projection_bytes, encode_srgb)))
+        shader.uniform_block("u_atmosphere", ubos.get("atmosphere", atmosphere_block(params, samples, s, centre)))
         shader.uniform_block("lgt_block", light_ubo)
         shader.uniform_sampler("atm_lut", atmosphere_lut(earth))
         batch.draw(shader)
     sun = objs.get("Sun")
     if sun is not None and g.sun_glare > 0:
-        centre = np.ascontiguousarray((view @ _rows(worlds["Sun"]))[:3, 3])
+        centre = M.translation(model_views["Sun"])
         dist = math.sqrt(centre.dot(centre))                   # np.linalg.norm's value
         if dist > sun.gl_universe.radius * 1.01:            # the eye outside the Sun
             radius = float(np.arcsin(sun.gl_universe.radius / dist))
@@ -207,7 +217,7 @@ def draw_transparent(scene, objs, worlds, view, proj_rows, light_ubo, ubos, *, e
                 gpu.state.blend_set("ADDITIVE_PREMULT")
                 gpu.state.face_culling_set("NONE")
                 shader.bind()
-                shader.uniform_block("tv", ubos.get("glare tv", _view_block("glare tv", _EYE, proj_rows, encode_srgb)))
+                shader.uniform_block("tv", ubos.get("glare tv", view_bytes(_EYE, projection_bytes, encode_srgb)))
                 shader.uniform_block("u_limb", ubos.get("glare", glare_block))
                 shader.uniform_block("lgt_block", light_ubo)
                 quad.draw(shader)
