@@ -209,6 +209,9 @@ def _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, f
         gpu.state.depth_mask_set(True)
     gpu.state.face_culling_set("BACK")
     ring_table = terms.ring_table()
+    # Every body's blocks first, then the draws: on a CPU rasteriser each draw evicts the caches the
+    # Python work would run in, and the order of the draws is the same.
+    plans = []
     for name, ob in objs.items():
         if name == "Stars":
             continue
@@ -217,15 +220,19 @@ def _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, f
             # The 2016 Sun's unlit core alone; where the lit surface is drawn it hides the core
             # entirely, so the core is not drawn under it.
             core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
-            _draw_body(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None, planes=planes)
-            continue
-        if name == "Sun" and with_terms and g.limb_darkening:
+            plans.append(_body_plan(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None,
+                                    planes=planes))
+        elif name == "Sun" and with_terms and g.limb_darkening:
             extra = ("u_limb", terms.limb_block(ob, mv))
-            _draw_body(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra, planes=planes)
-            continue
-        rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
-        _draw_body(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
-                   ("u_rings", rings_block), ring_table, planes=planes)
+            plans.append(_body_plan(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra,
+                                    planes=planes))
+        else:
+            rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
+            plans.append(_body_plan(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
+                                    ("u_rings", rings_block), ring_table, planes=planes))
+    for plan in plans:
+        if plan is not None:
+            _draw_planned(plan)
     gpu.state.depth_mask_set(False)
     if with_terms:
         terms.draw_transparent(scene, objs, mvs, proj_bytes, light_ubo, _ubos,
@@ -236,10 +243,20 @@ def _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, f
 def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
                term_block=None, ring_table=None, planes=None):
     """Draw one body, unless `planes` (frustum_planes) show it wholly outside the view."""
+    plan = _body_plan(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
+                      term_block, ring_table, planes)
+    if plan is not None:
+        _draw_planned(plan)
+
+
+def _body_plan(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
+               term_block=None, ring_table=None, planes=None):
+    """(shader, batch, uniform blocks, samplers) that draw one body, its uniform buffers brought up to
+    date; None when `planes` (frustum_planes) show it wholly outside the view."""
     me = ob.data
     batch = batches.body_batch(shader, me)
     if planes is not None and outside(planes, batches.last_bound(me), model_view):
-        return
+        return None
     g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
     tex = batches.albedo_texture(ob, g)
     ubos = _ubos
@@ -250,15 +267,19 @@ def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
     xf_ubo = ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb,
                                                     _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0)))
     shadow_ubo = ubos.get(("shadows", key), shadow_state.NO_SHADOW if shadow_block is None else shadow_block)
-    shader.bind()
-    shader.uniform_block("light", light_ubo)
-    shader.uniform_block("material", material_ubo)
-    shader.uniform_block("xf", xf_ubo)
-    shader.uniform_block("shadows", shadow_ubo)
-    shader.uniform_sampler("albedo", tex)
+    blocks = [("light", light_ubo), ("material", material_ubo), ("xf", xf_ubo), ("shadows", shadow_ubo)]
     if term_block is not None:
         name, block = term_block
-        shader.uniform_block(name, ubos.get((name, key), block))
-    if ring_table is not None:
-        shader.uniform_sampler("ring_table", ring_table)
+        blocks.append((name, ubos.get((name, key), block)))
+    samplers = [("albedo", tex)] if ring_table is None else [("albedo", tex), ("ring_table", ring_table)]
+    return shader, batch, blocks, samplers
+
+
+def _draw_planned(plan):
+    shader, batch, blocks, samplers = plan
+    shader.bind()
+    for name, ubo in blocks:
+        shader.uniform_block(name, ubo)
+    for name, tex in samplers:
+        shader.uniform_sampler(name, tex)
     batch.draw(shader)
