@@ -420,13 +420,21 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
     visibility leaves, when the caller has them (draw_scene).  The geometry and the label layout are
     made once for the same inputs (redraws of a frame reuse them).
     """
-    import gpu
+    submit = prepare_overlays(scene, positions, view, projection, size, encode_srgb=encode_srgb,
+                              for_render=for_render, shown=shown)
+    if submit is not None:
+        submit()
+
+
+def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, for_render, shown=None):
+    """draw_overlays' CPU work, done now: returns the call that draws the overlays, or None when none is
+    shown.  draw_scene prepares every layer before drawing any."""
     w, h = int(size[0]), int(size[1])
     if w < 1 or h < 1:
         raise ValueError(f"size: width and height must be >= 1, got {size!r}")
     s = settings(scene)
     if not (s["orbits"] or s["labels"] or s["markers"]):
-        return
+        return None
     view = np.asarray(view, dtype=np.float64)
     proj = np.asarray(projection, dtype=np.float64)
     if shown is None:
@@ -437,23 +445,28 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
         radii = _radii({n: ob for n, ob in shown.items() if n != "Stars"})
         positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars" and n in shown}
     _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
-    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
-    try:
-        gpu.state.depth_mask_set(False)
-        gpu.state.blend_set("ALPHA")
-        if batch is not None:
-            gpu.state.depth_test_set("LESS_EQUAL")
-            shader = line_shader()
-            shader.bind()
-            shader.uniform_float("target", (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0))
-            batch.draw(shader)
-        if layout is not None:
-            gpu.state.depth_test_set("NONE")
-            _draw_labels(layout, (w, h))
-    finally:
-        gpu.state.depth_test_set(saved[0])
-        gpu.state.depth_mask_set(saved[1])
-        gpu.state.blend_set(saved[2])
+
+    def submit():
+        import gpu
+        saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
+        try:
+            gpu.state.depth_mask_set(False)
+            gpu.state.face_culling_set("NONE")          # the quads have either winding
+            gpu.state.blend_set("ALPHA")
+            if batch is not None:
+                gpu.state.depth_test_set("LESS_EQUAL")
+                shader = line_shader()
+                shader.bind()
+                shader.uniform_float("target", (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0))
+                batch.draw(shader)
+            if layout is not None:
+                gpu.state.depth_test_set("NONE")
+                _draw_labels(layout, (w, h))
+        finally:
+            gpu.state.depth_test_set(saved[0])
+            gpu.state.depth_mask_set(saved[1])
+            gpu.state.blend_set(saved[2])
+    return submit
 
 
 def font_px(size):

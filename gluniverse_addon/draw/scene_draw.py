@@ -124,22 +124,27 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     size = tuple(gpu.state.viewport_get()[2:])
     view_rows = np.asarray(view_matrix, dtype=np.float64)
     proj_rows = np.asarray(projection_matrix, dtype=np.float64)
+    # Every layer's CPU work first, then the draws, in the same order: on a CPU rasteriser (llvmpipe) each
+    # draw evicts the caches that Python work after it would run in.
+    layers = []
+    if sky_layer and g.textures and "Stars" in objs:
+        layers.append(sky.prepare_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb, frame=frame,
+                                      sky_object=objs["Stars"]))
+    if scene_layer:
+        sun_world = M.translation(worlds["Sun"]) if "Sun" in worlds else np.zeros(3)
+        # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
+        light_ubo = _ubos.get("light", _light_block(scene, M.transform_point(view, sun_world)))
+        layers.append(_prepare_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render,
+                                      frame))
+    if overlay_layer:
+        positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
+        layers.append(overlays.prepare_overlays(scene, positions, view_rows, proj_rows, size,
+                                                encode_srgb=encode_srgb, for_render=for_render, shown=objs))
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
-        if sky_layer and g.textures and "Stars" in objs:
-            sky.draw_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb, frame=frame,
-                         sky_object=objs["Stars"])
-        if scene_layer:
-            sun_world = M.translation(worlds["Sun"]) if "Sun" in worlds else np.zeros(3)
-            # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
-            light_ubo = _ubos.get("light", _light_block(scene, M.transform_point(view, sun_world)))
-            _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render, frame)
-        if overlay_layer:
-            gpu.state.depth_mask_set(False)
-            gpu.state.face_culling_set("NONE")          # overlay quads have either winding
-            positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
-            overlays.draw_overlays(scene, positions, view_rows, proj_rows, size, encode_srgb=encode_srgb,
-                                   for_render=for_render, shown=objs)
+        for submit in layers:
+            if submit is not None:
+                submit()
     finally:                                  # give Blender back the state it had
         gpu.state.face_culling_set("NONE")
         gpu.state.depth_test_set(saved[0])
@@ -182,10 +187,9 @@ def outside(planes, bound, model_view):
     return False
 
 
-def _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render, frame):
+def _prepare_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render, frame):
     """The bodies (depth-tested and written; those wholly outside the view are skipped), then the
-    transparent terms over them."""
-    import gpu
+    transparent terms over them: every block made now, returns the call that draws them."""
     g = scene.gl_universe
     proj_bytes = M.col_major(M.from_rows(proj_rows))
     planes = frustum_planes(proj_rows)
@@ -195,22 +199,14 @@ def _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, f
     mvs = {name: M.mul(view, worlds[name]) for name in objs if name != "Stars"}
     ring_block = terms.ring_block(scene, objs.get("Saturn"), mvs.get("Saturn"), frame) \
         if with_terms and g.show_rings else terms.rings.NO_RINGS
-    gpu.state.depth_test_set("LESS_EQUAL")
-    gpu.state.depth_mask_set(True)
-    gpu.state.blend_set("NONE")
+    sky_sphere = None
     stars = objs.get("Stars")
     if stars is not None and not g.textures:
         # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
         model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
-        gpu.state.depth_mask_set(False)
-        gpu.state.face_culling_set("NONE")
-        _draw_body(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb, "stars",
-                   None, ("u_rings", terms.rings.NO_RINGS), terms.ring_table())
-        gpu.state.depth_mask_set(True)
-    gpu.state.face_culling_set("BACK")
+        sky_sphere = _body_plan(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb,
+                                "stars", None, ("u_rings", terms.rings.NO_RINGS), terms.ring_table())
     ring_table = terms.ring_table()
-    # Every body's blocks first, then the draws: on a CPU rasteriser each draw evicts the caches the
-    # Python work would run in, and the order of the draws is the same.
     plans = []
     for name, ob in objs.items():
         if name == "Stars":
@@ -230,23 +226,28 @@ def _draw_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, f
             rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
             plans.append(_body_plan(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
                                     ("u_rings", rings_block), ring_table, planes=planes))
-    for plan in plans:
-        if plan is not None:
-            _draw_planned(plan)
-    gpu.state.depth_mask_set(False)
-    if with_terms:
-        terms.draw_transparent(scene, objs, mvs, proj_bytes, light_ubo, _ubos,
-                               encode_srgb=encode_srgb, for_render=for_render, frame=frame,
-                               ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None)
+    transparent = terms.prepare_transparent(
+        scene, objs, mvs, proj_bytes, light_ubo, _ubos, encode_srgb=encode_srgb, for_render=for_render, frame=frame,
+        ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None) if with_terms else None
 
-
-def _draw_body(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
-               term_block=None, ring_table=None, planes=None):
-    """Draw one body, unless `planes` (frustum_planes) show it wholly outside the view."""
-    plan = _body_plan(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
-                      term_block, ring_table, planes)
-    if plan is not None:
-        _draw_planned(plan)
+    def submit():
+        import gpu
+        gpu.state.depth_test_set("LESS_EQUAL")
+        gpu.state.depth_mask_set(True)
+        gpu.state.blend_set("NONE")
+        if sky_sphere is not None:
+            gpu.state.depth_mask_set(False)
+            gpu.state.face_culling_set("NONE")
+            _draw_planned(sky_sphere)
+            gpu.state.depth_mask_set(True)
+        gpu.state.face_culling_set("BACK")
+        for plan in plans:
+            if plan is not None:
+                _draw_planned(plan)
+        gpu.state.depth_mask_set(False)
+        if transparent is not None:
+            transparent()
+    return submit
 
 
 def _body_plan(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,

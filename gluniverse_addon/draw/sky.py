@@ -284,6 +284,14 @@ def draw_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_obje
     Additive blending, no depth test or writes; Blender's GPU state is restored.  Without a
     readable textures/stars.npz it warns once and draws nothing.
     """
+    submit = prepare_sky(scene, view, projection, size, encode_srgb=encode_srgb, frame=frame, sky_object=sky_object)
+    if submit is not None:
+        submit()
+
+
+def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_object=_NOT_GIVEN):
+    """draw_sky's CPU work, done now: returns the call that draws the sky (its uniform buffer is up to date),
+    or None when there is nothing to draw.  draw_scene prepares every layer before drawing any."""
     import gpu
     from .overlay_shaders import star_shader
     w, h = int(size[0]), int(size[1])
@@ -296,7 +304,7 @@ def draw_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_obje
         if not _state.get("warned"):
             _state["warned"] = True
             warnings.warn(f"GL-Universe: no star sky ({exc})")
-        return
+        return None
     view = np.asarray(view, dtype=np.float64)
     rotation = view[:3, :3] @ _sky_rotation(scene, sky_object)
     epoch_year = round(2000.0 + (_epoch(scene, frame) - starfield.JD_J2000) / 365.25)
@@ -313,19 +321,22 @@ def draw_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_obje
         hit = _views[key] = (batch, star_ranges(starts, rotation, projection, h) if batch is not None else [],
                              sky_block(rotation, projection, (w, h), brightness, encode_srgb))
     _, ranges, block = hit
-    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
-    try:
-        gpu.state.depth_test_set("NONE")
-        gpu.state.depth_mask_set(False)
-        gpu.state.blend_set("ADDITIVE_PREMULT")
-        ubo = _ubo("ubo", block)
-        _draw_background(ubo)
-        if ranges:
-            stars.bind()
-            stars.uniform_block("sky", ubo)
-            for first, count in ranges:
-                batch.draw_range(stars, elem_start=6 * first, elem_count=6 * count)
-    finally:
-        gpu.state.depth_test_set(saved[0])
-        gpu.state.depth_mask_set(saved[1])
-        gpu.state.blend_set(saved[2])
+    ubo = _ubo("ubo", block)
+
+    def submit():
+        saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
+        try:
+            gpu.state.depth_test_set("NONE")
+            gpu.state.depth_mask_set(False)
+            gpu.state.blend_set("ADDITIVE_PREMULT")
+            _draw_background(ubo)
+            if ranges:
+                stars.bind()
+                stars.uniform_block("sky", ubo)
+                for first, count in ranges:
+                    batch.draw_range(stars, elem_start=6 * first, elem_count=6 * count)
+        finally:
+            gpu.state.depth_test_set(saved[0])
+            gpu.state.depth_mask_set(saved[1])
+            gpu.state.blend_set(saved[2])
+    return submit

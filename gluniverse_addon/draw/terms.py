@@ -158,15 +158,16 @@ def atmosphere_block(params, samples, scale, centre):
 _atmosphere_heads = {}
 
 
-def draw_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos, *, encode_srgb, for_render,
-                     frame, ring_block_value=None):
+def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos, *, encode_srgb, for_render,
+                        frame, ring_block_value=None):
     """The rings, the atmosphere shell and the Sun's glare, after the opaque bodies (depth test on, no depth
-    writes).  model_views: {body: model-view (draw.matrices backend)} as the bodies were drawn with;
-    projection_bytes: their column-major float32 projection."""
-    import gpu
+    writes): their blocks and batches made now, returns the call that draws them.  model_views: {body:
+    model-view (draw.matrices backend)} as the bodies are drawn with; projection_bytes: their column-major
+    float32 projection."""
     g = scene.gl_universe
     saturn = objs.get("Saturn") if g.show_rings else None
     earth = objs.get("Earth") if g.show_atmosphere else None
+    steps = []              # (blend, face culling, shader, batch, [(block, ubo)], [(sampler, texture)])
     if saturn is not None:
         body = saturn.gl_universe
         s = body.radii[0] / body.true_radii_km[0]
@@ -175,15 +176,11 @@ def draw_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos
         batch = batches.term_batch(shader, ("rings", round(s, 12)),
                                    lambda: {"pos": term_shaders.annulus_vertices(r_in * s, r_out * s)})
         mv = model_views["Saturn"]
-        gpu.state.blend_set("ALPHA_PREMULT")
-        gpu.state.face_culling_set("NONE")
-        shader.bind()
-        shader.uniform_block("tv", ubos.get("ring tv", view_bytes(mv, projection_bytes, encode_srgb)))
         block = ring_block_value if ring_block_value is not None else ring_block(scene, saturn, mv, frame)
-        shader.uniform_block("u_rings", ubos.get("rings", block))
-        shader.uniform_block("lgt_block", light_ubo)
-        shader.uniform_sampler("ring_table", ring_table())
-        batch.draw(shader)
+        steps.append(("ALPHA_PREMULT", "NONE", shader, batch,
+                      [("tv", ubos.get("ring tv", view_bytes(mv, projection_bytes, encode_srgb))),
+                       ("u_rings", ubos.get("rings", block)), ("lgt_block", light_ubo)],
+                      [("ring_table", ring_table())]))
     if earth is not None:
         body = earth.gl_universe
         s = body.radii[0] / body.true_radii_km[0]
@@ -195,14 +192,11 @@ def draw_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos
         centre = M.translation(mv)
         samples = RENDER_ATMOSPHERE_SAMPLES if for_render else VIEWPORT_ATMOSPHERE_SAMPLES
         inside = math.sqrt(centre.dot(centre)) < params["top"] * s
-        gpu.state.blend_set("ADDITIVE_PREMULT")
-        gpu.state.face_culling_set("FRONT" if inside else "BACK")
-        shader.bind()
-        shader.uniform_block("tv", ubos.get("atm tv", view_bytes(mv, projection_bytes, encode_srgb)))
-        shader.uniform_block("u_atmosphere", ubos.get("atmosphere", atmosphere_block(params, samples, s, centre)))
-        shader.uniform_block("lgt_block", light_ubo)
-        shader.uniform_sampler("atm_lut", atmosphere_lut(earth))
-        batch.draw(shader)
+        steps.append(("ADDITIVE_PREMULT", "FRONT" if inside else "BACK", shader, batch,
+                      [("tv", ubos.get("atm tv", view_bytes(mv, projection_bytes, encode_srgb))),
+                       ("u_atmosphere", ubos.get("atmosphere", atmosphere_block(params, samples, s, centre))),
+                       ("lgt_block", light_ubo)],
+                      [("atm_lut", atmosphere_lut(earth))]))
     sun = objs.get("Sun")
     if sun is not None and g.sun_glare > 0:
         centre = M.translation(model_views["Sun"])
@@ -214,12 +208,21 @@ def draw_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos
                 quad, glare_block = _remember("glare", (centre.tobytes(), radius, g.sun_glare), lambda: (
                     batches.triangles({"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
                     limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
-                gpu.state.blend_set("ADDITIVE_PREMULT")
-                gpu.state.face_culling_set("NONE")
-                shader.bind()
-                shader.uniform_block("tv", ubos.get("glare tv", view_bytes(_EYE, projection_bytes, encode_srgb)))
-                shader.uniform_block("u_limb", ubos.get("glare", glare_block))
-                shader.uniform_block("lgt_block", light_ubo)
-                quad.draw(shader)
-    gpu.state.face_culling_set("NONE")
-    gpu.state.blend_set("NONE")
+                steps.append(("ADDITIVE_PREMULT", "NONE", shader, quad,
+                              [("tv", ubos.get("glare tv", view_bytes(_EYE, projection_bytes, encode_srgb))),
+                               ("u_limb", ubos.get("glare", glare_block)), ("lgt_block", light_ubo)], []))
+
+    def submit():
+        import gpu
+        for blend, culling, shader, batch, blocks, samplers in steps:
+            gpu.state.blend_set(blend)
+            gpu.state.face_culling_set(culling)
+            shader.bind()
+            for name, ubo in blocks:
+                shader.uniform_block(name, ubo)
+            for name, tex in samplers:
+                shader.uniform_sampler(name, tex)
+            batch.draw(shader)
+        gpu.state.face_culling_set("NONE")
+        gpu.state.blend_set("NONE")
+    return submit
