@@ -790,18 +790,34 @@ def bench_engine(rep, quick, plot):
 # ----------------------------------------------------------------------------- draw_scene CPU, matrices
 
 class _TimedBatch:
-    """A batch whose draw() calls are timed (the bodies', the rings' annulus and the atmosphere shell's, and the
-    overlays' lines and markers): on llvmpipe the driver's work runs inside them, on the CPU, where a GPU would
-    do it - the vertex work, and the wait for the queued draws before it when a new vertex buffer is drawn; the
-    benchmark reports the routine's CPU cost without it."""
-    spent = {"body": 0.0, "term": 0.0, "other": 0.0}
+    """A batch whose draw() and draw_range() calls are timed (the bodies', the rings' annulus and the atmosphere
+    shell's, the overlays' lines and markers, the sky's background sphere and stars): on llvmpipe the driver's
+    work runs inside them, on the CPU, where a GPU would do it - the vertex work, and the wait for the queued
+    draws before it when a new vertex buffer is drawn; the benchmark reports the routine's CPU cost without it."""
+    spent = {"body": 0.0, "term": 0.0, "other": 0.0, "sky": 0.0}
+    _wrapped = {}
 
     def __init__(self, batch, kind):
         self.batch, self.kind = batch, kind
 
+    @classmethod
+    def of(cls, batch, kind):
+        """One wrapper per batch (the draw routine checks its cached batches by identity)."""
+        if batch is None:
+            return None
+        hit = cls._wrapped.get(id(batch))
+        if hit is None or hit[0] is not batch:
+            hit = cls._wrapped[id(batch)] = (batch, cls(batch, kind))
+        return hit[1]
+
     def draw(self, shader):
         t0 = time.perf_counter()
         self.batch.draw(shader)
+        _TimedBatch.spent[self.kind] += time.perf_counter() - t0
+
+    def draw_range(self, shader, **kwargs):
+        t0 = time.perf_counter()
+        self.batch.draw_range(shader, **kwargs)
         _TimedBatch.spent[self.kind] += time.perf_counter() - t0
 
     def __getattr__(self, name):
@@ -810,91 +826,95 @@ class _TimedBatch:
 
 def bench_draw_cpu(rep, quick, plot):
     import gpu
-    from gluniverse_addon.draw import batches
+    from gluniverse_addon.draw import batches, overlays, sky
     from gluniverse_addon.scene import build_scene
     from gluniverse_addon.draw.scene_draw import draw_scene
-    from gluniverse_addon.draw import overlays
-    real_batch, real_term = batches.body_batch, getattr(batches, "term_batch", None)
-    real_geometry = getattr(overlays, "_overlay_geometry", None)
-    batches.body_batch = lambda shader, me: _TimedBatch(real_batch(shader, me), "body")
-    if real_term is not None:        # the rings' annulus and the atmosphere shell: 1k and 16k triangles
-        batches.term_batch = lambda shader, key, make: _TimedBatch(real_term(shader, key, make), "term")
-    if real_geometry is not None:    # the overlays' one batch of lines and markers
+    real = {"body": batches.body_batch, "term": batches.term_batch, "geometry": overlays._overlay_geometry,
+            "sphere": sky._sphere_batch, "stars": sky._star_batch}
+    batches.body_batch = lambda shader, me: _TimedBatch.of(real["body"](shader, me), "body")
+    # the rings' annulus and the atmosphere shell: 1k and 16k triangles
+    batches.term_batch = lambda shader, key, make: _TimedBatch.of(real["term"](shader, key, make), "term")
 
-        def timed_geometry(*args, **kwargs):
-            projected, batch, layout = real_geometry(*args, **kwargs)
-            return projected, (None if batch is None else _TimedBatch(batch, "other")), layout
-        overlays._overlay_geometry = timed_geometry
+    def timed_geometry(*args, **kwargs):         # the overlays' one batch of lines and markers
+        projected, batch, layout = real["geometry"](*args, **kwargs)
+        return projected, _TimedBatch.of(batch, "other"), layout
+
+    def timed_stars(*args, **kwargs):            # 45k star quads at the default limiting magnitude
+        batch, starts, moving = real["stars"](*args, **kwargs)
+        return _TimedBatch.of(batch, "sky"), starts, _TimedBatch.of(moving, "sky")
+    overlays._overlay_geometry = timed_geometry
+    sky._sphere_batch = lambda *args, **kwargs: _TimedBatch.of(real["sphere"](*args, **kwargs), "sky")
+    sky._star_batch = timed_stars
     try:
         _draw_cpu(rep, quick, draw_scene, build_scene, gpu)
     finally:
-        batches.body_batch = real_batch
-        if real_term is not None:
-            batches.term_batch = real_term
-        if real_geometry is not None:
-            overlays._overlay_geometry = real_geometry
+        batches.body_batch, batches.term_batch = real["body"], real["term"]
+        overlays._overlay_geometry = real["geometry"]
+        sky._sphere_batch, sky._star_batch = real["sphere"], real["stars"]
 
 
 def _timed_draw(draw_scene, scene, dg, view, proj, frame):
-    """(seconds less every timed batch.draw, seconds inside the terms' batch.draw) of one draw_scene call."""
-    _TimedBatch.spent.update(body=0.0, term=0.0, other=0.0)
+    """(seconds less every timed draw, seconds inside the terms', overlays' and sky's draws) of one draw_scene
+    call."""
+    _TimedBatch.spent.update(body=0.0, term=0.0, other=0.0, sky=0.0)
     t0 = time.perf_counter()
-    draw_scene(scene, dg, view, proj, **_draw_kwargs(frame))
+    draw_scene(scene, dg, view, proj, frame=frame)
     t = time.perf_counter() - t0
-    return t - sum(_TimedBatch.spent.values()), _TimedBatch.spent["term"] + _TimedBatch.spent["other"]
+    spent = _TimedBatch.spent
+    return t - sum(spent.values()), spent["term"] + spent["other"] + spent["sky"]
 
 
 def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
-    try:
-        from gluniverse_addon.draw.frame_state import WINDOW_FRAMES as window
-    except ImportError:
-        window = 32
+    from gluniverse_addon.draw.frame_state import WINDOW_FRAMES as window
     calls = 20 if quick else 100
     frames = window if quick else 2 * window     # new frames: whole windows of the draw's per-frame ephemeris
     rows, cpu = [], {}
-    for label, opts in (("compressed", {}), ("true, focus Sun", {"scale": "true"}),
-                        ("true, focus Earth", {"scale": "true", "focus": "Earth"})):
-        scene = build_scene("solar_system", textures=False, **opts)
-        dg = scene.view_layers[0].depsgraph
-        n_bodies = sum(1 for ob in scene.objects if ob.type == "MESH")
-        off = gpu.types.GPUOffScreen(16, 16, format="RGBA32F")      # 256 pixels: the GPU part is negligible
-        same, moving, terms = [], [], []
-        with off.bind():
-            fb = gpu.state.active_framebuffer_get()
-            for i in range(calls + 1):
-                frame = scene.frame_current
-                view, proj = _camera(scene, dg, 16, 16, frame)
-                t, t_terms = _timed_draw(draw_scene, scene, dg, view, proj, frame)
-                fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
-                if i:
-                    same.append(t)
-                    terms.append(t_terms)
-            for i in range(frames):
-                frame = window * (scene.frame_start // window + 1) + i   # from the start of a window
-                scene.frame_set(frame)
-                dg = scene.view_layers[0].depsgraph
-                view, proj = _camera(scene, dg, 16, 16, frame)
-                moving.append(_timed_draw(draw_scene, scene, dg, view, proj, frame)[0])
-                fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
-        off.free()
-        a, b = statistics.median(same) * 1000, statistics.median(moving) * 1000
-        mean, worst = statistics.mean(moving) * 1000, max(moving) * 1000
-        cpu[label] = max(a, b)
-        rows.append((label, n_bodies, f"{a:.2f}", f"{b:.2f}", f"{mean:.2f} (worst {worst:.1f})",
-                     f"{statistics.median(terms) * 1000:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
+    for textures in (True, False):
+        for label, opts in (("compressed", {}), ("true, focus Sun", {"scale": "true"}),
+                            ("true, focus Earth", {"scale": "true", "focus": "Earth"})):
+            scene = build_scene("solar_system", textures=textures, **opts)
+            dg = scene.view_layers[0].depsgraph
+            n_bodies = sum(1 for ob in scene.objects if ob.type == "MESH")
+            off = gpu.types.GPUOffScreen(16, 16, format="RGBA32F")      # 256 pixels: the GPU part is negligible
+            same, moving, terms = [], [], []
+            with off.bind():
+                fb = gpu.state.active_framebuffer_get()
+                for i in range(calls + 1):
+                    frame = scene.frame_current
+                    view, proj = _camera(scene, dg, 16, 16, frame)
+                    t, t_terms = _timed_draw(draw_scene, scene, dg, view, proj, frame)
+                    fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
+                    if i:
+                        same.append(t)
+                        terms.append(t_terms)
+                for i in range(frames):
+                    frame = window * (scene.frame_start // window + 1) + i   # from the start of a window
+                    scene.frame_set(frame)
+                    dg = scene.view_layers[0].depsgraph
+                    view, proj = _camera(scene, dg, 16, 16, frame)
+                    moving.append(_timed_draw(draw_scene, scene, dg, view, proj, frame)[0])
+                    fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
+            off.free()
+            a, b = statistics.median(same) * 1000, statistics.median(moving) * 1000
+            mean, worst = statistics.mean(moving) * 1000, max(moving) * 1000
+            name = f"{label}, {'textures (default)' if textures else 'no textures'}"
+            cpu[name] = max(a, b)
+            rows.append((name, n_bodies, f"{a:.2f}", f"{b:.2f}", f"{mean:.2f} (worst {worst:.1f})",
+                         f"{statistics.median(terms) * 1000:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
     rep.headline["draw_cpu_ms"] = max(cpu.values())
     rep.table("draw_scene(): CPU cost per call",
-              f"solar_system (textures off), draw_scene() into a 16 x 16 offscreen, timed until it returns, less the "
-              f"time inside the batch.draw() calls of the bodies, of the rings' and the atmosphere's meshes and of "
-              f"the overlays' lines and markers (llvmpipe does the vertex work there, on the CPU, where a GPU would, "
-              f"and the first draw of a new vertex buffer waits there for the draws queued before it; the GPU is "
-              f"synchronised outside the timing; the terms' and overlays' share is shown apart); median of {calls} "
-              f"calls on one frame (viewport "
-              f"redraws) and of {frames} calls each on a new frame (playback from the start of a {window}-frame window of "
-              "the per-frame ephemeris, so the mean carries its share of the window's cost and the worst call is "
-              "the window's first). Goal: at most 1.5 ms per call in every scale (medians).",
-              ["scale", "bodies", "ms, same frame", "ms, new frame each call", "new frame: mean ms",
-               "terms' and overlays' draws (excluded), ms", "goal"], rows,
+              f"solar_system with its textures (the default: the catalogue sky is drawn) and without (the Stars "
+              f"sphere's flat colour), draw_scene() into a 16 x 16 offscreen, timed until it returns, less the time "
+              f"inside the draw calls of the bodies, of the rings' and the atmosphere's meshes, of the overlays' "
+              f"lines and markers and of the sky's background sphere and stars (llvmpipe does the vertex work there, "
+              f"on the CPU, where a GPU would, and the first draw of a new vertex buffer waits there for the draws "
+              f"queued before it; the GPU is synchronised outside the timing; the terms', overlays' and sky's draws "
+              f"are shown apart); median of {calls} calls on one frame (viewport redraws) and of {frames} calls each "
+              f"on a new frame (playback from the start of a {window}-frame window of the per-frame ephemeris, so "
+              "the mean carries its share of the window's cost and the worst call is the window's first). Goal: at "
+              "most 1.5 ms per call in every scale (medians).",
+              ["scene", "bodies", "ms, same frame", "ms, new frame each call", "new frame: mean ms",
+               "terms', overlays' and sky's draws (excluded), ms", "goal"], rows,
               f"worst median {max(cpu.values()):.2f} ms per call; a 60 Hz viewport has 16 ms per frame.")
 
 

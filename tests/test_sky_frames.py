@@ -280,8 +280,8 @@ def test_a_limit_brighter_than_every_star_draws_the_background_alone(j2000_scene
     view, proj = look(ecliptic_vector(*BRIGHT["Sirius"][:2])), perspective(40.0, W, H)
     try:
         g.limiting_magnitude = -2.0                 # Sirius is V = -1.46
-        batch, starts = sky._star_batch(2000, -2.0)
-        assert batch is None and not starts.any()
+        batch, starts, moving = sky._star_batch(2000, -2.0)
+        assert batch is None and moving is None and not starts.any()
         img = sky_frame(j2000_scene, view, proj, W, H)
         assert np.isfinite(img).all() and 0.0 < img[..., :3].max() < 0.05       # the Milky Way's faint light
     finally:

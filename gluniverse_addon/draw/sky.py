@@ -123,57 +123,102 @@ def _tile_cones():
     return np.array(centres), np.array(radii)
 
 
-def _star_vertices(epoch_year):
-    """(vertex buffer of every catalogue star's quad in tile order, by V within a tile; each star's tile;
-    each star's V), made once per epoch year."""
+def _star_quads(u, flux):
+    """A vertex buffer of star quads, four vertices a star (star_shader's inputs: dir, corner, flux)."""
     import gpu
-    key = ("stars", epoch_year)
-    if key not in _state:
-        data = starfield.load()
-        u = starfield.directions(data, starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
-        order = np.argsort(_tile_index(u), kind="stable")        # the catalogue is sorted by V: kept per tile
-        u = u[order]
-        vmag = data["vmag"].astype(np.float64)[order]
-        rgb = starfield.blackbody_rgb(starfield.bv_temperature(data["bv"].astype(np.float64)[order]))
-        flux = rgb * 10 ** (-0.4 * vmag)[:, None]
-        n = len(u)
-        corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)
-        fmt = gpu.types.GPUVertFormat()                         # star_shader's inputs
+    fmt = _state.get("star format")
+    if fmt is None:
+        fmt = _state["star format"] = gpu.types.GPUVertFormat()
         fmt.attr_add(id="dir", comp_type="F32", len=3, fetch_mode="FLOAT")
         fmt.attr_add(id="corner", comp_type="F32", len=2, fetch_mode="FLOAT")
         fmt.attr_add(id="flux", comp_type="F32", len=3, fetch_mode="FLOAT")
-        vbo = gpu.types.GPUVertBuf(fmt, 4 * n)
-        vbo.attr_fill("dir", np.repeat(u.astype(np.float32), 4, axis=0))
-        vbo.attr_fill("corner", np.tile(corners, (n, 1)))
-        vbo.attr_fill("flux", np.repeat(flux.astype(np.float32), 4, axis=0))
-        for k in [k for k in _state if k[0] in ("stars", "star batch")]:
+    n = len(u)
+    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)
+    vbo = gpu.types.GPUVertBuf(fmt, 4 * n)
+    vbo.attr_fill("dir", np.repeat(np.asarray(u, dtype=np.float32), 4, axis=0))
+    vbo.attr_fill("corner", np.tile(corners, (n, 1)))
+    vbo.attr_fill("flux", np.repeat(np.asarray(flux, dtype=np.float32), 4, axis=0))
+    return vbo
+
+
+def _catalogue():
+    """(the star file's arrays, each star's RGB flux (n, 3), which stars have a proper motion), made once:
+    the colours (a blackbody per star, 0.2 s) do not depend on the date."""
+    data = starfield.load()
+    hit = _state.get("catalogue")
+    if hit is None or hit[0] is not data:
+        rgb = starfield.blackbody_rgb(starfield.bv_temperature(data["bv"].astype(np.float64)))
+        flux = rgb * 10 ** (-0.4 * data["vmag"].astype(np.float64))[:, None]
+        hit = _state["catalogue"] = (data, flux, np.any(data["pm"] != 0, axis=1))
+    return hit
+
+
+def _fixed_stars():
+    """(vertex buffer of the stars without a proper motion, in tile order and by V within a tile; each one's
+    tile; each one's V), made once: their directions do not depend on the date."""
+    data, flux, moving = _catalogue()
+    hit = _state.get("fixed stars")
+    if hit is None or hit[0] is not data:
+        fixed = np.nonzero(~moving)[0]
+        u = starfield.directions({k: data[k][fixed] for k in ("lonlat", "pm")} | {"epoch_jd": data["epoch_jd"]},
+                                 starfield.JD_J2000)
+        tiles = _tile_index(u)
+        order = np.argsort(tiles, kind="stable")        # the catalogue is sorted by V: kept per tile
+        vmag = data["vmag"].astype(np.float64)[fixed][order]
+        for k in [k for k in _state if k[0] == "star batch"]:
             del _state[k]
-        _state[key] = (vbo, _tile_index(u), vmag)
+        hit = _state["fixed stars"] = (data, _star_quads(u[order], flux[fixed][order]), tiles[order], vmag)
         if "cones" not in _state:
             _state["cones"] = _tile_cones()
-    return _state[key]
+    return hit[1:]
+
+
+def _moving_stars(epoch_year):
+    """(vertex buffer of the stars with a proper motion, placed at the epoch year; each one's V), made once
+    per year (a dozen stars: Barnard's star moves 10 arcsec a year)."""
+    data, flux, moving = _catalogue()
+    key = ("moving stars", epoch_year)
+    hit = _state.get(key)
+    if hit is None or hit[0] is not data:
+        for k in [k for k in _state if k[0] == "moving stars"]:
+            del _state[k]
+        idx = np.nonzero(moving)[0]
+        vbo = None
+        if len(idx):
+            u = starfield.directions({k: data[k][idx] for k in ("lonlat", "pm")} | {"epoch_jd": data["epoch_jd"]},
+                                     starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
+            vbo = _star_quads(u, flux[idx])
+        hit = _state[key] = (data, vbo, data["vmag"].astype(np.float64)[idx])
+    return hit[1:]
+
+
+def _indexed(vbo, keep):
+    """A batch of the quads `keep` (star indices into vbo) of a star vertex buffer, or None for none."""
+    import gpu
+    if vbo is None or not len(keep):
+        return None
+    idx = keep[:, None].astype(np.int32) * 4 + np.array([0, 1, 2, 0, 2, 3], dtype=np.int32)
+    return gpu.types.GPUBatch(type="TRIS", buf=vbo, elem=gpu.types.GPUIndexBuf(type="TRIS", seq=idx.reshape(-1, 3)))
 
 
 def _star_batch(epoch_year, limit):
-    """(batch of the stars at or brighter than `limit` in tile order, or None when there are none; where
-    each tile's stars start in it (T + 1,)): an index buffer per limit over the epoch's vertices, so the
-    stars of neighbouring tiles are contiguous and a view's tiles take a few draw calls, not one each."""
-    import gpu
-    vbo, tiles, vmag = _star_vertices(epoch_year)
+    """(batch of the fixed stars at or brighter than `limit` in tile order, or None when there are none;
+    where each tile's stars start in it (T + 1,); batch of the moving stars at or brighter than `limit`
+    at the epoch year, or None).  An index buffer per limit over the fixed stars' one vertex buffer, so
+    the stars of neighbouring tiles are contiguous and a view's tiles take a few draw calls, not one each;
+    a new year rebuilds the dozen moving stars only."""
+    fixed, tiles, vmag = _fixed_stars()
+    moving, moving_vmag = _moving_stars(epoch_year)
     key = ("star batch", epoch_year, limit)
     hit = _state.get(key)
-    if hit is None or hit[0] is not vbo:
+    if hit is None or hit[0] is not fixed or hit[1] is not moving:
         for k in [k for k in _state if k[0] == "star batch"]:
             del _state[k]
         keep = np.nonzero(vmag <= limit)[0]
         starts = np.searchsorted(tiles[keep], np.arange(6 * TILE_CELLS ** 2 + 1))
-        batch = None
-        if len(keep):
-            idx = keep[:, None].astype(np.int32) * 4 + np.array([0, 1, 2, 0, 2, 3], dtype=np.int32)
-            ibo = gpu.types.GPUIndexBuf(type="TRIS", seq=idx.reshape(-1, 3))
-            batch = gpu.types.GPUBatch(type="TRIS", buf=vbo, elem=ibo)
-        hit = _state[key] = (vbo, batch, starts)
-    return hit[1], hit[2]
+        hit = _state[key] = (fixed, moving, _indexed(fixed, keep), starts,
+                             _indexed(moving, np.nonzero(moving_vmag <= limit)[0]))
+    return hit[2:]
 
 
 def star_ranges(starts, rotation, projection, height):
@@ -310,7 +355,7 @@ def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_o
     epoch_year = round(2000.0 + (_epoch(scene, frame) - starfield.JD_J2000) / 365.25)
     stars = star_shader()
     starfield.check_limiting_mag(limit)
-    batch, starts = _star_batch(epoch_year, limit)
+    batch, starts, moving = _star_batch(epoch_year, limit)
     # The ranges and the block depend on the rotation, not the eye's place: made once while the view turns not.
     key = (rotation.tobytes(), np.asarray(projection, dtype=np.float64).tobytes(), w, h, limit, brightness,
            bool(encode_srgb), epoch_year, CULL_TILES)
@@ -330,11 +375,13 @@ def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_o
             gpu.state.depth_mask_set(False)
             gpu.state.blend_set("ADDITIVE_PREMULT")
             _draw_background(ubo)
-            if ranges:
+            if ranges or moving is not None:
                 stars.bind()
                 stars.uniform_block("sky", ubo)
                 for first, count in ranges:
                     batch.draw_range(stars, elem_start=6 * first, elem_count=6 * count)
+                if moving is not None:                  # a dozen quads: not worth culling
+                    moving.draw(stars)
         finally:
             gpu.state.depth_test_set(saved[0])
             gpu.state.depth_mask_set(saved[1])
