@@ -45,8 +45,9 @@ def body_objects(scene):
     cached = _bodies.get(key)
     if cached is not None:
         try:
-            if all(ob.gl_universe.role in BODY_ROLES for ob in cached.values()):   # ReferenceError once deleted
-                return dict(cached)
+            for ob in cached.values():
+                ob.session_uid                   # ReferenceError once deleted (a tenth of reading the role)
+            return dict(cached)
         except ReferenceError:
             pass
     found = {o.gl_universe.body: o for o in owned_objects(scene, BODY_ROLES)}
