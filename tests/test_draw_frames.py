@@ -170,3 +170,44 @@ def test_gl_frames_carry_the_overlays_and_the_catalogue_sky(gpu_ready):
     lum = levels(bare[..., :3].astype(np.float64)).max(axis=-1)
     sky = lum[:, : W // 4]                                    # left of the system: sky only
     assert np.count_nonzero(sky > 100) >= 3 and np.median(sky) < 40     # the Milky Way peaks near 32 levels
+
+
+def test_the_geocentric_suns_unlit_core_draws_only_its_own_disc(gpu_ready):
+    """The 2016 Sun's core (the unlit shader, which reads only positions) covers its own projected disc and
+    nothing else: every pixel farther than two pixels from that disc and from the other bodies' (which the
+    Sun lights) equals the frame drawn without the Sun.  On Blender 4.2 its batch once had a second, unfilled
+    position input (attrs_info_get lists the inputs the compiler dropped), and the core came out as white
+    triangles over the frame."""
+    from gluniverse_addon.scene import body_objects, build_scene
+    from support.frames import camera
+    scene = build_scene("geocentric")
+    scene.camera.data.shift_x = 1.0                  # the Sun in the frame, the Earth at its left edge
+    dg = scene.view_layers[0].depsgraph
+    dg.update()
+    w, h = 160, 90
+    view, proj = camera(scene, dg, w, h)
+    yy, xx = np.mgrid[0:h, 0:w] + 0.5
+    far = np.ones((h, w), dtype=bool)
+    objs = body_objects(scene)
+    for name in [n for n in objs if n != "Stars"]:
+        g = objs[name].gl_universe
+        centre = view @ np.append(np.array(objs[name].evaluated_get(dg).matrix_world.translation), 1.0)
+        clip = proj @ centre
+        x, y = (clip[0] / clip[3] + 1) / 2 * w, (1 - clip[1] / clip[3]) / 2 * h
+        radius = g.core_radius if g.unlit_only else g.radius
+        reach = np.tan(np.arcsin(min(1.0, radius / np.linalg.norm(centre[:3])))) * proj[1, 1] * h / 2 + 2.0
+        far &= np.hypot(xx - x, yy - y) > reach
+        if name == "Sun":
+            assert 0 <= x < w and 0 <= y < h, (x, y)
+            near_sun = np.hypot(xx - x, yy - y) <= reach
+    sun = objs["Sun"]
+    try:
+        with_sun = gl_frame(scene, w, h)
+        sun.hide_render = True
+        without = gl_frame(scene, w, h)
+    finally:
+        sun.hide_render = False
+        scene.camera.data.shift_x = 0.0
+    assert far.sum() > 0.8 * w * h
+    assert np.array_equal(with_sun[far], without[far]), np.argwhere(far & (np.abs(with_sun - without).max(-1) > 0))[:5]
+    assert with_sun[near_sun].max() > without[near_sun].max() + 0.1          # the core is there

@@ -55,14 +55,17 @@ def body_batch(shader, me):
         _dirty.discard(uid)
     cached = _batches.get(key)
     if cached is None or cached[0] != shape:
-        from gpu_extras.batch import batch_for_shader     # here, not per call: an import costs 1-2 us
         from ..scene.mesh import mesh_arrays
         if cached is None:
             _evict_dead()
         co, nor, uv = mesh_arrays(me)
-        wanted = {name for name, _ in shader.attrs_info_get()}   # the compiler drops unused inputs
+        # The compiler drops unused inputs.  Blender 4.2's attrs_info_get() still lists them, typed None, and
+        # repeats a live one (the unlit shader: pos, uv None, pos): batch_for_shader, which builds its format
+        # from that list, gave the batch a second 'pos' it never filled, and the draw read that one (the
+        # geocentric Sun's core as white triangles from stale memory).  So the format is made here.
+        wanted = {name for name, kind in shader.attrs_info_get() if kind is not None}
         data = {k: v for k, v in {"pos": co, "nor": nor, "uv": uv}.items() if k in wanted}
-        cached = _batches[key] = (shape, batch_for_shader(shader, "TRIS", data))
+        cached = _batches[key] = (shape, triangles(data))
         _bounds[uid] = (shape, float(np.sqrt(np.max(np.einsum("ij,ij->i", co, co)))) if len(co) else 0.0)
     return cached[1]
 
