@@ -175,6 +175,8 @@ def test_the_atmosphere_block_is_pack_of_the_eye_and_the_view_block_is_term_shad
         for srgb in (False, True):
             got = terms.view_bytes(M.from_rows(rows), M.col_major(M.from_rows(proj)), srgb)
             assert got == term_shaders.view_block(rows, proj, srgb), i
+            assert terms.view_bytes(None, M.col_major(M.from_rows(proj)), srgb) == \
+                term_shaders.view_block(np.eye(4), proj, srgb), i
     with pytest.raises(ValueError, match="eye_km"):
         terms.atmosphere_block(params, 8, 1.0, (0.0, float("inf"), 1.0))
 

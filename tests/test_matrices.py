@@ -34,13 +34,14 @@ def test_backends_agree():
 
 @pytest.mark.gpu
 def test_frames_are_the_same_with_the_numpy_fallback(gpu_ready, monkeypatch):
-    from gluniverse_addon.draw import engine, frame_state, scene_draw
+    from gluniverse_addon.draw import engine, frame_state, scene_draw, terms
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", scale="true", focus="Earth", textures=False, frame_end=5)
     dg = scene.view_layers[0].depsgraph
     fast = engine.render_pixels(scene, dg, 160, 90)
     monkeypatch.setattr(scene_draw, "M", matrices._Numpy)
     monkeypatch.setattr(frame_state, "M", matrices._Numpy)
+    monkeypatch.setattr(terms, "M", matrices._Numpy)
     slow = engine.render_pixels(scene, dg, 160, 90)
     assert fast[..., :3].max() > 0.1
     np.testing.assert_allclose(fast, slow, atol=2e-6)

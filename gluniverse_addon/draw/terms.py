@@ -128,13 +128,14 @@ def limb_block(sun_ob, sun_mv):
     return _remember("limb", (centre.tobytes(), radius), make)
 
 
-_EYE = M.from_rows(np.eye(4))
+_IDENTITY = np.eye(4, dtype=np.float32).tobytes()      # column-major as well
 
 
 def view_bytes(model_view, projection_bytes, encode_srgb):
-    """GluTermView (term_shaders.view_block's bytes) of a model-view (draw.matrices backend) and the
-    column-major float32 projection the bodies are drawn with."""
-    return M.col_major(model_view) + projection_bytes + target_block(encode_srgb)
+    """GluTermView (term_shaders.view_block's bytes) of a model-view (draw.matrices backend, or None for the
+    identity) and the column-major float32 projection the bodies are drawn with."""
+    return (_IDENTITY if model_view is None else M.col_major(model_view)) + projection_bytes + \
+        target_block(encode_srgb)
 
 
 _VEC4 = struct.Struct("=4f")
@@ -209,7 +210,7 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
                     batches.triangles({"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
                     limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
                 steps.append(("ADDITIVE_PREMULT", "NONE", shader, quad,
-                              [("tv", ubos.get("glare tv", view_bytes(_EYE, projection_bytes, encode_srgb))),
+                              [("tv", ubos.get("glare tv", view_bytes(None, projection_bytes, encode_srgb))),
                                ("u_limb", ubos.get("glare", glare_block)), ("lgt_block", light_ubo)], []))
 
     def submit():
