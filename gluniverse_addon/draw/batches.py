@@ -118,6 +118,17 @@ def triangles(content):
     return gpu.types.GPUBatch(type="TRIS", buf=vbo)
 
 
+def draw_with(shader, batch, blocks, samplers):
+    """Bind `shader` with its uniform blocks [(name, GPUUniformBuf)] and samplers [(name, GPUTexture)] and draw
+    `batch` (the bodies' and the terms' draws: their blocks are made before any draw of the frame)."""
+    shader.bind()
+    for name, ubo in blocks:
+        shader.uniform_block(name, ubo)
+    for name, tex in samplers:
+        shader.uniform_sampler(name, tex)
+    batch.draw(shader)
+
+
 def albedo_texture(ob, g=None):
     """The object's texture image, or a 1 x 1 texture of its flat colour (g: ob.gl_universe, if at hand)."""
     if g is None:

@@ -238,12 +238,12 @@ def _prepare_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb
         if sky_sphere is not None:
             gpu.state.depth_mask_set(False)
             gpu.state.face_culling_set("NONE")
-            _draw_planned(sky_sphere)
+            batches.draw_with(*sky_sphere)
             gpu.state.depth_mask_set(True)
         gpu.state.face_culling_set("BACK")
         for plan in plans:
             if plan is not None:
-                _draw_planned(plan)
+                batches.draw_with(*plan)
         gpu.state.depth_mask_set(False)
         if transparent is not None:
             transparent()
@@ -274,13 +274,3 @@ def _body_plan(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
         blocks.append((name, ubos.get((name, key), block)))
     samplers = [("albedo", tex)] if ring_table is None else [("albedo", tex), ("ring_table", ring_table)]
     return shader, batch, blocks, samplers
-
-
-def _draw_planned(plan):
-    shader, batch, blocks, samplers = plan
-    shader.bind()
-    for name, ubo in blocks:
-        shader.uniform_block(name, ubo)
-    for name, tex in samplers:
-        shader.uniform_sampler(name, tex)
-    batch.draw(shader)

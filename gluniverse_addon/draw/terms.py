@@ -218,12 +218,7 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
         for blend, culling, shader, batch, blocks, samplers in steps:
             gpu.state.blend_set(blend)
             gpu.state.face_culling_set(culling)
-            shader.bind()
-            for name, ubo in blocks:
-                shader.uniform_block(name, ubo)
-            for name, tex in samplers:
-                shader.uniform_sampler(name, tex)
-            batch.draw(shader)
+            batches.draw_with(shader, batch, blocks, samplers)
         gpu.state.face_culling_set("NONE")
         gpu.state.blend_set("NONE")
     return submit
