@@ -168,39 +168,35 @@ def discs_geometry(centres_ndc, radius_px, colours, size):
 
 def project_bodies(positions, radii, view, projection, size):
     """{name: (x_px, y_px from the top, radius_px, eye distance, ndc_z of the near point)} for the
-    bodies in front of the eye; radius_px is the disc's apparent radius (perspective).  One NumPy
-    pass over all bodies."""
+    bodies in front of the eye; radius_px is the disc's apparent radius (perspective).  Plain floats:
+    for a dozen bodies NumPy's per-call overhead costs more than the arithmetic."""
     w, h = size
-    names = list(positions)
-    if not names:
+    if not positions:
         return {}
-    view = np.asarray(view, dtype=np.float64)
-    proj = np.asarray(projection, dtype=np.float64)
-    p = np.array([positions[n] for n in names], dtype=np.float64).reshape(-1, 3)
-    eye = p @ view[:3, :3].T + view[:3, 3]
-    dist = np.sqrt(np.einsum("ij,ij->i", eye, eye)).tolist()
-    front, rows, near = [], [], []
-    for name, (ex, ey, ez), d in zip(names, eye.tolist(), dist):
+    v = np.asarray(view, dtype=np.float64).tolist()
+    p = np.asarray(projection, dtype=np.float64).tolist()
+    (v00, v01, v02, v03), (v10, v11, v12, v13), (v20, v21, v22, v23) = v[0], v[1], v[2]
+    perspective = p[3][3] == 0
+    p11 = p[1][1]
+    out = {}
+    for name, pos in positions.items():
+        px, py, pz = np.asarray(pos, dtype=np.float64).tolist()
+        ex = v00 * px + v01 * py + v02 * pz + v03
+        ey = v10 * px + v11 * py + v12 * pz + v13
+        ez = v20 * px + v21 * py + v22 * pz + v23
+        d = math.sqrt(ex * ex + ey * ey + ez * ez)
         r = float(radii.get(name, 0.0))
         if ez >= 0 or d <= r:
             continue
         k = 1.0 - min(1.0, 1.01 * r / d)                               # the sphere's nearest point
-        front.append((name, r, d))
-        rows.append((ex, ey, ez, 1.0))
-        near.append((ex * k, ey * k, ez * k, 1.0))
-    if not front:
-        return {}
-    clip = (np.array(rows + near) @ proj.T).tolist()                  # one product for both
-    perspective = proj[3, 3] == 0
-    p11 = float(proj[1, 1])
-    out = {}
-    for (name, r, d), c, cn in zip(front, clip, clip[len(front):]):
+        c = [a * ex + b * ey + cz * ez + dw for a, b, cz, dw in p]
+        n = [a * ex * k + b * ey * k + cz * ez * k + dw for a, b, cz, dw in p]
         x, y = (c[0] / c[3] + 1) / 2 * w, (1 - c[1] / c[3]) / 2 * h
         if perspective:      # the sphere's angular radius on the image plane
             rad = math.tan(math.asin(min(1.0, r / d))) * p11 * h / 2
         else:
             rad = r * p11 * h / 2
-        out[name] = (x, y, rad, d, min(max(cn[2] / cn[3], -1.0), 1.0))
+        out[name] = (x, y, rad, d, min(max(n[2] / n[3], -1.0), 1.0))
     return out
 
 
