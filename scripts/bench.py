@@ -864,8 +864,27 @@ def _timed_draw(draw_scene, scene, dg, view, proj, frame):
     return t - sum(spent.values()), spent["term"] + spent["other"] + spent["sky"]
 
 
+def _machine_speed():
+    """(ms for 100,000 NumPy adds of 3-vectors, ms for a 200,000-step Python loop), the least of 5: how fast
+    this machine runs small-object Python right now (it moved by 1.6x during one session here)."""
+    a = np.ones(3)
+    adds, loops = [], []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(100_000):
+            a + a
+        adds.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        total = 0
+        for i in range(200_000):
+            total += i * i
+        loops.append(time.perf_counter() - t0)
+    return min(adds) * 1000, min(loops) * 1000
+
+
 def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
     from gluniverse_addon.draw.frame_state import WINDOW_FRAMES as window
+    speed_before = _machine_speed()
     calls = 20 if quick else 100
     rounds = 1 if quick else 3                   # noise on a shared machine only adds time: the least median of 3
     rows, cpu = [], {}
@@ -913,6 +932,7 @@ def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
             rows.append((name, n_bodies, f"{a:.2f}", f"{b:.2f}{spread}", f"{mean:.2f} (worst {worst:.1f})",
                          f"{statistics.median(terms) * 1000:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
     rep.headline["draw_cpu_ms"] = max(cpu.values())
+    speed_after = _machine_speed()
     rep.table("draw_scene(): CPU cost per call",
               f"solar_system with its textures (the default: the catalogue sky is drawn) and without (the Stars "
               f"sphere's flat colour), draw_scene() into a 16 x 16 offscreen, timed until it returns, less the time "
@@ -925,8 +945,11 @@ def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
               f"windows of the per-frame ephemeris, a round's windows new to it, so the mean carries their share "
               f"of the windows' cost and the worst call is a window's first); the table gives the least of the "
               f"rounds' medians (in brackets the greatest): on this shared 2-core machine the same code's median "
-              f"moves by up to 1.8x between runs, and noise only adds time. Goal: at most 1.5 ms per call in every "
-              f"scale (medians).",
+              f"moves by up to 1.8x between runs, and noise only adds time. The machine's speed at the start and "
+              f"the end of this section: 100,000 NumPy adds of 3-vectors {speed_before[0]:.0f} and "
+              f"{speed_after[0]:.0f} ms, a 200,000-step Python loop {speed_before[1]:.1f} and {speed_after[1]:.1f} ms "
+              f"(68 and 18 ms when it ran fastest, 2026-12-17). Goal: at most 1.5 ms per call in every scale "
+              f"(medians).",
               ["scene", "bodies", "ms, same frame", "ms, new frame each call", "new frame: mean ms",
                "terms', overlays' and sky's draws (excluded), ms", "goal"], rows,
               f"worst median {max(cpu.values()):.2f} ms per call; a 60 Hz viewport has 16 ms per frame.")
