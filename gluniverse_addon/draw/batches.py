@@ -101,10 +101,9 @@ def term_batch(shader, key, make):
 _formats = {}
 
 
-def triangles(content):
-    """A TRIS batch of float32 attributes {name: (n, k) array}, for geometry made anew every frame (the
-    Sun's glare quad, the overlays' markers and lines): batch_for_shader's work less its shader
-    introspection, with the vertex format made once per set of attributes (a tenth of its cost)."""
+def vertex_buffer(content):
+    """A vertex buffer of float32 attributes {name: (n, k) array}, its format made once per set of attributes
+    (batch_for_shader's work less its shader introspection)."""
     import gpu
     layout = tuple((name, int(data.shape[1])) for name, data in content.items())
     fmt = _formats.get(layout)
@@ -115,7 +114,14 @@ def triangles(content):
     vbo = gpu.types.GPUVertBuf(fmt, len(next(iter(content.values()))))
     for name, data in content.items():
         vbo.attr_fill(name, data)
-    return gpu.types.GPUBatch(type="TRIS", buf=vbo)
+    return vbo
+
+
+def triangles(content):
+    """A TRIS batch of vertex_buffer(content), for geometry made anew every frame (the Sun's glare quad, the
+    overlays' markers and lines) and the bodies' meshes: a tenth of batch_for_shader's cost."""
+    import gpu
+    return gpu.types.GPUBatch(type="TRIS", buf=vertex_buffer(content))
 
 
 def draw_with(shader, batch, blocks, samplers):

@@ -125,20 +125,17 @@ def _tile_cones():
 
 def _star_quads(u, flux):
     """A vertex buffer of star quads, four vertices a star (star_shader's inputs: dir, corner, flux)."""
-    import gpu
-    fmt = _state.get("star format")
-    if fmt is None:
-        fmt = _state["star format"] = gpu.types.GPUVertFormat()
-        fmt.attr_add(id="dir", comp_type="F32", len=3, fetch_mode="FLOAT")
-        fmt.attr_add(id="corner", comp_type="F32", len=2, fetch_mode="FLOAT")
-        fmt.attr_add(id="flux", comp_type="F32", len=3, fetch_mode="FLOAT")
-    n = len(u)
+    from . import batches
     corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]], dtype=np.float32)
-    vbo = gpu.types.GPUVertBuf(fmt, 4 * n)
-    vbo.attr_fill("dir", np.repeat(np.asarray(u, dtype=np.float32), 4, axis=0))
-    vbo.attr_fill("corner", np.tile(corners, (n, 1)))
-    vbo.attr_fill("flux", np.repeat(np.asarray(flux, dtype=np.float32), 4, axis=0))
-    return vbo
+    return batches.vertex_buffer({"dir": np.repeat(np.asarray(u, dtype=np.float32), 4, axis=0),
+                                  "corner": np.tile(corners, (len(u), 1)),
+                                  "flux": np.repeat(np.asarray(flux, dtype=np.float32), 4, axis=0)})
+
+
+def _directions(data, stars, jd_tdb):
+    """starfield.directions of the catalogue stars `stars` (indices) at jd_tdb."""
+    return starfield.directions({k: data[k][stars] for k in ("lonlat", "pm")} | {"epoch_jd": data["epoch_jd"]},
+                                jd_tdb)
 
 
 def _catalogue():
@@ -160,8 +157,7 @@ def _fixed_stars():
     hit = _state.get("fixed stars")
     if hit is None or hit[0] is not data:
         fixed = np.nonzero(~moving)[0]
-        u = starfield.directions({k: data[k][fixed] for k in ("lonlat", "pm")} | {"epoch_jd": data["epoch_jd"]},
-                                 starfield.JD_J2000)
+        u = _directions(data, fixed, starfield.JD_J2000)
         tiles = _tile_index(u)
         order = np.argsort(tiles, kind="stable")        # the catalogue is sorted by V: kept per tile
         vmag = data["vmag"].astype(np.float64)[fixed][order]
@@ -185,8 +181,7 @@ def _moving_stars(epoch_year):
         idx = np.nonzero(moving)[0]
         vbo = None
         if len(idx):
-            u = starfield.directions({k: data[k][idx] for k in ("lonlat", "pm")} | {"epoch_jd": data["epoch_jd"]},
-                                     starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
+            u = _directions(data, idx, starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
             vbo = _star_quads(u, flux[idx])
         hit = _state[key] = (data, vbo, data["vmag"].astype(np.float64)[idx])
     return hit[1:]
