@@ -135,6 +135,28 @@ def draw_with(shader, batch, blocks, samplers):
     batch.draw(shader)
 
 
+def draw_all(plans):
+    """draw_with() for each (shader, batch, blocks, samplers) in order, binding a shader, block or sampler
+    only where it differs from what the draw before it left bound.  Buffer and texture bindings belong to
+    the GPU context, not to a shader, so they hold from one draw to the next; their slots are the
+    shader's, so another shader binds everything again.  The bodies share the light, the empty shadow and
+    ring blocks and the ring table: a third of the calls."""
+    current, bound = None, {}
+    for shader, batch, blocks, samplers in plans:
+        if shader is not current:
+            shader.bind()
+            current, bound = shader, {}
+        for name, ubo in blocks:
+            if bound.get(name) is not ubo:
+                shader.uniform_block(name, ubo)
+                bound[name] = ubo
+        for name, tex in samplers:
+            if bound.get(name) is not tex:
+                shader.uniform_sampler(name, tex)
+                bound[name] = tex
+        batch.draw(shader)
+
+
 def albedo_texture(ob, g=None):
     """The object's texture image, or a 1 x 1 texture of its flat colour (g: ob.gl_universe, if at hand)."""
     if g is None:

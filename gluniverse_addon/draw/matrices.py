@@ -25,7 +25,7 @@ class _Glm:
     @staticmethod
     def from_rows(m):
         """A 4x4 given as rows (NumPy array, mathutils Matrix, nested sequences)."""
-        return glm.transpose(glm.dmat4(*np.asarray(m, dtype=np.float64).ravel()))
+        return glm.transpose(glm.dmat4(*np.asarray(m, dtype=np.float64).ravel().tolist()))
 
     @staticmethod
     def from_blender(matrix):
@@ -51,6 +51,16 @@ class _Glm:
         return np.array(m[3].xyz, dtype=np.float64)
 
     @staticmethod
+    def point(m):
+        """The translation as a tuple of 3 Python floats."""
+        return tuple(m[3].xyz)
+
+    @staticmethod
+    def column(m, i):
+        """Column i of the upper 3x3 as a tuple of 3 Python floats."""
+        return tuple(m[i].xyz)
+
+    @staticmethod
     def rotation_only(m):
         return glm.dmat4(glm.dmat3(m))
 
@@ -71,8 +81,9 @@ class _Glm:
     @staticmethod
     def centre_and_scale(m):
         """(x, y, z, s): the translation and the largest length of the 3x3's columns, Python floats."""
-        t = m[3]
-        return t.x, t.y, t.z, max(glm.length(m[0].xyz), glm.length(m[1].xyz), glm.length(m[2].xyz))
+        x, y, z = m[3].xyz
+        # sqrt of the largest squared length: the largest length, bit for bit (sqrt is monotonic, rounded once).
+        return x, y, z, glm.sqrt(max(glm.length2(m[0].xyz), glm.length2(m[1].xyz), glm.length2(m[2].xyz)))
 
     @staticmethod
     def col_major(m):
@@ -107,6 +118,14 @@ class _Numpy:
     @staticmethod
     def translation(m):
         return m[:3, 3].copy()
+
+    @staticmethod
+    def point(m):
+        return tuple(m[:3, 3].tolist())
+
+    @staticmethod
+    def column(m, i):
+        return tuple(m[:3, i].tolist())
 
     @staticmethod
     def rotation_only(m):

@@ -32,13 +32,6 @@ def material_dict(ob):
             "specular": tuple(g.specular), "shininess": g.shininess}
 
 
-def _transform_block(model_view, projection_bytes, encode_srgb, true_scale):
-    """GluTransform: model-view, projection, normal matrix (inverse-transpose of the 3x3), target,
-    and the true km per object unit along each axis."""
-    return (M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target_block(encode_srgb)
-            + true_scale)
-
-
 _VEC3 = struct.Struct("=3f")
 _VEC4 = struct.Struct("=4f")
 _MATERIAL = struct.Struct("=16f")
@@ -47,11 +40,13 @@ _MATERIAL = struct.Struct("=16f")
 class _Ubos:
     """Uniform buffers reused across draws: update() instead of re-creating, and no update at all
     when a buffer would get the bytes it holds (the same bytes, or the same array object: the draw
-    routine never changes an array it has handed over)."""
+    routine never changes an array it has handed over).  bodies: each body's material and true-scale
+    bytes with the property values they were made from (_body_plan)."""
     def __init__(self):
         import gpu
         self.gpu = gpu
         self.cache = {}
+        self.bodies = {}
 
     def get(self, key, data):
         hit = self.cache.get(key)
@@ -84,7 +79,7 @@ def _light_block(scene, sun_view):
         light = {"position": np.zeros(3), "ambient": key[0], "color": key[1], "kc": key[2], "kl": key[3],
                  "kq": key[4], "directional": False}
         rest = _light[key] = params.pack_light(light, key[5], key[6], np.zeros(3)).tobytes()[12:]
-    x, y, z = np.asarray(sun_view, dtype=np.float64).tolist()
+    x, y, z = sun_view if type(sun_view) is tuple else np.asarray(sun_view, dtype=np.float64).tolist()
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
         raise ValueError("light.position: every component must be finite")
     return _VEC3.pack(x, y, z) + rest          # pack_light: the position less the eye (the origin), float32
@@ -115,15 +110,18 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     global _ubos
     if _ubos is None:
         _ubos = _Ubos()
-    view = M.from_rows(view_matrix)
-    objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
+    view_rows = np.asarray(view_matrix, dtype=np.float64)
+    proj_rows = np.asarray(projection_matrix, dtype=np.float64)
+    view = M.from_rows(view_rows)
+    try:                                  # every body's visibility is read here: a deleted one raises
+        objs = {n: o for n, o in body_objects(scene, check=False).items() if _shown(o, for_render)}
+    except ReferenceError:
+        objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
     if frame is None:
         frame = scene.frame_current + scene.frame_subframe
     worlds = frame_state.world_matrices(scene, depsgraph, objs, frame)
     g = scene.gl_universe
     size = tuple(gpu.state.viewport_get()[2:])
-    view_rows = np.asarray(view_matrix, dtype=np.float64)
-    proj_rows = np.asarray(projection_matrix, dtype=np.float64)
     # Every layer's CPU work first, then the draws, in the same order: on a CPU rasteriser (llvmpipe) each
     # draw evicts the caches that Python work after it would run in.
     layers = []
@@ -131,13 +129,14 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         layers.append(sky.prepare_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb, frame=frame,
                                       sky_object=objs["Stars"]))
     if scene_layer:
-        sun_world = M.translation(worlds["Sun"]) if "Sun" in worlds else np.zeros(3)
+        mvs = {name: M.mul(view, world) for name, world in worlds.items() if name != "Stars"}
         # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
-        light_ubo = _ubos.get("light", _light_block(scene, M.transform_point(view, sun_world)))
-        layers.append(_prepare_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render,
+        sun_view = M.point(mvs["Sun"]) if "Sun" in mvs else M.point(view)
+        light_ubo = _ubos.get("light", _light_block(scene, sun_view))
+        layers.append(_prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode_srgb, for_render,
                                       frame))
     if overlay_layer:
-        positions = {n: M.translation(w) for n, w in worlds.items() if n != "Stars"}
+        positions = {n: M.point(w) for n, w in worlds.items() if n != "Stars"}
         layers.append(overlays.prepare_overlays(scene, positions, view_rows, proj_rows, size,
                                                 encode_srgb=encode_srgb, for_render=for_render, shown=objs))
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
@@ -187,26 +186,31 @@ def outside(planes, bound, model_view):
     return False
 
 
-def _prepare_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb, for_render, frame):
+def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode_srgb, for_render, frame):
     """The bodies (depth-tested and written; those wholly outside the view are skipped), then the
-    transparent terms over them: every block made now, returns the call that draws them."""
+    transparent terms over them: every block made now, returns the call that draws them.  mvs: {body:
+    model-view} (view @ world, draw.matrices backend)."""
     g = scene.gl_universe
+    ubos = _ubos
     proj_bytes = M.col_major(M.from_rows(proj_rows))
     planes = frustum_planes(proj_rows)
     shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
     lit, unlit, sun_lit = lit_shader(), unlit_shader(), sun_shader()
     with_terms = terms.wanted(scene)
-    mvs = {name: M.mul(view, worlds[name]) for name in objs if name != "Stars"}
     ring_block = terms.ring_block(scene, objs.get("Saturn"), mvs.get("Saturn"), frame) \
         if with_terms and g.show_rings else terms.rings.NO_RINGS
+    ring_table = terms.ring_table()
+    # What most bodies share: one buffer each for "no eclipse" and "no rings".
+    no_shadow = ubos.get("no shadows", shadow_state.NO_SHADOW)
+    no_rings = ("u_rings", ubos.get("no rings", terms.rings.NO_RINGS))
+    common = (proj_bytes, light_ubo, target_block(encode_srgb))
     sky_sphere = None
     stars = objs.get("Stars")
     if stars is not None and not g.textures:
         # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
         model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
-        sky_sphere = _body_plan(lit, stars, M.mul(M.rotation_only(view), model), proj_bytes, light_ubo, encode_srgb,
-                                "stars", None, ("u_rings", terms.rings.NO_RINGS), terms.ring_table())
-    ring_table = terms.ring_table()
+        sky_sphere = _body_plan(lit, stars, M.mul(M.rotation_only(view), model), common, "stars", no_shadow,
+                                no_rings, ring_table)
     plans = []
     for name, ob in objs.items():
         if name == "Stars":
@@ -216,18 +220,19 @@ def _prepare_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb
             # The 2016 Sun's unlit core alone; where the lit surface is drawn it hides the core
             # entirely, so the core is not drawn under it.
             core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
-            plans.append(_body_plan(unlit, ob, core, proj_bytes, light_ubo, encode_srgb, name + " core", None,
-                                    planes=planes))
+            plan = _body_plan(unlit, ob, core, common, name + " core", no_shadow, planes=planes)
         elif name == "Sun" and with_terms and g.limb_darkening:
-            extra = ("u_limb", terms.limb_block(ob, mv))
-            plans.append(_body_plan(sun_lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, None, extra,
-                                    planes=planes))
+            limb = ("u_limb", ubos.get(("u_limb", name), terms.limb_block(ob, mv)))
+            plan = _body_plan(sun_lit, ob, mv, common, name, no_shadow, limb, planes=planes)
         else:
-            rings_block = ring_block if name == "Saturn" else terms.rings.NO_RINGS
-            plans.append(_body_plan(lit, ob, mv, proj_bytes, light_ubo, encode_srgb, name, shadow_blocks.get(name),
-                                    ("u_rings", rings_block), ring_table, planes=planes))
+            shadow = shadow_blocks.get(name)
+            shadow_ubo = no_shadow if shadow is None else ubos.get(("shadows", name), shadow)
+            rings_term = ("u_rings", ubos.get(("u_rings", name), ring_block)) if name == "Saturn" else no_rings
+            plan = _body_plan(lit, ob, mv, common, name, shadow_ubo, rings_term, ring_table, planes=planes)
+        if plan is not None:
+            plans.append(plan)
     transparent = terms.prepare_transparent(
-        scene, objs, mvs, proj_bytes, light_ubo, _ubos, encode_srgb=encode_srgb, for_render=for_render, frame=frame,
+        scene, objs, mvs, proj_bytes, light_ubo, ubos, encode_srgb=encode_srgb, for_render=for_render, frame=frame,
         ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None) if with_terms else None
 
     def submit():
@@ -241,19 +246,17 @@ def _prepare_bodies(scene, objs, worlds, view, proj_rows, light_ubo, encode_srgb
             batches.draw_with(*sky_sphere)
             gpu.state.depth_mask_set(True)
         gpu.state.face_culling_set("BACK")
-        for plan in plans:
-            if plan is not None:
-                batches.draw_with(*plan)
+        batches.draw_all(plans)
         gpu.state.depth_mask_set(False)
         if transparent is not None:
             transparent()
     return submit
 
 
-def _body_plan(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb, key, shadow_block,
-               term_block=None, ring_table=None, planes=None):
+def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_table=None, planes=None):
     """(shader, batch, uniform blocks, samplers) that draw one body, its uniform buffers brought up to
-    date; None when `planes` (frustum_planes) show it wholly outside the view."""
+    date; None when `planes` (frustum_planes) show it wholly outside the view.  common: (column-major
+    float32 projection, light buffer, target bytes); term: (block name, buffer) of the shader's term."""
     me = ob.data
     batch = batches.body_batch(shader, me)
     if planes is not None and outside(planes, batches.last_bound(me), model_view):
@@ -261,16 +264,18 @@ def _body_plan(shader, ob, model_view, projection_bytes, light_ubo, encode_srgb,
     g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
     tex = batches.albedo_texture(ob, g)
     ubos = _ubos
-    # Slices: one RNA call per vector ([:] is a third faster than unpacking the property array).
-    material_ubo = ubos.get(("material", key), _MATERIAL.pack(*g.emissive[:], 0.0, *g.ambient[:], 0.0,
-                                                                 *g.diffuse[:], 0.0, *g.specular[:], g.shininess))
-    t, r = g.true_radii_km[:], g.radii[:]
-    xf_ubo = ubos.get(("xf", key), _transform_block(model_view, projection_bytes, encode_srgb,
-                                                    _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0)))
-    shadow_ubo = ubos.get(("shadows", key), shadow_state.NO_SHADOW if shadow_block is None else shadow_block)
-    blocks = [("light", light_ubo), ("material", material_ubo), ("xf", xf_ubo), ("shadows", shadow_ubo)]
-    if term_block is not None:
-        name, block = term_block
-        blocks.append((name, ubos.get((name, key), block)))
-    samplers = [("albedo", tex)] if ring_table is None else [("albedo", tex), ("ring_table", ring_table)]
-    return shader, batch, blocks, samplers
+    # Slices: one RNA call per vector ([:] is a third faster than unpacking the property array).  The bytes
+    # made of them are made again only when a value changed.
+    values = (g.emissive[:], g.ambient[:], g.diffuse[:], g.specular[:], g.shininess, g.true_radii_km[:], g.radii[:])
+    made = ubos.bodies.get(key)
+    if made is None or made[0] != values:
+        e, a, d, s, n, t, r = values
+        made = ubos.bodies[key] = (values, ubos.get(("material", key), _MATERIAL.pack(*e, 0.0, *a, 0.0, *d, 0.0,
+                                                                                         *s, n)),
+                                   _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0))
+    projection_bytes, light_ubo, target = common
+    xf = M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target + made[2]
+    blocks = [("light", light_ubo), ("material", made[1]), ("xf", ubos.get(("xf", key), xf)), ("shadows", shadow_ubo)]
+    if term is not None:
+        blocks.append(term)
+    return shader, batch, blocks, [("albedo", tex)] if ring_table is None else [("albedo", tex), ("ring_table", ring_table)]

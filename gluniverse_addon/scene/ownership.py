@@ -35,15 +35,18 @@ def owned_objects(scene, roles=None):
 _bodies = {}
 
 
-def body_objects(scene):
+def body_objects(scene, *, check=True):
     """{body name: object} for the bodies (and 'Stars') GL-Universe built in `scene`.
 
     Remembered per build while every object in it still exists: the draw routine, the sky and the
-    overlays ask on every redraw."""
+    overlays ask on every redraw.  check=False skips the check that none was deleted, for a caller that
+    reads every object at once and, on a ReferenceError, asks again with the check (draw_scene)."""
     g = getattr(scene, "gl_universe", None)
     key = (scene.session_uid, g.build_id) if g is not None else None
     cached = _bodies.get(key)
     if cached is not None:
+        if not check:
+            return dict(cached)
         try:
             for ob in cached.values():
                 ob.session_uid                   # ReferenceError once deleted (a tenth of reading the role)
