@@ -65,14 +65,17 @@ def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0,
         raise ValueError(f"glare_extent: must be in [1, 1000], got {glare_extent!r}")
     if glare_strength > 0 and glare_extent <= 1.0:
         raise ValueError("glare_extent: must be > 1 when glare_strength > 0")
-    c = np.asarray(centre, dtype=np.float64)
-    xyz = c.tolist() if c.shape == (3,) else ()
+    if type(centre) is tuple and len(centre) == 3:
+        xyz = centre
+    else:
+        c = np.asarray(centre, dtype=np.float64)
+        xyz = c.tolist() if c.shape == (3,) else ()
     if len(xyz) != 3 or not all(map(math.isfinite, xyz)) or not any(xyz):
         raise ValueError(f"centre: expected 3 finite numbers, not all 0, got {centre!r}")
     block = np.zeros((8, 4), dtype=np.float32)
     block[:6, :3] = _normalised_rows()
     block[6, :3] = (sun_radius_rad, glare_strength, glare_extent)
-    block[7, :3] = c
+    block[7, :3] = xyz
     return block
 
 

@@ -209,25 +209,28 @@ def planet_shadow_on_ring(P, L, n, a, c, sun_radius_rad):
 NO_RINGS = np.zeros((4, 4), dtype=np.float32)   # a GluRings block for bodies without rings: no shadow
 
 
+def _vec3(name, v):
+    """(x, y, z) Python floats of a 3-vector (tuple, list or array), each finite."""
+    xyz = v if type(v) is tuple and len(v) == 3 else np.asarray(v, dtype=np.float64)
+    if type(xyz) is not tuple:
+        xyz = tuple(xyz.tolist()) if xyz.shape == (3,) else ()
+    if len(xyz) != 3 or not all(map(math.isfinite, xyz)):       # plain floats: the draw's hot path
+        raise ValueError(f"{name}: expected 3 finite numbers, got {v!r}")
+    return xyz
+
+
 def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS):
     """The GluRings uniform block (shaders/rings.glsl), float32 (4, 4).
 
     centre: Saturn's centre in the shading space (eye-relative), pole_dir: unit pole in that space,
     a, c, r_in, r_out: lengths in that space's unit."""
-    centre = np.asarray(centre, dtype=np.float64)
-    pole_dir = np.asarray(pole_dir, dtype=np.float64)
-    for name, v in (("centre", centre), ("pole", pole_dir)):
-        if v.shape != (3,) or not all(map(math.isfinite, v.tolist())):     # plain floats: the draw's hot path
-            raise ValueError(f"{name}: expected 3 finite numbers, got {v!r}")
-    if abs(math.sqrt(pole_dir.dot(pole_dir)) - 1.0) > 1e-6:
+    x, y, z = _vec3("centre", centre)
+    px, py, pz = _vec3("pole", pole_dir)
+    if abs(math.sqrt(px * px + py * py + pz * pz) - 1.0) > 1e-6:
         raise ValueError("pole: must be a unit vector (|pole| within 1e-6 of 1)")
     if not (0 < c <= a < r_in < r_out) or not all(map(math.isfinite, (a, c, r_in, r_out))):
         raise ValueError(f"radii: need 0 < c <= a < r_in < r_out, got a={a}, c={c}, r_in={r_in}, r_out={r_out}")
     if not (0.0 <= sun_radius_rad < 0.1):
         raise ValueError(f"sun_radius_rad: must be in [0, 0.1), got {sun_radius_rad!r}")
-    block = np.zeros((4, 4), dtype=np.float32)
-    block[0, :3] = centre
-    block[1, :3], block[1, 3] = pole_dir, sun_radius_rad
-    block[2] = (a, c, r_in, r_out)
-    block[3, 0] = texels
-    return block
+    return np.array([(x, y, z, 0.0), (px, py, pz, sun_radius_rad), (a, c, r_in, r_out), (texels, 0.0, 0.0, 0.0)],
+                    dtype=np.float32)

@@ -15,6 +15,7 @@ fast movers (`HIGH_PM`).
 from __future__ import annotations
 
 import io
+import math
 import zipfile
 
 import numpy as np
@@ -198,9 +199,9 @@ _cache: dict = {}
 
 def load(path=None) -> dict:
     """The star file's arrays (cached per path); path defaults to textures/stars.npz."""
-    from pathlib import Path
     if path is None and _default and _default[0] in _cache:     # read before: no file-system calls per draw
         return _cache[_default[0]]
+    from pathlib import Path
     default = path is None
     if path is None:
         here = Path(__file__).resolve().parent.parent
@@ -247,7 +248,7 @@ def count_brighter(data: dict, limiting_mag: float) -> int:
 
 
 def check_limiting_mag(m):
-    if not (np.isfinite(m) and -2.0 <= m <= MAX_POINT_MAG):
+    if not (math.isfinite(m) and -2.0 <= m <= MAX_POINT_MAG):
         raise ValueError(f"limiting_magnitude: must be within [-2, {MAX_POINT_MAG}], got {m!r}")
     return float(m)
 

@@ -168,19 +168,20 @@ def discs_geometry(centres_ndc, radius_px, colours, size):
 
 def project_bodies(positions, radii, view, projection, size):
     """{name: (x_px, y_px from the top, radius_px, eye distance, ndc_z of the near point)} for the
-    bodies in front of the eye; radius_px is the disc's apparent radius (perspective).  Plain floats:
-    for a dozen bodies NumPy's per-call overhead costs more than the arithmetic."""
+    bodies in front of the eye; radius_px is the disc's apparent radius (perspective).  positions: {name:
+    (3,) world position} (arrays or tuples of floats).  Plain floats, written out: for a dozen bodies
+    NumPy's per-call overhead costs more than the arithmetic."""
     w, h = size
     if not positions:
         return {}
     v = np.asarray(view, dtype=np.float64).tolist()
-    p = np.asarray(projection, dtype=np.float64).tolist()
     (v00, v01, v02, v03), (v10, v11, v12, v13), (v20, v21, v22, v23) = v[0], v[1], v[2]
-    perspective = p[3][3] == 0
-    p11 = p[1][1]
+    (p00, p01, p02, p03), (p10, p11, p12, p13), (p20, p21, p22, p23), (p30, p31, p32, p33) = \
+        np.asarray(projection, dtype=np.float64).tolist()
+    perspective = p33 == 0
     out = {}
     for name, pos in positions.items():
-        px, py, pz = np.asarray(pos, dtype=np.float64).tolist()
+        px, py, pz = pos if type(pos) is tuple else np.asarray(pos, dtype=np.float64).tolist()
         ex = v00 * px + v01 * py + v02 * pz + v03
         ey = v10 * px + v11 * py + v12 * pz + v13
         ez = v20 * px + v21 * py + v22 * pz + v23
@@ -189,14 +190,16 @@ def project_bodies(positions, radii, view, projection, size):
         if ez >= 0 or d <= r:
             continue
         k = 1.0 - min(1.0, 1.01 * r / d)                               # the sphere's nearest point
-        c = [a * ex + b * ey + cz * ez + dw for a, b, cz, dw in p]
-        n = [a * ex * k + b * ey * k + cz * ez * k + dw for a, b, cz, dw in p]
-        x, y = (c[0] / c[3] + 1) / 2 * w, (1 - c[1] / c[3]) / 2 * h
+        c3 = p30 * ex + p31 * ey + p32 * ez + p33
+        x = ((p00 * ex + p01 * ey + p02 * ez + p03) / c3 + 1) / 2 * w
+        y = (1 - (p10 * ex + p11 * ey + p12 * ez + p13) / c3) / 2 * h
+        n2 = p20 * ex * k + p21 * ey * k + p22 * ez * k + p23
+        n3 = p30 * ex * k + p31 * ey * k + p32 * ez * k + p33
         if perspective:      # the sphere's angular radius on the image plane
             rad = math.tan(math.asin(min(1.0, r / d))) * p11 * h / 2
         else:
             rad = r * p11 * h / 2
-        out[name] = (x, y, rad, d, min(max(n[2] / n[3], -1.0), 1.0))
+        out[name] = (x, y, rad, d, min(max(n2 / n3, -1.0), 1.0))
     return out
 
 
@@ -375,7 +378,7 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     everything they are made of: the settings, the matrices, the size, the bodies' positions and
     radii, and for orbits the build, frame and timeline the paths come from."""
     key = (s["orbits"], s["labels"], s["markers"], size, view.tobytes(), proj.tobytes(),
-           tuple((n, p.tobytes(), radii.get(n)) for n, p in positions.items()),
+           tuple((n, p, radii.get(n)) for n, p in positions.items()),
            _paths_key(scene) if s["orbits"] else None)
     hit = _geometry.get(key)
     if hit is not None:
@@ -396,7 +399,7 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     parts = [p for p in parts if len(p[0])]
     batch = None
     if parts:
-        data = {k: (parts[0][i] if len(parts) == 1 else np.concatenate([p[i] for p in parts])).astype(np.float32)
+        data = {k: _float32(parts[0][i] if len(parts) == 1 else np.concatenate([p[i] for p in parts]))
                 for i, k in enumerate(("pos", "color", "shape"))}
         batch = batches.triangles(data)          # line_shader's attributes
     layout = label_layout(projected, text_size_fn(font_px(size)), size) if s["labels"] else None
@@ -435,11 +438,10 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
     proj = np.asarray(projection, dtype=np.float64)
     if shown is None:
         radii, hidden = _radii_and_hidden(scene, for_render)
-        positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items()
-                     if n != "Stars" and n not in hidden}
+        positions = {n: _xyz(p) for n, p in positions.items() if n != "Stars" and n not in hidden}
     else:
         radii = _radii({n: ob for n, ob in shown.items() if n != "Stars"})
-        positions = {n: np.asarray(p, dtype=np.float64) for n, p in positions.items() if n != "Stars" and n in shown}
+        positions = {n: _xyz(p) for n, p in positions.items() if n != "Stars" and n in shown}
     _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
 
     def submit():
@@ -465,6 +467,15 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
     return submit
 
 
+def _float32(a):
+    return a if a.dtype == np.float32 else a.astype(np.float32)
+
+
+def _xyz(p):
+    """A position as a tuple of 3 Python floats (draw_scene hands them over so)."""
+    return p if type(p) is tuple else tuple(np.asarray(p, dtype=np.float64).tolist())
+
+
 def font_px(size):
     """Label size: 12 px at 720 lines, at least 10 px."""
     return max(10, round(size[1] / 60))
@@ -480,19 +491,17 @@ def _markers(small, size):
             _marker_parts.clear()
         _, color, shape = discs_geometry(np.zeros((len(names), 3)), MARKER_RADIUS_PX,
                                          [body_colour(n) for n in names], size)
-        fixed = _marker_parts[names] = (color, shape)
+        fixed = _marker_parts[names] = (color.astype(np.float32), shape.astype(np.float32))
     step = _marker_steps.get(size)
     if step is None:                                           # discs_geometry's offsets * 2 / w, * 2 / h
         if len(_marker_steps) > 64:                            # a viewport resized again and again
             _marker_steps.clear()
         offs = _OFFSETS * (MARKER_RADIUS_PX + 1.0)
-        step = _marker_steps[size] = (offs[:, 0] * 2.0 / size[0], offs[:, 1] * 2.0 / size[1])
-    c = np.array([m[1:] for m in small], dtype=np.float64)
-    pos = np.empty((len(names), 6, 3))
-    pos[..., 0] = c[:, :1] + step[0]
-    pos[..., 1] = c[:, 1:2] + step[1]
-    pos[..., 2] = c[:, 2:]
-    return pos.reshape(-1, 3), fixed[0], fixed[1]
+        step = _marker_steps[size] = tuple(zip((offs[:, 0] * 2.0 / size[0]).tolist(),
+                                               (offs[:, 1] * 2.0 / size[1]).tolist()))
+    # The same float64 sums as discs_geometry's, on plain floats, cast to float32 once.
+    pos = [v for _, x, y, z in small for dx, dy in step for v in (x + dx, y + dy, z)]
+    return np.array(pos, dtype=np.float32).reshape(-1, 3), fixed[0], fixed[1]
 
 
 _OFFSETS = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], dtype=np.float64)

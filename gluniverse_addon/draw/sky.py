@@ -16,6 +16,7 @@ import warnings
 import numpy as np
 
 from ..core import starfield
+from . import frame_state
 
 CORE_SIGMA_PX = 0.6          # FWHM 1.4 px: the minimum footprint, still sampled without aliasing
 HALO_SIGMA_PX = 4.0
@@ -202,18 +203,19 @@ def _star_batch(epoch_year, limit):
     at the epoch year, or None).  An index buffer per limit over the fixed stars' one vertex buffer, so
     the stars of neighbouring tiles are contiguous and a view's tiles take a few draw calls, not one each;
     a new year rebuilds the dozen moving stars only."""
-    fixed, tiles, vmag = _fixed_stars()
-    moving, moving_vmag = _moving_stars(epoch_year)
     key = ("star batch", epoch_year, limit)
     hit = _state.get(key)
-    if hit is None or hit[0] is not fixed or hit[1] is not moving:
-        for k in [k for k in _state if k[0] == "star batch"]:
-            del _state[k]
-        keep = np.nonzero(vmag <= limit)[0]
-        starts = np.searchsorted(tiles[keep], np.arange(6 * TILE_CELLS ** 2 + 1))
-        hit = _state[key] = (fixed, moving, _indexed(fixed, keep), starts,
-                             _indexed(moving, np.nonzero(moving_vmag <= limit)[0]))
-    return hit[2:]
+    if hit is not None and hit[0] is starfield.load():        # the buffers below are made of that file
+        return hit[1:]
+    fixed, tiles, vmag = _fixed_stars()
+    moving, moving_vmag = _moving_stars(epoch_year)
+    for k in [k for k in _state if k[0] == "star batch"]:
+        del _state[k]
+    keep = np.nonzero(vmag <= limit)[0]
+    starts = np.searchsorted(tiles[keep], np.arange(6 * TILE_CELLS ** 2 + 1))
+    hit = _state[key] = (starfield.load(), _indexed(fixed, keep), starts,
+                         _indexed(moving, np.nonzero(moving_vmag <= limit)[0]))
+    return hit[1:]
 
 
 def star_ranges(starts, rotation, projection, height):
@@ -315,6 +317,34 @@ def sky_block(rotation, projection, size, brightness, encode_srgb):
 _views = {}
 
 
+def _view_rotation(view, sky_rotation):
+    """view[:3, :3] @ sky_rotation, remembered per view (a NumPy product costs 0.1 ms cold, each frame)."""
+    key = view.tobytes()
+    hit = _products.get(key)
+    if hit is None or hit[0] is not sky_rotation:
+        if len(_products) > 8:
+            _products.clear()
+        hit = _products[key] = (sky_rotation, view[:3, :3] @ sky_rotation)
+    return hit[1]
+
+
+_products = {}
+
+
+def _epoch_year(scene, frame):
+    """The year the stars' proper motions are applied to, from _epoch's date; in a solar_system frame the
+    date of the frame's ephemeris snapshot (the same frame_to_jd value, computed once per window)."""
+    jd = None
+    if frame is not None and getattr(getattr(scene, "gl_universe", None), "preset", None) == "solar_system":
+        try:
+            jd = frame_state.heliocentric(scene, frame).jd
+        except ValueError:                    # a date beyond the ephemeris: the stars still have one
+            jd = None
+    if jd is None:
+        jd = _epoch(scene, frame)
+    return round(2000.0 + (jd - starfield.JD_J2000) / 365.25)
+
+
 def draw_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_object=_NOT_GIVEN):
     """Draw the diffuse background and the stars into the bound framebuffer.
 
@@ -346,8 +376,8 @@ def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_o
             warnings.warn(f"GL-Universe: no star sky ({exc})")
         return None
     view = np.asarray(view, dtype=np.float64)
-    rotation = view[:3, :3] @ _sky_rotation(scene, sky_object)
-    epoch_year = round(2000.0 + (_epoch(scene, frame) - starfield.JD_J2000) / 365.25)
+    rotation = _view_rotation(view, _sky_rotation(scene, sky_object))
+    epoch_year = _epoch_year(scene, frame)
     stars = star_shader()
     starfield.check_limiting_mag(limit)
     batch, starts, moving = _star_batch(epoch_year, limit)

@@ -85,7 +85,7 @@ def glare_vertices(centre_view, sun_radius_rad, extent):
     """term_shaders.glare_vertices, the same float64 arithmetic in the same order on plain floats (NumPy's
     per-call overhead on 3-vectors cost 40 us, and a moving Sun needs a new quad every frame).  Same
     float32 vertices (tests/test_draw_state.py)."""
-    c0, c1, c2 = np.asarray(centre_view, dtype=np.float64).tolist()
+    c0, c1, c2 = centre_view if type(centre_view) is tuple else np.asarray(centre_view, dtype=np.float64).tolist()
     dist = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
     f0, f1, f2 = c0 / dist, c1 / dist, c2 / dist
     b0, b1, b2 = (0.0, 1.0, 0.0) if abs(f1) < 0.9 else (1.0, 0.0, 0.0)
@@ -105,27 +105,30 @@ def ring_block(scene, saturn_ob, saturn_mv, frame):
         return rings.NO_RINGS
     g = saturn_ob.gl_universe
     s = g.radii[0] / g.true_radii_km[0]                       # scene units per km
-    saturn = frame_state.heliocentric(scene, frame).helio["Saturn"]         # cached per frame
+    sx, sy, sz = frame_state.heliocentric(scene, frame).helio["Saturn"].tolist()        # cached per frame
 
     def make():
         a, c, r_in, r_out = rings.radii_km()
-        return rings.pack(M.translation(saturn_mv), M.axes(saturn_mv)[:, 2], a * s, c * s, r_in * s, r_out * s,
-                          bodies.get("Sun").radius_equatorial_km / math.sqrt(saturn.dot(saturn)))
-    return _remember("rings", (_raw(saturn_mv), s, saturn.tobytes()), make)
+        x, y, z = M.column(saturn_mv, 2)
+        n = math.sqrt(x * x + y * y + z * z)                  # M.axes' unit pole, on floats
+        return rings.pack(M.point(saturn_mv), (x / n, y / n, z / n), a * s, c * s, r_in * s, r_out * s,
+                          bodies.get("Sun").radius_equatorial_km / math.sqrt(sx * sx + sy * sy + sz * sz))
+    return _remember("rings", (_raw(saturn_mv), s, sx, sy, sz), make)
 
 
 def limb_block(sun_ob, sun_mv):
     """GluLimb of the Sun as the camera sees it (glare off: the reference checks have none);
     sun_mv: the Sun's model-view (draw.matrices backend)."""
     radius = sun_ob.gl_universe.radius
-    centre = M.translation(sun_mv)
+    centre = M.point(sun_mv)
 
     def make():
-        dist = math.sqrt(centre.dot(centre))
+        x, y, z = centre
+        dist = math.sqrt(x * x + y * y + z * z)
         angle = float(np.arcsin(min(radius / dist, 1.0))) if dist > 0 else 0.5
         return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
     # The centre depends on the Sun's translation only (its spin changes the matrix every frame).
-    return _remember("limb", (centre.tobytes(), radius), make)
+    return _remember("limb", (centre, radius), make)
 
 
 _IDENTITY = np.eye(4, dtype=np.float32).tobytes()      # column-major as well
@@ -150,7 +153,8 @@ def atmosphere_block(params, samples, scale, centre):
         if len(_atmosphere_heads) > 8:
             _atmosphere_heads.clear()
         head = _atmosphere_heads[key] = atmosphere.pack(params, samples, scale=scale).tobytes()[:-16]
-    e = (-np.asarray(centre, dtype=np.float64) / scale).tolist()
+    e = [-c / scale for c in centre] if type(centre) is tuple else \
+        (-np.asarray(centre, dtype=np.float64) / scale).tolist()
     if not all(map(math.isfinite, e)):
         raise ValueError(f"eye_km: expected 3 finite numbers, got {e!r}")
     return head + _VEC4.pack(e[0], e[1], e[2], 0.0)
@@ -190,9 +194,10 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
         batch = batches.term_batch(shader, ("shell", round(s, 12)),
                                    lambda: {"pos": term_shaders.shell_vertices(params["top"] * s)})
         mv = model_views["Earth"]
-        centre = M.translation(mv)
+        centre = M.point(mv)
         samples = RENDER_ATMOSPHERE_SAMPLES if for_render else VIEWPORT_ATMOSPHERE_SAMPLES
-        inside = math.sqrt(centre.dot(centre)) < params["top"] * s
+        x, y, z = centre
+        inside = math.sqrt(x * x + y * y + z * z) < params["top"] * s
         steps.append(("ADDITIVE_PREMULT", "FRONT" if inside else "BACK", shader, batch,
                       [("tv", ubos.get("atm tv", view_bytes(mv, projection_bytes, encode_srgb))),
                        ("u_atmosphere", ubos.get("atmosphere", atmosphere_block(params, samples, s, centre))),
@@ -200,13 +205,14 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
                       [("atm_lut", atmosphere_lut(earth))]))
     sun = objs.get("Sun")
     if sun is not None and g.sun_glare > 0:
-        centre = M.translation(model_views["Sun"])
-        dist = math.sqrt(centre.dot(centre))                   # np.linalg.norm's value
+        centre = M.point(model_views["Sun"])
+        x, y, z = centre
+        dist = math.sqrt(x * x + y * y + z * z)                # np.linalg.norm's value
         if dist > sun.gl_universe.radius * 1.01:            # the eye outside the Sun
             radius = float(np.arcsin(sun.gl_universe.radius / dist))
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
-                quad, glare_block = _remember("glare", (centre.tobytes(), radius, g.sun_glare), lambda: (
+                quad, glare_block = _remember("glare", (centre, radius, g.sun_glare), lambda: (
                     batches.triangles({"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
                     limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
                 steps.append(("ADDITIVE_PREMULT", "NONE", shader, quad,
