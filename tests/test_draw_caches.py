@@ -76,6 +76,8 @@ def test_a_material_edit(geo):
     earth = body_objects(geo)["Earth"].gl_universe
     reaches_the_next_frame(geo, lambda: setattr(earth, "diffuse", (1.0, 0.2, 0.1)), min_pixels=100)
     reaches_the_next_frame(geo, lambda: setattr(earth, "emissive", (0.2, 0.2, 0.2)), min_pixels=100)
+    reaches_the_next_frame(geo, lambda: setattr(earth, "specular", (0.2, 0.5, 1.0)), min_pixels=20)
+    reaches_the_next_frame(geo, lambda: setattr(earth, "shininess", 4.0), min_pixels=20)
 
 
 def test_a_light_edit(geo):
@@ -117,6 +119,33 @@ def test_hiding_a_body(system):
     system.gl_universe.show_labels = True
     reaches_the_next_frame(system, lambda: setattr(jupiter, "hide_render", True))
     reaches_the_next_frame(system, lambda: setattr(jupiter, "hide_viewport", True), for_render=False)
+
+
+def test_deleting_a_body(system):
+    """A body removed from the file between two draws is not drawn and raises nothing (draw_scene reads its
+    bodies without checking each first, and asks again when one is gone)."""
+    import bpy
+    from gluniverse_addon.scene import body_objects
+    jupiter = body_objects(system)["Jupiter"]
+    reaches_the_next_frame(system, lambda: bpy.data.objects.remove(jupiter))
+    assert "Jupiter" not in body_objects(system)
+
+
+def test_fewer_bindings_draw_the_same_frames(system, geo, monkeypatch):
+    """draw_all leaves out the bindings the draw before it made; each frame equals the one drawn with every
+    shader, block and sampler bound for every body."""
+    from gluniverse_addon.draw import batches
+
+    def every_binding(plans):
+        for plan in plans:
+            batches.draw_with(*plan)
+    for scene in (system, geo):
+        fewer = draw(scene)
+        with monkeypatch.context() as m:
+            m.setattr(batches, "draw_all", every_binding)
+            every = draw(scene)
+        assert np.array_equal(fewer, every)
+        assert (fewer[..., :3].max(axis=-1) > 0.05).sum() > 100          # bodies are there
 
 
 def test_moving_the_camera_and_the_frame(system):
