@@ -93,7 +93,7 @@ def glare_vertices(centre_view, sun_radius_rad, extent):
     n = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
     s0, s1, s2 = s0 / n, s1 / n, s2 / n
     u0, u1, u2 = s1 * f2 - s2 * f1, s2 * f0 - s0 * f2, s0 * f1 - s1 * f0
-    half = dist * float(np.tan(min(1.5, sun_radius_rad * extent * 1.05)))
+    half = dist * math.tan(min(1.5, sun_radius_rad * extent * 1.05))
     return np.array([(c0 + half * (x * s0 + y * u0), c1 + half * (x * s1 + y * u1), c2 + half * (x * s2 + y * u2))
                      for x, y in _CORNERS], dtype=np.float32)
 
@@ -125,7 +125,7 @@ def limb_block(sun_ob, sun_mv):
     def make():
         x, y, z = centre
         dist = math.sqrt(x * x + y * y + z * z)
-        angle = float(np.arcsin(min(radius / dist, 1.0))) if dist > 0 else 0.5
+        angle = math.asin(min(radius / dist, 1.0)) if dist > 0 else 0.5
         return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
     # The centre depends on the Sun's translation only (its spin changes the matrix every frame).
     return _remember("limb", (centre, radius), make)
@@ -209,7 +209,7 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
         x, y, z = centre
         dist = math.sqrt(x * x + y * y + z * z)                # np.linalg.norm's value
         if dist > sun.gl_universe.radius * 1.01:            # the eye outside the Sun
-            radius = float(np.arcsin(sun.gl_universe.radius / dist))
+            radius = math.asin(sun.gl_universe.radius / dist)
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
                 quad, glare_block = _remember("glare", (centre, radius, g.sun_glare), lambda: (
