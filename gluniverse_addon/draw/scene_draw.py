@@ -41,12 +41,14 @@ class _Ubos:
     """Uniform buffers reused across draws: update() instead of re-creating, and no update at all
     when a buffer would get the bytes it holds (the same bytes, or the same array object: the draw
     routine never changes an array it has handed over).  bodies: each body's material and true-scale
-    bytes with the property values they were made from (_body_plan)."""
+    bytes with the property values they were made from; transforms: each body's transform block
+    (_body_plan)."""
     def __init__(self):
         import gpu
         self.gpu = gpu
         self.cache = {}
         self.bodies = {}
+        self.transforms = {}
 
     def get(self, key, data):
         hit = self.cache.get(key)
@@ -275,7 +277,13 @@ def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_
                                    _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0))
     projection_bytes, light_ubo, target = common
     xf = M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target + made[2]
-    blocks = [("light", light_ubo), ("material", made[1]), ("xf", ubos.get(("xf", key), xf)), ("shadows", shadow_ubo)]
+    held = ubos.transforms.get(key)                 # [buffer, the bytes it holds]: changes every frame
+    if held is None:
+        held = ubos.transforms[key] = [ubos.gpu.types.GPUUniformBuf(xf), xf]
+    elif held[1] != xf:
+        held[0].update(xf)
+        held[1] = xf
+    blocks = [("light", light_ubo), ("material", made[1]), ("xf", held[0]), ("shadows", shadow_ubo)]
     if term is not None:
         blocks.append(term)
     return shader, batch, blocks, [("albedo", tex)] if ring_table is None else [("albedo", tex), ("ring_table", ring_table)]
