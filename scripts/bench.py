@@ -886,51 +886,54 @@ def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
     from gluniverse_addon.draw.frame_state import WINDOW_FRAMES as window
     speed_before = _machine_speed()
     calls = 20 if quick else 100
-    rounds = 1 if quick else 3                   # noise on a shared machine only adds time: the least median of 3
-    rows, cpu = [], {}
-    for textures in (True, False):
-        for label, opts in (("compressed", {}), ("true, focus Sun", {"scale": "true"}),
-                            ("true, focus Earth", {"scale": "true", "focus": "Earth"})):
+    rounds = 1 if quick else 5                   # noise on a shared machine only adds time: the least median
+    scenes = [(textures, label, opts) for textures in (True, False)
+              for label, opts in (("compressed", {}), ("true, focus Sun", {"scale": "true"}),
+                                  ("true, focus Earth", {"scale": "true", "focus": "Earth"}))]
+    same_medians, new_medians, moving, terms, n_bodies = ({i: [] for i in range(len(scenes))} for _ in range(5))
+    # Round by round over the scenes (each scene built again for its round): a slow spell of this machine,
+    # seconds long, then spoils one round of several scenes, not every round of one.
+    for r in range(rounds):
+        for i, (textures, label, opts) in enumerate(scenes):
             # Frames to 450: every round's window of new frames lies inside the animation (past its end the
             # keys hold still and a frame would repeat the last one's positions).
             scene = build_scene("solar_system", textures=textures, frame_end=450, **opts)
-            dg = scene.view_layers[0].depsgraph
-            n_bodies = sum(1 for ob in scene.objects if ob.type == "MESH")
+            n_bodies[i] = sum(1 for ob in scene.objects if ob.type == "MESH")
             off = gpu.types.GPUOffScreen(16, 16, format="RGBA32F")      # 256 pixels: the GPU part is negligible
-            same_medians, new_medians, moving, terms = [], [], [], []
             with off.bind():
                 fb = gpu.state.active_framebuffer_get()
-                for r in range(rounds):
-                    scene.frame_set(scene.frame_start)
+                scene.frame_set(scene.frame_start)
+                dg = scene.view_layers[0].depsgraph
+                same = []
+                for k in range(calls + 1):
+                    frame = scene.frame_current
+                    view, proj = _camera(scene, dg, 16, 16, frame)
+                    t, t_terms = _timed_draw(draw_scene, scene, dg, view, proj, frame)
+                    fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
+                    if k:
+                        same.append(t)
+                        terms[i].append(t_terms)
+                fresh = []
+                for k in range(2 * window):               # two whole windows of the per-frame ephemeris
+                    frame = window * (scene.frame_start // window + 1 + 2 * (r % 3)) + k
+                    scene.frame_set(frame)
                     dg = scene.view_layers[0].depsgraph
-                    same = []
-                    for i in range(calls + 1):
-                        frame = scene.frame_current
-                        view, proj = _camera(scene, dg, 16, 16, frame)
-                        t, t_terms = _timed_draw(draw_scene, scene, dg, view, proj, frame)
-                        fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
-                        if i:
-                            same.append(t)
-                            terms.append(t_terms)
-                    fresh = []
-                    for i in range(2 * window):               # two whole windows of the per-frame ephemeris
-                        frame = window * (scene.frame_start // window + 1 + 2 * r) + i
-                        scene.frame_set(frame)
-                        dg = scene.view_layers[0].depsgraph
-                        view, proj = _camera(scene, dg, 16, 16, frame)
-                        fresh.append(_timed_draw(draw_scene, scene, dg, view, proj, frame)[0])
-                        fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
-                    same_medians.append(statistics.median(same) * 1000)
-                    new_medians.append(statistics.median(fresh) * 1000)
-                    moving += fresh
+                    view, proj = _camera(scene, dg, 16, 16, frame)
+                    fresh.append(_timed_draw(draw_scene, scene, dg, view, proj, frame)[0])
+                    fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
             off.free()
-            a, b = min(same_medians), min(new_medians)
-            mean, worst = statistics.mean(moving) * 1000, max(moving) * 1000
-            name = f"{label}, {'textures (default)' if textures else 'no textures'}"
-            cpu[name] = max(a, b)
-            spread = f" ({max(new_medians):.2f})" if rounds > 1 else ""
-            rows.append((name, n_bodies, f"{a:.2f}", f"{b:.2f}{spread}", f"{mean:.2f} (worst {worst:.1f})",
-                         f"{statistics.median(terms) * 1000:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
+            same_medians[i].append(statistics.median(same) * 1000)
+            new_medians[i].append(statistics.median(fresh) * 1000)
+            moving[i] += fresh
+    rows, cpu = [], {}
+    for i, (textures, label, opts) in enumerate(scenes):
+        a, b = min(same_medians[i]), min(new_medians[i])
+        mean, worst = statistics.mean(moving[i]) * 1000, max(moving[i]) * 1000
+        name = f"{label}, {'textures (default)' if textures else 'no textures'}"
+        cpu[name] = max(a, b)
+        spread = f" ({max(new_medians[i]):.2f})" if rounds > 1 else ""
+        rows.append((name, n_bodies[i], f"{a:.2f}", f"{b:.2f}{spread}", f"{mean:.2f} (worst {worst:.1f})",
+                     f"{statistics.median(terms[i]) * 1000:.2f}", "met" if max(a, b) <= 1.5 else "not met"))
     rep.headline["draw_cpu_ms"] = max(cpu.values())
     speed_after = _machine_speed()
     rep.table("draw_scene(): CPU cost per call",
@@ -940,8 +943,8 @@ def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
               f"lines and markers and of the sky's background sphere and stars (llvmpipe does the vertex work there, "
               f"on the CPU, where a GPU would, and the first draw of a new vertex buffer waits there for the draws "
               f"queued before it; the GPU is synchronised outside the timing; the terms', overlays' and sky's draws "
-              f"are shown apart). {rounds} round(s) per scene, each the median of {calls} calls on one frame "
-              f"(viewport redraws) and of {2 * window} calls each on a new frame (playback over two {window}-frame "
+              f"are shown apart). {rounds} round(s) per scene, taken in turn over the scenes (a scene is built "
+              f"again for each), each the median of {calls} calls on one frame (viewport redraws) and of {2 * window} calls each on a new frame (playback over two {window}-frame "
               f"windows of the per-frame ephemeris, a round's windows new to it, so the mean carries their share "
               f"of the windows' cost and the worst call is a window's first); the table gives the least of the "
               f"rounds' medians (in brackets the greatest): on this shared 2-core machine the same code's median "
