@@ -24,8 +24,13 @@ def test_backends_agree():
             ga = np.frombuffer(getattr(g, op)(g.mul(g.from_rows(a), g.from_rows(b))), np.float32)
             na = np.frombuffer(getattr(n, op)(n.mul(n.from_rows(a), n.from_rows(b))), np.float32)
             np.testing.assert_allclose(ga, na, rtol=1e-6, atol=1e-6 * np.abs(na).max())
-        np.testing.assert_allclose(g.transform_point(g.from_rows(a), p), n.transform_point(a, p), rtol=1e-13)
-        np.testing.assert_array_equal(g.translation(g.with_translation(g.from_rows(a), p)), p)
+        ab_g, ab_n = g.mul(g.from_rows(a), g.from_rows(b)), n.mul(n.from_rows(a), n.from_rows(b))
+        np.testing.assert_allclose(g.point(ab_g), n.point(ab_n), rtol=1e-13, atol=1e-13 * np.abs(ab_n).max())
+        np.testing.assert_array_equal(n.point(ab_n), (a @ b)[:3, 3])
+        for i in range(3):
+            np.testing.assert_allclose(g.column(ab_g, i), n.column(ab_n, i), rtol=1e-13, atol=1e-13 * np.abs(ab_n).max())
+            np.testing.assert_array_equal(n.column(ab_n, i), (a @ b)[:3, i])
+        assert g.point(g.with_translation(g.from_rows(a), p)) == tuple(p.tolist())
         np.testing.assert_allclose(np.frombuffer(g.col_major(g.scaled(g.from_rows(a), 0.5)), np.float32),
                                    np.frombuffer(n.col_major(n.scaled(a, 0.5)), np.float32), rtol=1e-6)
     # GLSL reads column-major: element (row 0, col 3) is the x translation, the 13th float.

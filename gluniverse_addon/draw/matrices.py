@@ -47,10 +47,6 @@ class _Glm:
         return out
 
     @staticmethod
-    def translation(m):
-        return np.array(m[3].xyz, dtype=np.float64)
-
-    @staticmethod
     def point(m):
         """The translation as a tuple of 3 Python floats."""
         return tuple(m[3].xyz)
@@ -67,10 +63,6 @@ class _Glm:
     @staticmethod
     def scaled(m, s):
         return glm.scale(m, glm.dvec3(s))
-
-    @staticmethod
-    def transform_point(m, p):
-        return np.array((m * glm.dvec4(float(p[0]), float(p[1]), float(p[2]), 1.0)).xyz)
 
     @staticmethod
     def axes(m):
@@ -116,10 +108,6 @@ class _Numpy:
         return out
 
     @staticmethod
-    def translation(m):
-        return m[:3, 3].copy()
-
-    @staticmethod
     def point(m):
         return tuple(m[:3, 3].tolist())
 
@@ -136,10 +124,6 @@ class _Numpy:
     @staticmethod
     def scaled(m, s):
         return m @ np.diag([s, s, s, 1.0])
-
-    @staticmethod
-    def transform_point(m, p):
-        return m[:3, :3] @ np.asarray(p, dtype=np.float64) + m[:3, 3]
 
     @staticmethod
     def axes(m):
