@@ -13,6 +13,8 @@ import math
 
 import numpy as np
 
+from . import floats
+
 WAVELENGTHS_NM = (669.40, 541.76, 445.125)
 # a0 .. a5 per row (R, G, B)
 COEFFICIENTS = np.array([
@@ -65,11 +67,7 @@ def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0,
         raise ValueError(f"glare_extent: must be in [1, 1000], got {glare_extent!r}")
     if glare_strength > 0 and glare_extent <= 1.0:
         raise ValueError("glare_extent: must be > 1 when glare_strength > 0")
-    if type(centre) is tuple and len(centre) == 3:
-        xyz = centre
-    else:
-        c = np.asarray(centre, dtype=np.float64)
-        xyz = c.tolist() if c.shape == (3,) else ()
+    xyz = floats.xyz(centre)
     if len(xyz) != 3 or not all(map(math.isfinite, xyz)) or not any(xyz):
         raise ValueError(f"centre: expected 3 finite numbers, not all 0, got {centre!r}")
     block = np.zeros((8, 4), dtype=np.float32)

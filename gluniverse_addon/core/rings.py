@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from . import bodies, rotation
+from . import bodies, floats, rotation
 
 MU_MIN = 1e-6            # |cos| floor: edge-on views and a Sun in the ring plane stay finite
 TABLE_TEXELS = 2048      # 30.4 km per texel: the 325 km Encke Gap spans 10 texels
@@ -211,9 +211,7 @@ NO_RINGS = np.zeros((4, 4), dtype=np.float32)   # a GluRings block for bodies wi
 
 def _vec3(name, v):
     """(x, y, z) Python floats of a 3-vector (tuple, list or array), each finite."""
-    xyz = v if type(v) is tuple and len(v) == 3 else np.asarray(v, dtype=np.float64)
-    if type(xyz) is not tuple:
-        xyz = tuple(xyz.tolist()) if xyz.shape == (3,) else ()
+    xyz = floats.xyz(v)
     if len(xyz) != 3 or not all(map(math.isfinite, xyz)):       # plain floats: the draw's hot path
         raise ValueError(f"{name}: expected 3 finite numbers, got {v!r}")
     return xyz

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from ..core import bodies as core_bodies
+from ..core import floats
 from ..core import orbits
 from . import batches
 from .overlay_shaders import line_shader
@@ -181,7 +182,7 @@ def project_bodies(positions, radii, view, projection, size):
     perspective = p33 == 0
     out = {}
     for name, pos in positions.items():
-        px, py, pz = pos if type(pos) is tuple else np.asarray(pos, dtype=np.float64).tolist()
+        px, py, pz = floats.xyz(pos)
         ex = v00 * px + v01 * py + v02 * pz + v03
         ey = v10 * px + v11 * py + v12 * pz + v13
         ez = v20 * px + v21 * py + v22 * pz + v23
@@ -438,10 +439,10 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
     proj = np.asarray(projection, dtype=np.float64)
     if shown is None:
         radii, hidden = _radii_and_hidden(scene, for_render)
-        positions = {n: _xyz(p) for n, p in positions.items() if n != "Stars" and n not in hidden}
+        positions = {n: floats.xyz(p) for n, p in positions.items() if n != "Stars" and n not in hidden}
     else:
         radii = _radii({n: ob for n, ob in shown.items() if n != "Stars"})
-        positions = {n: _xyz(p) for n, p in positions.items() if n != "Stars" and n in shown}
+        positions = {n: floats.xyz(p) for n, p in positions.items() if n != "Stars" and n in shown}
     _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
 
     def submit():
@@ -469,11 +470,6 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
 
 def _float32(a):
     return a if a.dtype == np.float32 else a.astype(np.float32)
-
-
-def _xyz(p):
-    """A position as a tuple of 3 Python floats (draw_scene hands them over so)."""
-    return p if type(p) is tuple else tuple(np.asarray(p, dtype=np.float64).tolist())
 
 
 def font_px(size):

@@ -12,6 +12,7 @@ import struct
 
 import numpy as np
 
+from ..core import floats
 from ..core import lighting as params
 from ..scene.ownership import body_objects
 from . import batches, frame_state, overlays, shadow_state, sky, terms
@@ -81,7 +82,7 @@ def _light_block(scene, sun_view):
         light = {"position": np.zeros(3), "ambient": key[0], "color": key[1], "kc": key[2], "kl": key[3],
                  "kq": key[4], "directional": False}
         rest = _light[key] = params.pack_light(light, key[5], key[6], np.zeros(3)).tobytes()[12:]
-    x, y, z = sun_view if type(sun_view) is tuple else np.asarray(sun_view, dtype=np.float64).tolist()
+    x, y, z = floats.xyz(sun_view)
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
         raise ValueError("light.position: every component must be finite")
     return _VEC3.pack(x, y, z) + rest          # pack_light: the position less the eye (the origin), float32

@@ -13,7 +13,7 @@ import struct
 
 import numpy as np
 
-from ..core import atmosphere, bodies, limb, rings
+from ..core import atmosphere, bodies, floats, limb, rings
 from . import batches, frame_state, term_shaders
 from .matrices import ops as M
 from .matrices import target_block
@@ -85,7 +85,7 @@ def glare_vertices(centre_view, sun_radius_rad, extent):
     """term_shaders.glare_vertices, the same float64 arithmetic in the same order on plain floats (NumPy's
     per-call overhead on 3-vectors cost 40 us, and a moving Sun needs a new quad every frame).  Same
     float32 vertices (tests/test_draw_state.py)."""
-    c0, c1, c2 = centre_view if type(centre_view) is tuple else np.asarray(centre_view, dtype=np.float64).tolist()
+    c0, c1, c2 = floats.xyz(centre_view)
     dist = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
     f0, f1, f2 = c0 / dist, c1 / dist, c2 / dist
     b0, b1, b2 = (0.0, 1.0, 0.0) if abs(f1) < 0.9 else (1.0, 0.0, 0.0)
@@ -153,8 +153,7 @@ def atmosphere_block(params, samples, scale, centre):
         if len(_atmosphere_heads) > 8:
             _atmosphere_heads.clear()
         head = _atmosphere_heads[key] = atmosphere.pack(params, samples, scale=scale).tobytes()[:-16]
-    e = [-c / scale for c in centre] if type(centre) is tuple else \
-        (-np.asarray(centre, dtype=np.float64) / scale).tolist()
+    e = [-c / scale for c in floats.xyz(centre)]
     if not all(map(math.isfinite, e)):
         raise ValueError(f"eye_km: expected 3 finite numbers, got {e!r}")
     return head + _VEC4.pack(e[0], e[1], e[2], 0.0)
