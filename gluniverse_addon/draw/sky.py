@@ -205,7 +205,8 @@ def _star_batch(epoch_year, limit):
     a new year rebuilds the dozen moving stars only."""
     key = ("star batch", epoch_year, limit)
     hit = _state.get(key)
-    if hit is not None and hit[0] is starfield.load():        # the buffers below are made of that file
+    data = starfield.load()
+    if hit is not None and hit[0] is data:                   # the buffers below are made of that file
         return hit[1:]
     fixed, tiles, vmag = _fixed_stars()
     moving, moving_vmag = _moving_stars(epoch_year)
@@ -213,7 +214,7 @@ def _star_batch(epoch_year, limit):
         del _state[k]
     keep = np.nonzero(vmag <= limit)[0]
     starts = np.searchsorted(tiles[keep], np.arange(6 * TILE_CELLS ** 2 + 1))
-    hit = _state[key] = (starfield.load(), _indexed(fixed, keep), starts,
+    hit = _state[key] = (data, _indexed(fixed, keep), starts,
                          _indexed(moving, np.nonzero(moving_vmag <= limit)[0]))
     return hit[1:]
 
@@ -338,8 +339,8 @@ def _epoch_year(scene, frame):
     if frame is not None and getattr(getattr(scene, "gl_universe", None), "preset", None) == "solar_system":
         try:
             jd = frame_state.heliocentric(scene, frame).jd
-        except ValueError:                    # a date beyond the ephemeris: the stars still have one
-            jd = None
+        except ValueError:                    # a date beyond the ephemeris: _epoch still gives one
+            pass
     if jd is None:
         jd = _epoch(scene, frame)
     return round(2000.0 + (jd - starfield.JD_J2000) / 365.25)

@@ -207,8 +207,9 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
         centre = M.point(model_views["Sun"])
         x, y, z = centre
         dist = math.sqrt(x * x + y * y + z * z)                # np.linalg.norm's value
-        if dist > sun.gl_universe.radius * 1.01:            # the eye outside the Sun
-            radius = math.asin(sun.gl_universe.radius / dist)
+        sun_radius = sun.gl_universe.radius
+        if dist > sun_radius * 1.01:                        # the eye outside the Sun
+            radius = math.asin(sun_radius / dist)
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
                 quad, glare_block = _remember("glare", (centre, radius, g.sun_glare), lambda: (
