@@ -830,7 +830,7 @@ def bench_draw_cpu(rep, quick, plot):
     from gluniverse_addon.scene import build_scene
     from gluniverse_addon.draw.scene_draw import draw_scene
     real = {"body": batches.body_batch, "term": batches.term_batch, "geometry": overlays._overlay_geometry,
-            "sphere": sky._sphere_batch, "stars": sky._star_batch}
+            "sphere": sky._sphere_batch, "stars": sky._star_batch, "markers": overlays._marker_batch}
     batches.body_batch = lambda shader, me: _TimedBatch.of(real["body"](shader, me), "body")
     # the rings' annulus and the atmosphere shell: 1k and 16k triangles
     batches.term_batch = lambda shader, key, make: _TimedBatch.of(real["term"](shader, key, make), "term")
@@ -843,13 +843,14 @@ def bench_draw_cpu(rep, quick, plot):
         batch, starts, moving = real["stars"](*args, **kwargs)
         return _TimedBatch.of(batch, "sky"), starts, _TimedBatch.of(moving, "sky")
     overlays._overlay_geometry = timed_geometry
+    overlays._marker_batch = lambda shader: _TimedBatch.of(real["markers"](shader), "other")   # the markers' quads
     sky._sphere_batch = lambda *args, **kwargs: _TimedBatch.of(real["sphere"](*args, **kwargs), "sky")
     sky._star_batch = timed_stars
     try:
         _draw_cpu(rep, quick, draw_scene, build_scene, gpu)
     finally:
         batches.body_batch, batches.term_batch = real["body"], real["term"]
-        overlays._overlay_geometry = real["geometry"]
+        overlays._overlay_geometry, overlays._marker_batch = real["geometry"], real["markers"]
         sky._sphere_batch, sky._star_batch = real["sphere"], real["stars"]
 
 

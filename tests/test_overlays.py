@@ -258,6 +258,79 @@ def test_every_planet_shows_as_a_marker_in_the_default_view(system):
                                        overlays.body_colour(name).max(), atol=0.12)
 
 
+def orthographic(half_height, w, h, near=0.01, far=1e4):
+    p = np.zeros((4, 4))
+    p[0, 0], p[1, 1] = h / w / half_height, 1.0 / half_height
+    p[2, 2], p[2, 3], p[3, 3] = -2.0 / (far - near), -(far + near) / (far - near), 1.0
+    return p
+
+
+def expected_markers(positions, radii, view, proj, w, h):
+    """Linear RGB (h, w, 3), row 0 at the top, of marker discs drawn over black (alpha blending), and their
+    summed coverage (h, w), formed
+    here in float64: each body in front of the eye whose disc's radius is under MARKER_RADIUS_PX gets a disc
+    of that radius at its projected centre, its coverage falling from 1 to 0 over the pixel across the edge."""
+    from gluniverse_addon.draw import overlays
+    R = overlays.MARKER_RADIUS_PX
+    ys, xs = np.mgrid[0:h, 0:w] + 0.5
+    rgb, covered = np.zeros((h, w, 3)), np.zeros((h, w))
+    for name, p in positions.items():
+        e = view[:3, :3] @ p + view[:3, 3]
+        d, r = np.linalg.norm(e), radii.get(name, 0.0)
+        if e[2] >= 0 or d <= r:
+            continue
+        disc = (math.tan(math.asin(r / d)) if proj[3, 3] == 0 else r) * proj[1, 1] * h / 2
+        if disc >= R:
+            continue
+        c = proj @ np.append(e, 1.0)
+        cx, cy = (c[0] / c[3] + 1) / 2 * w, (1 - c[1] / c[3]) / 2 * h
+        cover = np.clip(R + 0.5 - np.hypot(xs - cx, ys - cy), 0.0, 1.0)
+        rgb = rgb * (1 - cover[..., None]) + overlays.body_colour(name)[None, None, :] * cover[..., None]
+        covered += cover
+    return rgb, covered
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize("projection", ["perspective", "orthographic"])
+def test_marker_discs_match_their_float64_construction(system, projection):
+    """Twenty dots on a grid (more than one marker block holds), bodies whose discs are just under and just
+    over the marker's radius, one behind the eye and one with the eye inside it: the markers projected on the
+    GPU against the discs formed here, pixel for pixel."""
+    from gluniverse_addon.draw import overlays
+    w, h = 320, 180
+    _set(system, show_orbits=False, show_labels=False, show_markers=True)
+    eye = np.array([0.0, -10.0, 0.0])
+    view = look_at(eye, (0, 0, 0))
+    radii = overlays.body_radii(system)
+    if projection == "perspective":
+        proj = perspective(50, w, h)
+        unit_px = proj[1, 1] * h / 2 / 10                   # px per unit at the grid's distance
+        # A disc of D px at distance r * p11 * h / 2 / D (nearly): 1.9 and 2.1 px, then 2.3 px, 40 px above the
+        # grid's centre row and 40 px apart
+        beside = {}
+        for name, disc, x_px in (("Uranus", 1.9, 40.0), ("Neptune", 2.1, -40.0), ("Saturn", 2.3, 0.0)):
+            d = radii[name] * proj[1, 1] * h / 2 / disc
+            beside[name] = eye + d * np.array([x_px / (proj[0, 0] * w / 2), 1.0, 40.0 / (proj[1, 1] * h / 2)])
+    else:
+        proj = orthographic(100.0, w, h)                    # discs of 0.9 px per unit of radius
+        unit_px = proj[1, 1] * h / 2
+        beside = {name: np.array([x, 5.0, 40.0]) for name, x in (("Uranus", -60.0), ("Jupiter", 0.0),
+                                                                 ("Saturn", 60.0), ("Pluto", 90.0))}
+    step = 10.0 / unit_px
+    positions = {f"dot{i}": np.array([step * (i % 10 - 4.5), 0.3 * i, step * (i // 10 - 1)]) for i in range(20)}
+    positions.update(beside)
+    positions["Earth"] = eye - np.array([0.0, 2.0, 0.0])                   # behind the eye
+    positions["Mars"] = eye + np.array([0.0, 0.5 * radii["Mars"], 0.0])    # the eye inside it
+    assert overlays.MARKER_SLOTS < len(positions)
+    got = offscreen_frame(w, h, lambda: overlays.draw_overlays(system, positions, view, proj, (w, h),
+                                                               encode_srgb=False, for_render=True))
+    want, covered = expected_markers(positions, radii, view, proj, w, h)
+    dots = 20 + (1 if projection == "perspective" else 2)   # Uranus; and Pluto
+    assert dots * 11 < (covered > 0.5).sum() < dots * 14 and covered.max() <= 1.0    # 4 pi px each, apart
+    # float32 positions on the GPU: well under 1e-3 px, so coverage agrees to 2e-3
+    np.testing.assert_allclose(got[..., :3], want, atol=2e-3)
+
+
 @pytest.mark.gpu
 def test_labels_are_drawn_next_to_their_bodies(system):
     from gluniverse_addon.draw import overlays

@@ -69,3 +69,24 @@ def line_shader():
     info.vertex_source(source("line_vert.glsl"))
     info.fragment_source(source("line_frag.glsl"))
     return gpu.shader.create_from_info(info)
+
+
+@cache
+def marker_shader():
+    """Marker discs projected on the GPU: a slot index and a corner per vertex, the bodies in the GluMarkers
+    block; line_shader's fragment stage (coverage over one pixel)."""
+    import gpu
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(source("marker_types.glsl"))
+    info.uniform_buf(0, "GluMarkers", "markers")
+    info.push_constant("VEC4", "target")
+    info.vertex_in(0, "VEC2", "corner")
+    info.vertex_in(1, "FLOAT", "slot")
+    iface = gpu.types.GPUStageInterfaceInfo("glu_marker_iface")
+    iface.smooth("VEC4", "v_color")
+    iface.smooth("VEC3", "v_shape")
+    info.vertex_out(iface)
+    info.fragment_out(0, "VEC4", "fragColor")
+    info.vertex_source(source("marker_vert.glsl"))
+    info.fragment_source(source("line_frag.glsl"))
+    return gpu.shader.create_from_info(info)

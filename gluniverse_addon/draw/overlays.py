@@ -10,6 +10,7 @@ disc covers the body's centre or the label's box.
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from ..core import bodies as core_bodies
 from ..core import floats
 from ..core import orbits
 from . import batches
-from .overlay_shaders import line_shader
+from .overlay_shaders import line_shader, marker_shader
 
 LINE_HALF_WIDTH_PX = 0.75
 LINE_ALPHA = 0.85
@@ -131,39 +132,6 @@ def lines_geometry(lines, view, projection, size, half_width=LINE_HALF_WIDTH_PX)
         shape[:, slot, 0] = side * ext
         color[:, slot, 3] = aa if end == 0 else ab
     shape[..., 2] = half_width
-    return pos.reshape(-1, 3), color.reshape(-1, 4), shape.reshape(-1, 3)
-
-
-def disc_geometry(centre_ndc, radius_px, colour, size):
-    """Two triangles of an antialiased disc of radius_px at centre_ndc (x, y, z)."""
-    w, h = size
-    ext = radius_px + 1.0
-    offs = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], dtype=np.float64) * ext
-    pos = np.empty((6, 3))
-    pos[:, 0] = centre_ndc[0] + offs[:, 0] * 2.0 / w
-    pos[:, 1] = centre_ndc[1] + offs[:, 1] * 2.0 / h
-    pos[:, 2] = centre_ndc[2]
-    shape = np.concatenate([offs, np.full((6, 1), radius_px)], axis=1)
-    color = np.tile(np.append(np.asarray(colour, dtype=np.float64)[:3], 1.0), (6, 1))
-    return pos, color, shape
-
-
-def discs_geometry(centres_ndc, radius_px, colours, size):
-    """disc_geometry of k discs at once, concatenated in order: centres (k, 3), colours (k, 3)."""
-    w, h = size
-    c = np.asarray(centres_ndc, dtype=np.float64).reshape(-1, 3)
-    k = len(c)
-    ext = radius_px + 1.0
-    offs = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], dtype=np.float64) * ext
-    pos = np.empty((k, 6, 3))
-    pos[..., 0] = c[:, :1] + offs[:, 0] * 2.0 / w
-    pos[..., 1] = c[:, 1:2] + offs[:, 1] * 2.0 / h
-    pos[..., 2] = c[:, 2:]
-    shape = np.empty((k, 6, 3))
-    shape[..., :2] = offs
-    shape[..., 2] = radius_px
-    color = np.ones((k, 6, 4))
-    color[..., :3] = np.asarray(colours, dtype=np.float64).reshape(-1, 3)[:, None, :]
     return pos.reshape(-1, 3), color.reshape(-1, 4), shape.reshape(-1, 3)
 
 
@@ -375,16 +343,15 @@ _GEOMETRY_ENTRIES = 8
 
 
 def _overlay_geometry(scene, s, positions, radii, view, proj, size):
-    """(projected bodies, batch of the lines and markers or None, label boxes or None), cached by
-    everything they are made of: the settings, the matrices, the size, the bodies' positions and
-    radii, and for orbits the build, frame and timeline the paths come from."""
-    key = (s["orbits"], s["labels"], s["markers"], size, view.tobytes(), proj.tobytes(),
+    """(projected bodies, batch of the orbit lines or None, label boxes or None), cached by everything they
+    are made of: the settings, the matrices, the size, the bodies' positions and radii, and for orbits the
+    build, frame and timeline the paths come from.  The markers are not in it (marker_blocks)."""
+    key = (s["orbits"], s["labels"], size, view.tobytes(), proj.tobytes(),
            tuple((n, p, radii.get(n)) for n, p in positions.items()),
            _paths_key(scene) if s["orbits"] else None)
     hit = _geometry.get(key)
     if hit is not None:
         return hit
-    w, h = size
     projected = project_bodies(positions, radii, view, proj, size)
     parts = []
     if s["orbits"]:
@@ -392,11 +359,6 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
                  for name, (age, pts) in _orbit_paths(scene, positions).items()]
         if lines:
             parts.append(lines_geometry(lines, view, proj, size))
-    if s["markers"]:
-        small = [(name, 2 * x / w - 1, 1 - 2 * y / h, z) for name, (x, y, rad, _, z) in projected.items()
-                 if rad < MARKER_RADIUS_PX]
-        if small:
-            parts.append(_markers(small, size))
     parts = [p for p in parts if len(p[0])]
     batch = None
     if parts:
@@ -443,7 +405,10 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
     else:
         radii = _radii({n: ob for n, ob in shown.items() if n != "Stars"})
         positions = {n: floats.xyz(p) for n, p in positions.items() if n != "Stars" and n in shown}
-    _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
+    batch = layout = None
+    if s["orbits"] or s["labels"]:
+        _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
+    markers = marker_blocks(positions, radii, view, proj, (w, h)) if s["markers"] else ()
 
     def submit():
         import gpu
@@ -452,12 +417,21 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
             gpu.state.depth_mask_set(False)
             gpu.state.face_culling_set("NONE")          # the quads have either winding
             gpu.state.blend_set("ALPHA")
+            target = (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0)
+            gpu.state.depth_test_set("LESS_EQUAL")
             if batch is not None:
-                gpu.state.depth_test_set("LESS_EQUAL")
                 shader = line_shader()
                 shader.bind()
-                shader.uniform_float("target", (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0))
+                shader.uniform_float("target", target)
                 batch.draw(shader)
+            if markers:
+                shader = marker_shader()
+                shader.bind()
+                shader.uniform_float("target", target)
+                slots = _marker_batch(shader)
+                for ubo, count in markers:
+                    shader.uniform_block("markers", ubo)
+                    slots.draw_range(shader, elem_start=0, elem_count=6 * count)
             if layout is not None:
                 gpu.state.depth_test_set("NONE")
                 _draw_labels(layout, (w, h))
@@ -477,32 +451,96 @@ def font_px(size):
     return max(10, round(size[1] / 60))
 
 
-def _markers(small, size):
-    """discs_geometry of the markers [(name, x_ndc, y_ndc, z_ndc)]: the colours and shapes, which depend
-    only on which bodies have markers, are kept per set of names; the positions are made each time."""
-    names = tuple(m[0] for m in small)
-    fixed = _marker_parts.get(names)
-    if fixed is None:
-        if len(_marker_parts) > 64:
-            _marker_parts.clear()
-        _, color, shape = discs_geometry(np.zeros((len(names), 3)), MARKER_RADIUS_PX,
-                                         [body_colour(n) for n in names], size)
-        fixed = _marker_parts[names] = (color.astype(np.float32), shape.astype(np.float32))
-    step = _marker_steps.get(size)
-    if step is None:                                           # discs_geometry's offsets * 2 / w, * 2 / h
-        if len(_marker_steps) > 64:                            # a viewport resized again and again
-            _marker_steps.clear()
-        offs = _OFFSETS * (MARKER_RADIUS_PX + 1.0)
-        step = _marker_steps[size] = tuple(zip((offs[:, 0] * 2.0 / size[0]).tolist(),
-                                               (offs[:, 1] * 2.0 / size[1]).tolist()))
-    # The same float64 sums as discs_geometry's, on plain floats, cast to float32 once.
-    pos = [v for _, x, y, z in small for dx, dy in step for v in (x + dx, y + dy, z)]
-    return np.array(pos, dtype=np.float32).reshape(-1, 3), fixed[0], fixed[1]
+MARKER_SLOTS = 16          # bodies per marker draw (marker_types.glsl's arrays)
+_CORNERS = ((-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0))
+_HEAD = struct.Struct("=20f")
+_SLOTS = struct.Struct(f"={4 * MARKER_SLOTS}f")
 
 
-_OFFSETS = np.array([[-1, -1], [1, -1], [1, 1], [-1, -1], [1, 1], [-1, 1]], dtype=np.float64)
-_marker_parts = {}
-_marker_steps = {}
+def marker_block(eyes, colours, projection, size):
+    """The GluMarkers block (bytes, float32) of up to MARKER_SLOTS bodies: eyes [(x, y, z, radius)] camera-relative
+    (float64 sums on the CPU), colours [(r, g, b)] in the same order, projection float64 rows, size (w, h) px.
+    The vertex stage (marker_vert.glsl) keeps the bodies in front of the eye whose disc is smaller than
+    MARKER_RADIUS_PX, where project_bodies would."""
+    if len(colours) != len(eyes):
+        raise ValueError("colours: one (r, g, b) per eye")
+    return _marker_head(np.asarray(projection, dtype=np.float64), size) + _marker_eyes(eyes) + _marker_colours(colours)
+
+
+def _marker_head(proj, size):
+    """The block's projection (column-major) and viewport, made once per projection and size."""
+    key = (proj.tobytes(), size)
+    head = _heads.get(key)
+    if head is None:
+        if len(_heads) > 16:
+            _heads.clear()
+        rows = proj.tolist()
+        head = _heads[key] = _HEAD.pack(*(v for column in zip(*rows) for v in column), float(size[0]), float(size[1]),
+                                        MARKER_RADIUS_PX, 1.0 if rows[3][3] == 0 else 0.0)
+    return head
+
+
+def _marker_eyes(eyes):
+    """The block's eye array: the slots past the bodies are zero."""
+    if len(eyes) > MARKER_SLOTS:
+        raise ValueError(f"eyes: at most {MARKER_SLOTS} bodies, got {len(eyes)}")
+    return _SLOTS.pack(*(v for eye in eyes for v in eye), *[0.0] * (4 * (MARKER_SLOTS - len(eyes))))
+
+
+def _marker_colours(colours):
+    """The block's colour array: alpha 1 in the slots that hold a body, the rest zero (no body)."""
+    return _SLOTS.pack(*(v for c in colours for v in (c[0], c[1], c[2], 1.0)), *[0.0] * (4 * (MARKER_SLOTS - len(colours))))
+
+
+def marker_blocks(positions, radii, view, projection, size):
+    """[(uniform buffer, bodies in it)] of the markers of these bodies ({name: (x, y, z) world}, {name: radius};
+    view, projection float64 4x4 rows), MARKER_SLOTS a buffer.  The buffers are kept and updated in place: draw
+    them before the next call."""
+    (v00, v01, v02, v03), (v10, v11, v12, v13), (v20, v21, v22, v23) = \
+        np.asarray(view, dtype=np.float64).tolist()[:3]
+    eyes = []
+    for name, pos in positions.items():
+        px, py, pz = floats.xyz(pos)
+        eyes.append((v00 * px + v01 * py + v02 * pz + v03, v10 * px + v11 * py + v12 * pz + v13,
+                     v20 * px + v21 * py + v22 * pz + v23, float(radii.get(name, 0.0))))
+    head = _marker_head(np.asarray(projection, dtype=np.float64), size)
+    names = tuple(positions)
+    out = []
+    for chunk, start in enumerate(range(0, len(names), MARKER_SLOTS)):
+        part = names[start:start + MARKER_SLOTS]
+        colours = _colours_of.get(part)
+        if colours is None:
+            if len(_colours_of) > 64:
+                _colours_of.clear()
+            colours = _colours_of[part] = _marker_colours([body_colour(n)[:3].tolist() for n in part])
+        raw = head + _marker_eyes(eyes[start:start + MARKER_SLOTS]) + colours
+        if chunk == len(_marker_ubos):
+            import gpu
+            _marker_ubos.append([gpu.types.GPUUniformBuf(raw), raw])
+        elif _marker_ubos[chunk][1] != raw:
+            _marker_ubos[chunk][0].update(raw)
+            _marker_ubos[chunk][1] = raw
+        out.append((_marker_ubos[chunk][0], len(part)))
+    return out
+
+
+_heads = {}
+_colours_of = {}         # names -> their colour array
+_marker_ubos = []          # [buffer, the bytes it holds] per chunk of MARKER_SLOTS bodies
+
+
+def _marker_batch(shader):
+    """MARKER_SLOTS quads of (corner, slot) for marker_shader(), made once (drawn for as many slots as hold a
+    body)."""
+    batch = _slots.get(id(shader))
+    if batch is None:
+        corner = np.array([c for _ in range(MARKER_SLOTS) for c in _CORNERS], dtype=np.float32)
+        slot = np.repeat(np.arange(MARKER_SLOTS, dtype=np.float32), len(_CORNERS))[:, None]
+        batch = _slots[id(shader)] = batches.triangles({"corner": corner, "slot": slot})
+    return batch
+
+
+_slots = {}
 
 
 def _draw_labels(layout, size):
