@@ -41,6 +41,20 @@ def test_packers_give_the_same_block_for_every_kind_of_vector():
     assert want[0, :3].tolist() == [np.float32(c) for c in centre] and want.dtype == np.float32
 
 
+def test_ring_block_bytes_round_as_numpy_does():
+    """The draw packs rings.block_values with struct ('f': the C cast to float, round to nearest); NumPy's
+    float32 cast of the same float64 values rounds the same way, on values that need rounding."""
+    import struct
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        centre = tuple((rng.standard_normal(3) * 10.0 ** rng.uniform(-3, 6)).tolist())
+        pole = rng.standard_normal(3)
+        pole = tuple((pole / np.linalg.norm(pole)).tolist())
+        a = float(rng.uniform(0.1, 10.0))
+        args = (centre, pole, a, a * 0.9, a * 1.2, a * 2.3, float(rng.uniform(0.0, 0.09)))
+        assert struct.pack("=16f", *rings.block_values(*args)) == rings.pack(*args).tobytes()
+
+
 def test_project_bodies_takes_any_kind_of_position_in_float64():
     from gluniverse_addon.draw import overlays
     rng = np.random.default_rng(5)

@@ -222,6 +222,13 @@ def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXEL
 
     centre: Saturn's centre in the shading space (eye-relative), pole_dir: unit pole in that space,
     a, c, r_in, r_out: lengths in that space's unit."""
+    return np.array(block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels),
+                    dtype=np.float32).reshape(4, 4)
+
+
+def block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS):
+    """pack()'s 16 values, checked, as float64 Python floats in the block's order (the draw casts them to
+    float32 with struct, the same rounding, without NumPy's per-call cost each frame)."""
     x, y, z = _vec3("centre", centre)
     px, py, pz = _vec3("pole", pole_dir)
     if abs(math.sqrt(px * px + py * py + pz * pz) - 1.0) > 1e-6:
@@ -230,5 +237,5 @@ def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXEL
         raise ValueError(f"radii: need 0 < c <= a < r_in < r_out, got a={a}, c={c}, r_in={r_in}, r_out={r_out}")
     if not (0.0 <= sun_radius_rad < 0.1):
         raise ValueError(f"sun_radius_rad: must be in [0, 0.1), got {sun_radius_rad!r}")
-    return np.array([(x, y, z, 0.0), (px, py, pz, sun_radius_rad), (a, c, r_in, r_out), (texels, 0.0, 0.0, 0.0)],
-                    dtype=np.float32)
+    return (x, y, z, 0.0, px, py, pz, float(sun_radius_rad), float(a), float(c), float(r_in), float(r_out),
+            float(texels), 0.0, 0.0, 0.0)

@@ -1,9 +1,9 @@
 """GPU batches and textures, built once per mesh / image and reused across frames.
 
 Batches are keyed by the mesh's session_uid (never reused within a session; a freed mesh's memory
-address can be) and the mesh's vertex and corner counts.  Geometry edits mark a mesh dirty through
-a depsgraph handler (mark_dirty), so a draw never hashes vertices; batches of meshes that no longer
-exist are dropped whenever a new batch is made, so the cache holds at most the live meshes.
+address can be).  Geometry edits mark a mesh dirty through a depsgraph handler (mark_dirty), as they
+reach Blender's own evaluated meshes, so a draw reads nothing of the mesh but its id; batches of meshes
+that no longer exist are dropped whenever a new batch is made, so the cache holds at most the live meshes.
 """
 from __future__ import annotations
 
@@ -13,13 +13,15 @@ _batches = {}
 _textures = {}
 _flat = {}                 # flat colour as stored -> its texture in _textures (rounded to 6 digits)
 _terms = {}
-_bounds = {}               # mesh session_uid -> ((vertices, corners), bounding radius) of its last batch
+_bounds = {}               # mesh session_uid -> bounding radius of its batch
+_last = [None]             # the bound of the mesh body_batch() was last asked for
 _dirty = set()
 
 
 def invalidate():
     _batches.clear()
     _bounds.clear()
+    _last[0] = None
     _textures.clear()
     _flat.clear()
     _dirty.clear()
@@ -44,20 +46,18 @@ def _evict_dead():
 
 
 def body_batch(shader, me):
-    """The mesh's batch for `shader`, rebuilt only when the geometry changed."""
+    """The mesh's batch for `shader`, rebuilt only after a geometry edit (mark_dirty)."""
     uid = me.session_uid
     key = (id(shader), uid)
-    shape = (len(me.vertices), len(me.loops))
     if uid in _dirty:
         for stale in [k for k in _batches if k[1] == uid]:
             del _batches[stale]
         _bounds.pop(uid, None)
         _dirty.discard(uid)
-    cached = _batches.get(key)
-    if cached is None or cached[0] != shape:
+    batch = _batches.get(key)
+    if batch is None:
         from ..scene.mesh import mesh_arrays
-        if cached is None:
-            _evict_dead()
+        _evict_dead()
         co, nor, uv = mesh_arrays(me)
         # The compiler drops unused inputs.  Blender 4.2's attrs_info_get() still lists them, typed None, and
         # repeats a live one (the unlit shader: pos, uv None, pos): batch_for_shader, which builds its format
@@ -65,26 +65,16 @@ def body_batch(shader, me):
         # geocentric Sun's core as white triangles from stale memory).  So the format is made here.
         wanted = {name for name, kind in shader.attrs_info_get() if kind is not None}
         data = {k: v for k, v in {"pos": co, "nor": nor, "uv": uv}.items() if k in wanted}
-        cached = _batches[key] = (shape, triangles(data))
-        _bounds[uid] = (shape, float(np.sqrt(np.max(np.einsum("ij,ij->i", co, co)))) if len(co) else 0.0)
-    return cached[1]
+        batch = _batches[key] = triangles(data)
+        _bounds[uid] = float(np.sqrt(np.max(np.einsum("ij,ij->i", co, co)))) if len(co) else 0.0
+    _last[0] = _bounds.get(uid)
+    return batch
 
 
-def last_bound(me):
-    """The bounding radius body_batch() recorded for the mesh's batch: call it right after body_batch(me),
-    which has just checked the batch against the mesh (None if it has none)."""
-    hit = _bounds.get(me.session_uid)
-    return None if hit is None else hit[1]
-
-
-def bound_radius(me):
-    """The largest distance of a vertex of the mesh from its origin, as its current batch was built from
-    (None before the first batch, after a geometry edit, or when the vertex or corner count changed)."""
-    uid = me.session_uid
-    hit = _bounds.get(uid)
-    if hit is None or uid in _dirty or hit[0] != (len(me.vertices), len(me.loops)):
-        return None
-    return hit[1]
+def last_bound():
+    """The bounding radius (the largest distance of a vertex from the origin) of the mesh body_batch() was
+    last asked for, as its batch was built: call it right after body_batch()."""
+    return _last[0]
 
 
 def term_batch(shader, key, make):

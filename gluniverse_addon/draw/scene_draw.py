@@ -36,6 +36,7 @@ def material_dict(ob):
 _VEC3 = struct.Struct("=3f")
 _VEC4 = struct.Struct("=4f")
 _MATERIAL = struct.Struct("=16f")
+_ZERO4 = bytes(16)
 
 
 class _Ubos:
@@ -130,7 +131,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     layers = []
     if sky_layer and g.textures and "Stars" in objs:
         layers.append(sky.prepare_sky(scene, view_rows, proj_rows, size, encode_srgb=encode_srgb, frame=frame,
-                                      sky_object=objs["Stars"]))
+                                      sky_object=objs["Stars"], sky_world=worlds["Stars"]))
     if scene_layer:
         mvs = {name: M.mul(view, world) for name, world in worlds.items() if name != "Stars"}
         # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
@@ -175,7 +176,7 @@ _planes = {}
 
 
 def outside(planes, bound, model_view):
-    """True when a mesh of vertex radius `bound` (batches.bound_radius / last_bound) lies wholly outside the view:
+    """True when a mesh of vertex radius `bound` (batches.last_bound) lies wholly outside the view:
     its bounding sphere (times the model-view's largest axis scale, widened by 1 % and by 1e-5 of its
     distance, far more than float32 rounding on the GPU) is behind one of the planes.  False for an
     unknown bound.  A body drawn there would put no fragment in the frame, so skipping it changes nothing."""
@@ -262,20 +263,24 @@ def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_
     float32 projection, light buffer, target bytes); term: (block name, buffer) of the shader's term."""
     me = ob.data
     batch = batches.body_batch(shader, me)
-    if planes is not None and outside(planes, batches.last_bound(me), model_view):
+    if planes is not None and outside(planes, batches.last_bound(), model_view):
         return None
     g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
     tex = batches.albedo_texture(ob, g)
     ubos = _ubos
     # Slices: one RNA call per vector ([:] is a third faster than unpacking the property array).  The bytes
-    # made of them are made again only when a value changed.
-    values = (g.emissive[:], g.ambient[:], g.diffuse[:], g.specular[:], g.shininess, g.true_radii_km[:], g.radii[:])
+    # made of them are made again only when a value changed.  The true scale (km per object unit) is read
+    # only for a body in eclipse: the shader's only use of it is the shadow block's occulters, and without any
+    # glu_sunlight returns 1 before it looks (lit_frag.glsl), so the other bodies keep zeros there.
+    eclipsed = shadow_ubo is not _ubos.cache["no shadows"][0]
+    values = (g.emissive[:], g.ambient[:], g.diffuse[:], g.specular[:], g.shininess,
+              g.true_radii_km[:] if eclipsed else None, g.radii[:] if eclipsed else None)
     made = ubos.bodies.get(key)
     if made is None or made[0] != values:
         e, a, d, s, n, t, r = values
         made = ubos.bodies[key] = (values, ubos.get(("material", key), _MATERIAL.pack(*e, 0.0, *a, 0.0, *d, 0.0,
                                                                                          *s, n)),
-                                   _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0))
+                                   _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0) if eclipsed else _ZERO4)
     projection_bytes, light_ubo, target = common
     xf = M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target + made[2]
     held = ubos.transforms.get(key)                 # [buffer, the bytes it holds]: changes every frame

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..core import starfield
 from . import frame_state
+from .matrices import ops as M
 
 CORE_SIGMA_PX = 0.6          # FWHM 1.4 px: the minimum footprint, still sampled without aliasing
 HALO_SIGMA_PX = 4.0
@@ -65,10 +66,17 @@ def _epoch(scene, frame=None):
 _NOT_GIVEN = object()
 
 
-def _sky_rotation(scene, ob=_NOT_GIVEN):
+def _sky_rotation(scene, ob=_NOT_GIVEN, world=None):
     """The Stars object's world rotation (the textured sphere's frame), identity without one (the
     polar factor of its 3x3, remembered for the same matrix: the sky object does not move).
-    ob: the scene's Stars object (or None) when the caller has it."""
+    ob: the scene's Stars object (or None) when the caller has it; world: its world matrix (draw.matrices
+    backend, as draw_scene evaluated it), which is then not read again."""
+    if world is not None:
+        key = world.tobytes() if isinstance(world, np.ndarray) else bytes(world)
+        hit = _rotations.get(key)
+        if hit is None:
+            hit = _remember_rotation(key, np.array([M.column(world, i) for i in range(3)], dtype=np.float64).T)
+        return hit
     if ob is _NOT_GIVEN:
         from ..scene import body_objects
         ob = body_objects(scene).get("Stars")
@@ -77,10 +85,15 @@ def _sky_rotation(scene, ob=_NOT_GIVEN):
     rows = tuple(tuple(r[:3]) for r in ob.matrix_world[:3])
     hit = _rotations.get(rows)
     if hit is None:
-        if len(_rotations) > 8:
-            _rotations.clear()
-        u, _, vt = np.linalg.svd(np.array(rows, dtype=np.float64))
-        hit = _rotations[rows] = u @ vt
+        hit = _remember_rotation(rows, np.array(rows, dtype=np.float64))
+    return hit
+
+
+def _remember_rotation(key, m3):
+    if len(_rotations) > 8:
+        _rotations.clear()
+    u, _, vt = np.linalg.svd(m3)
+    hit = _rotations[key] = u @ vt
     return hit
 
 
@@ -360,9 +373,10 @@ def draw_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_obje
         submit()
 
 
-def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_object=_NOT_GIVEN):
+def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_object=_NOT_GIVEN, sky_world=None):
     """draw_sky's CPU work, done now: returns the call that draws the sky (its uniform buffer is up to date),
-    or None when there is nothing to draw.  draw_scene prepares every layer before drawing any."""
+    or None when there is nothing to draw.  draw_scene prepares every layer before drawing any, and passes the
+    Stars object's evaluated world matrix (sky_world, draw.matrices backend) it has at hand."""
     import gpu
     from .overlay_shaders import star_shader
     w, h = int(size[0]), int(size[1])
@@ -377,7 +391,7 @@ def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_o
             warnings.warn(f"GL-Universe: no star sky ({exc})")
         return None
     view = np.asarray(view, dtype=np.float64)
-    rotation = _view_rotation(view, _sky_rotation(scene, sky_object))
+    rotation = _view_rotation(view, _sky_rotation(scene, sky_object, sky_world))
     epoch_year = _epoch_year(scene, frame)
     stars = star_shader()
     starfield.check_limiting_mag(limit)

@@ -99,7 +99,8 @@ def glare_vertices(centre_view, sun_radius_rad, extent):
 
 
 def ring_block(scene, saturn_ob, saturn_mv, frame):
-    """GluRings for Saturn in view space (scene units), or rings.NO_RINGS when there is no Saturn.
+    """GluRings for Saturn in view space (scene units) as bytes (rings.pack's float32 values), or rings.NO_RINGS
+    when there is no Saturn.
     saturn_mv: Saturn's model-view (draw.matrices backend), as its body is drawn with."""
     if saturn_ob is None:
         return rings.NO_RINGS
@@ -111,8 +112,9 @@ def ring_block(scene, saturn_ob, saturn_mv, frame):
         a, c, r_in, r_out = rings.radii_km()
         x, y, z = M.column(saturn_mv, 2)
         n = math.sqrt(x * x + y * y + z * z)                  # M.axes' unit pole, on floats
-        return rings.pack(M.point(saturn_mv), (x / n, y / n, z / n), a * s, c * s, r_in * s, r_out * s,
-                          bodies.get("Sun").radius_equatorial_km / math.sqrt(sx * sx + sy * sy + sz * sz))
+        return _BLOCK16.pack(*rings.block_values(M.point(saturn_mv), (x / n, y / n, z / n), a * s, c * s, r_in * s,
+                                                 r_out * s, bodies.get("Sun").radius_equatorial_km
+                                                 / math.sqrt(sx * sx + sy * sy + sz * sz)))
     return _remember("rings", (_raw(saturn_mv), s, sx, sy, sz), make)
 
 
@@ -142,6 +144,7 @@ def view_bytes(model_view, projection_bytes, encode_srgb):
 
 
 _VEC4 = struct.Struct("=4f")
+_BLOCK16 = struct.Struct("=16f")
 
 
 def atmosphere_block(params, samples, scale, centre):
