@@ -41,8 +41,8 @@ def test_packers_give_the_same_block_for_every_kind_of_vector():
     assert want[0, :3].tolist() == [np.float32(c) for c in centre] and want.dtype == np.float32
 
 
-def test_ring_block_bytes_round_as_numpy_does():
-    """The draw packs rings.block_values with struct ('f': the C cast to float, round to nearest); NumPy's
+def test_ring_and_limb_block_bytes_round_as_numpy_does():
+    """The draw packs rings.block_values and limb.block_values with struct ('f': the C cast to float, round to nearest); NumPy's
     float32 cast of the same float64 values rounds the same way, on values that need rounding."""
     import struct
     rng = np.random.default_rng(7)
@@ -53,6 +53,8 @@ def test_ring_block_bytes_round_as_numpy_does():
         a = float(rng.uniform(0.1, 10.0))
         args = (centre, pole, a, a * 0.9, a * 1.2, a * 2.3, float(rng.uniform(0.0, 0.09)))
         assert struct.pack("=16f", *rings.block_values(*args)) == rings.pack(*args).tobytes()
+        glare = (float(rng.uniform(1e-4, 0.5)), float(rng.uniform(0.0, 1.0)), float(rng.uniform(1.5, 20.0)), centre)
+        assert struct.pack("=32f", *limb.block_values(*glare)) == limb.pack(*glare).tobytes()
 
 
 def test_project_bodies_takes_any_kind_of_position_in_float64():

@@ -43,11 +43,13 @@ def factor(mu):
     return ratio(mu) / disc_mean()[None, :]
 
 
-def _normalised_rows():
-    """a_k / disc mean, (6, 3): the block's first six rows, computed once (COEFFICIENTS is a constant)."""
+def _normalised_values():
+    """a_k / disc mean: the block's first six rows (k = 0..5; r, g, b, 0) as 24 floats, computed once
+    (COEFFICIENTS is a constant)."""
     rows = _rows.get("a")
     if rows is None:
-        rows = _rows["a"] = (COEFFICIENTS / disc_mean()[:, None]).T
+        a = (COEFFICIENTS / disc_mean()[:, None]).T
+        rows = _rows["a"] = tuple(v for row in a.tolist() for v in (*row, 0.0))
     return rows
 
 
@@ -58,6 +60,12 @@ def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0,
     """The GluLimb uniform block (shaders/limb.glsl), float32 (8, 4): a_k / disc mean per channel,
     then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0), then
     the Sun's centre in view space (for the glare draw)."""
+    return np.array(block_values(sun_radius_rad, glare_strength, glare_extent, centre), dtype=np.float32).reshape(8, 4)
+
+
+def block_values(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0, -1.0)):
+    """pack()'s 32 values, checked, as float64 Python floats in the block's order (the draw casts them to float32
+    with struct, the same rounding, without NumPy's per-call cost each frame)."""
     # Range checks with plain floats (NaN fails every comparison): the draw packs a block each frame.
     if not 0.0 < sun_radius_rad <= 0.5:
         raise ValueError(f"sun_radius_rad: must be in (0, 0.5], got {sun_radius_rad!r}")
@@ -70,11 +78,8 @@ def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0,
     xyz = floats.xyz(centre)
     if len(xyz) != 3 or not all(map(math.isfinite, xyz)) or not any(xyz):
         raise ValueError(f"centre: expected 3 finite numbers, not all 0, got {centre!r}")
-    block = np.zeros((8, 4), dtype=np.float32)
-    block[:6, :3] = _normalised_rows()
-    block[6, :3] = (sun_radius_rad, glare_strength, glare_extent)
-    block[7, :3] = xyz
-    return block
+    return _normalised_values() + (float(sun_radius_rad), float(glare_strength), float(glare_extent), 0.0,
+                                   xyz[0], xyz[1], xyz[2], 0.0)
 
 
 def glare(theta, sun_radius_rad, strength, extent):

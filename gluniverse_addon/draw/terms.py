@@ -119,7 +119,8 @@ def ring_block(scene, saturn_ob, saturn_mv, frame):
 
 
 def limb_block(sun_ob, sun_mv):
-    """GluLimb of the Sun as the camera sees it (glare off: the reference checks have none);
+    """GluLimb of the Sun as the camera sees it, as bytes (limb.pack's float32 values; glare off: the reference
+    checks have none);
     sun_mv: the Sun's model-view (draw.matrices backend)."""
     radius = sun_ob.gl_universe.radius
     centre = M.point(sun_mv)
@@ -128,7 +129,7 @@ def limb_block(sun_ob, sun_mv):
         x, y, z = centre
         dist = math.sqrt(x * x + y * y + z * z)
         angle = math.asin(min(radius / dist, 1.0)) if dist > 0 else 0.5
-        return limb.pack(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0))
+        return _BLOCK32.pack(*limb.block_values(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0)))
     # The centre depends on the Sun's translation only (its spin changes the matrix every frame).
     return _remember("limb", (centre, radius), make)
 
@@ -145,6 +146,7 @@ def view_bytes(model_view, projection_bytes, encode_srgb):
 
 _VEC4 = struct.Struct("=4f")
 _BLOCK16 = struct.Struct("=16f")
+_BLOCK32 = struct.Struct("=32f")
 
 
 def atmosphere_block(params, samples, scale, centre):
@@ -217,7 +219,7 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
                 shader = term_shaders.glare_draw_shader()
                 quad, glare_block = _remember("glare", (centre, radius, g.sun_glare), lambda: (
                     batches.triangles({"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
-                    limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
+                    _BLOCK32.pack(*limb.block_values(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre))))
                 steps.append(("ADDITIVE_PREMULT", "NONE", shader, quad,
                               [("tv", ubos.get("glare tv", view_bytes(None, projection_bytes, encode_srgb))),
                                ("u_limb", ubos.get("glare", glare_block)), ("lgt_block", light_ubo)], []))
