@@ -887,7 +887,7 @@ def _draw_cpu(rep, quick, draw_scene, build_scene, gpu):
     from gluniverse_addon.draw.frame_state import WINDOW_FRAMES as window
     speed_before = _machine_speed()
     calls = 20 if quick else 100
-    rounds = 1 if quick else 5                   # noise on a shared machine only adds time: the least median
+    rounds = 1 if quick else 8                   # noise on a shared machine only adds time: the least median
     scenes = [(textures, label, opts) for textures in (True, False)
               for label, opts in (("compressed", {}), ("true, focus Sun", {"scale": "true"}),
                                   ("true, focus Earth", {"scale": "true", "focus": "Earth"}))]
