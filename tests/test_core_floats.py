@@ -57,6 +57,31 @@ def test_ring_and_limb_block_bytes_round_as_numpy_does():
         assert struct.pack("=32f", *limb.block_values(*glare)) == limb.pack(*glare).tobytes()
 
 
+def test_ring_and_limb_blocks_are_laid_out_as_their_glsl_structs():
+    """GluRings (rings.glsl): centre | pole, Sun angular radius | a, c, r_in, r_out | texels.  GluLimb (limb.glsl):
+    a_k / disc mean per channel, k = 0..5 | Sun angular radius, glare strength, extent | centre.  The values are
+    written out here; the disc mean is the published one (Neckel & Labs 1994, the table's last column)."""
+    got = rings.pack((1.0, 2.0, -3.0), (0.0, 0.6, 0.8), 1.0, 0.9, 1.2, 2.3, 1e-3, texels=512)
+    np.testing.assert_array_equal(got, np.float32([[1, 2, -3, 0], [0, 0.6, 0.8, 1e-3], [1, 0.9, 1.2, 2.3],
+                                                   [512, 0, 0, 0]]))
+    got = limb.pack(4.65e-3, 0.25, 6.0, centre=(0.5, -1.0, -200.0))
+    np.testing.assert_array_equal(got[6:], np.float32([[4.65e-3, 0.25, 6.0, 0], [0.5, -1.0, -200.0, 0]]))
+    assert not got[:6, 3].any()
+    np.testing.assert_allclose(got[:6, :3] * np.array(limb.PUBLISHED_DISC_MEAN), limb.COEFFICIENTS.T, rtol=3e-4)
+
+
+def test_project_bodies_with_the_eye_just_above_a_surface():
+    """Within 1 % of the surface the near point reaches the eye (it used to divide by zero): the body is
+    projected, its depth the nearest there is."""
+    from gluniverse_addon.draw import overlays
+    view = np.eye(4)
+    proj = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, -1.0002, -0.020002], [0, 0, -1.0, 0]])
+    for gap in (0.001, 0.0099, 0.5):
+        got = overlays.project_bodies({"Moon": (0.0, 0.0, -(1.0 + gap))}, {"Moon": 1.0}, view, proj, (100, 100))
+        x, y, radius, dist, z = got["Moon"]
+        assert (x, y) == (50.0, 50.0) and dist == 1.0 + gap and -1.0 <= z <= 1.0 and radius > 40
+
+
 def test_project_bodies_takes_any_kind_of_position_in_float64():
     from gluniverse_addon.draw import overlays
     rng = np.random.default_rng(5)

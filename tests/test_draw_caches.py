@@ -1,7 +1,7 @@
 """The draw routine's caches never show a stale frame.  Between two draws of the same frame, each edit
 below reaches the next draw: the frame changes, and it equals the frame drawn after emptying every cache
-(uniform buffers, light and term blocks, overlay geometry, label widths, orbit paths, per-frame ephemeris and
-shadows)."""
+(uniform buffers, light and term blocks, overlay geometry and marker blocks, label widths, orbit paths, per-frame
+ephemeris and shadows)."""
 import numpy as np
 import pytest
 
@@ -15,6 +15,9 @@ def empty_caches():
     scene_draw._light.clear()
     terms._memo.clear()
     overlays._geometry.clear()
+    overlays._marker_ubos.clear()
+    overlays._heads.clear()
+    overlays._colours_of.clear()
     overlays._widths.clear()
     overlays._path_frames.clear()
     overlays._paths._grids.clear()

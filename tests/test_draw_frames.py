@@ -143,6 +143,10 @@ def test_batches_follow_mesh_edits_and_rebuilds(gpu_ready):
         bpy.context.view_layer.update()                                # what any edit triggers
         edited = batches.body_batch(lit_shader(), me)
         assert edited is not first                                      # an edit rebuilds it
+        batches.on_undo(scene)                                          # an undo step re-reads meshes in place
+        undone = batches.body_batch(lit_shader(), me)
+        assert undone is not edited and batches.body_batch(lit_shader(), me) is undone
+        edited = undone
         bpy.data.objects.remove(ob)
         bpy.data.meshes.remove(me)
         again = uv_sphere_mesh("probe", 32, 32, 2.0, 2.0)               # same name, maybe same address

@@ -150,14 +150,18 @@ def test_enable_disable_100_times_leaves_nothing_behind():
     import bpy
     from gluniverse_addon import registration
     from gluniverse_addon.draw import viewport
+    from gluniverse_addon.draw import batches
     for _ in range(100):
         registration.register()
         viewport.add()
+        assert batches.on_undo in bpy.app.handlers.undo_post and batches.on_undo in bpy.app.handlers.redo_post
         registration.unregister()
     assert not registration.is_registered()
     assert not viewport.is_enabled()
     assert not hasattr(bpy.types.Scene, "gl_universe_build")
-    assert not any(getattr(h, "__module__", "").startswith("gluniverse_addon") for h in bpy.app.handlers.load_post)
+    for handlers in (bpy.app.handlers.load_post, bpy.app.handlers.depsgraph_update_post, bpy.app.handlers.undo_post,
+                     bpy.app.handlers.redo_post):
+        assert not any(getattr(h, "__module__", "").startswith("gluniverse_addon") for h in handlers)
     kc = bpy.context.window_manager.keyconfigs.addon
     assert not [kmi for km in kc.keymaps for kmi in km.keymap_items if kmi.idname.startswith("glu.")]
     assert not any(getattr(c, "bl_idname", "") == "GL_UNIVERSE" and c.is_registered

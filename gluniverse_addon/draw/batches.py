@@ -169,6 +169,14 @@ def albedo_texture(ob, g=None):
     return tex
 
 
+def on_undo(*_args):
+    """undo_post / redo_post handler: an undo step re-reads the meshes it changed (keeping their session_uid), so
+    every mesh batch is made again at the next draw."""
+    _batches.clear()
+    _bounds.clear()
+    _last[0] = None
+
+
 def on_depsgraph_update(scene, depsgraph):
     """depsgraph_update_post handler: meshes whose geometry changed get new batches."""
     import bpy

@@ -54,7 +54,7 @@ def sky_background_shader():
 
 @cache
 def line_shader():
-    """Orbit lines and marker discs: NDC positions, RGBA, and shape = (offset px, half width px)."""
+    """Orbit lines: NDC positions, RGBA, and shape = (offset px, half width px)."""
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
     info.push_constant("VEC4", "target")

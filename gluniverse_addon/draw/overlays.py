@@ -1,9 +1,10 @@
 """Orbit lines, markers and labels over the bodies (viewport and GL_UNIVERSE frames).
 
-Geometry is formed on the CPU in float64 from camera-relative positions (view @ world) and
-handed to the GPU in NDC, so a line far from the origin does not jitter.  Lines and marker
-discs are triangles whose fragment coverage falls off over one pixel (antialiased without
-line_width_set); they test the bodies' depth buffer but do not write it.  Labels are drawn
+Lines are formed on the CPU in float64 from camera-relative positions (view @ world) and handed
+to the GPU in NDC, so a line far from the origin does not jitter; markers go over as the bodies'
+camera-relative centres (float64 sums, cast to float32) and the GPU projects them (marker_vert.glsl).
+Lines and marker discs are triangles whose fragment coverage falls off over one pixel (antialiased
+without line_width_set); they test the bodies' depth buffer but do not write it.  Labels are drawn
 with blf, placed just outside the body's disc (or marker), and skipped where a nearer body's
 disc covers the body's centre or the label's box.
 """
@@ -164,6 +165,8 @@ def project_bodies(positions, radii, view, projection, size):
         y = (1 - (p10 * ex + p11 * ey + p12 * ez + p13) / c3) / 2 * h
         n2 = p20 * ex * k + p21 * ey * k + p22 * ez * k + p23
         n3 = p30 * ex * k + p31 * ey * k + p32 * ez * k + p33
+        if n3 == 0.0:        # the eye within 1 % of the surface: the near point is the eye itself
+            n2, n3 = -1.0, 1.0
         if perspective:      # the sphere's angular radius on the image plane
             rad = math.tan(math.asin(min(1.0, r / d))) * p11 * h / 2
         else:
@@ -455,16 +458,6 @@ MARKER_SLOTS = 16          # bodies per marker draw (marker_types.glsl's arrays)
 _CORNERS = ((-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0))
 _HEAD = struct.Struct("=20f")
 _SLOTS = struct.Struct(f"={4 * MARKER_SLOTS}f")
-
-
-def marker_block(eyes, colours, projection, size):
-    """The GluMarkers block (bytes, float32) of up to MARKER_SLOTS bodies: eyes [(x, y, z, radius)] camera-relative
-    (float64 sums on the CPU), colours [(r, g, b)] in the same order, projection float64 rows, size (w, h) px.
-    The vertex stage (marker_vert.glsl) keeps the bodies in front of the eye whose disc is smaller than
-    MARKER_RADIUS_PX, where project_bodies would."""
-    if len(colours) != len(eyes):
-        raise ValueError("colours: one (r, g, b) per eye")
-    return _marker_head(np.asarray(projection, dtype=np.float64), size) + _marker_eyes(eyes) + _marker_colours(colours)
 
 
 def _marker_head(proj, size):

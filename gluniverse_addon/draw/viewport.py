@@ -159,6 +159,9 @@ def register():
         bpy.app.handlers.load_post.append(_on_load_post)
     if batches.on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.append(bpy.app.handlers.persistent(batches.on_depsgraph_update))
+    for handlers in (bpy.app.handlers.undo_post, bpy.app.handlers.redo_post):
+        if batches.on_undo not in handlers:
+            handlers.append(bpy.app.handlers.persistent(batches.on_undo))
 
 
 def unregister():
@@ -166,5 +169,8 @@ def unregister():
         bpy.app.handlers.load_post.remove(_on_load_post)
     if batches.on_depsgraph_update in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.remove(batches.on_depsgraph_update)
+    for handlers in (bpy.app.handlers.undo_post, bpy.app.handlers.redo_post):
+        if batches.on_undo in handlers:
+            handlers.remove(batches.on_undo)
     remove()
     free()
