@@ -52,23 +52,29 @@ def sky_background_shader():
     return gpu.shader.create_from_info(info)
 
 
-@cache
-def line_shader():
-    """Orbit lines: NDC positions, RGBA, and shape = (offset px, half width px)."""
+def _coverage_shader(info, inputs, iface_name, vertex_file):
+    """line_frag.glsl's antialiased coverage (v_color, v_shape; push constant target) after the vertex stage
+    `vertex_file` with inputs [(type, name)]."""
     import gpu
-    info = gpu.types.GPUShaderCreateInfo()
     info.push_constant("VEC4", "target")
-    info.vertex_in(0, "VEC3", "pos")
-    info.vertex_in(1, "VEC4", "color")
-    info.vertex_in(2, "VEC3", "shape")
-    iface = gpu.types.GPUStageInterfaceInfo("glu_line_iface")
+    for slot, (kind, name) in enumerate(inputs):
+        info.vertex_in(slot, kind, name)
+    iface = gpu.types.GPUStageInterfaceInfo(iface_name)
     iface.smooth("VEC4", "v_color")
     iface.smooth("VEC3", "v_shape")
     info.vertex_out(iface)
     info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("line_vert.glsl"))
+    info.vertex_source(source(vertex_file))
     info.fragment_source(source("line_frag.glsl"))
     return gpu.shader.create_from_info(info)
+
+
+@cache
+def line_shader():
+    """Orbit lines: NDC positions, RGBA, and shape = (offset px, half width px)."""
+    import gpu
+    return _coverage_shader(gpu.types.GPUShaderCreateInfo(), [("VEC3", "pos"), ("VEC4", "color"), ("VEC3", "shape")],
+                            "glu_line_iface", "line_vert.glsl")
 
 
 @cache
@@ -79,14 +85,4 @@ def marker_shader():
     info = gpu.types.GPUShaderCreateInfo()
     info.typedef_source(source("marker_types.glsl"))
     info.uniform_buf(0, "GluMarkers", "markers")
-    info.push_constant("VEC4", "target")
-    info.vertex_in(0, "VEC2", "corner")
-    info.vertex_in(1, "FLOAT", "slot")
-    iface = gpu.types.GPUStageInterfaceInfo("glu_marker_iface")
-    iface.smooth("VEC4", "v_color")
-    iface.smooth("VEC3", "v_shape")
-    info.vertex_out(iface)
-    info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("marker_vert.glsl"))
-    info.fragment_source(source("line_frag.glsl"))
-    return gpu.shader.create_from_info(info)
+    return _coverage_shader(info, [("VEC2", "corner"), ("FLOAT", "slot")], "glu_marker_iface", "marker_vert.glsl")
