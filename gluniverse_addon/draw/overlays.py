@@ -356,18 +356,13 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     if hit is not None:
         return hit
     projected = project_bodies(positions, radii, view, proj, size)
-    parts = []
-    if s["orbits"]:
-        lines = [(pts, LINE_ALPHA * (1.0 - LINE_FADE * age), body_colour(name))
-                 for name, (age, pts) in _orbit_paths(scene, positions).items()]
-        if lines:
-            parts.append(lines_geometry(lines, view, proj, size))
-    parts = [p for p in parts if len(p[0])]
     batch = None
-    if parts:
-        data = {k: _float32(parts[0][i] if len(parts) == 1 else np.concatenate([p[i] for p in parts]))
-                for i, k in enumerate(("pos", "color", "shape"))}
-        batch = batches.triangles(data)          # line_shader's attributes
+    lines = [(pts, LINE_ALPHA * (1.0 - LINE_FADE * age), body_colour(name))
+             for name, (age, pts) in _orbit_paths(scene, positions).items()] if s["orbits"] else []
+    if lines:
+        pos, color, shape = lines_geometry(lines, view, proj, size)
+        if len(pos):                             # line_shader's attributes
+            batch = batches.triangles({"pos": _float32(pos), "color": _float32(color), "shape": _float32(shape)})
     layout = label_layout(projected, text_size_fn(font_px(size)), size) if s["labels"] else None
     if len(_geometry) >= _GEOMETRY_ENTRIES:
         _geometry.clear()
