@@ -149,5 +149,10 @@ class _Numpy:
 ops = _Glm if glm is not None else _Numpy
 
 
+def raw_bytes(m):
+    """The bytes of a matrix of either backend (or any NumPy array): a cheap cache key."""
+    return m.tobytes() if isinstance(m, np.ndarray) else bytes(m)
+
+
 def target_block(encode_srgb):
     return _TARGETS[bool(encode_srgb)]

@@ -272,7 +272,7 @@ def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_
     # made of them are made again only when a value changed.  The true scale (km per object unit) is read
     # only for a body in eclipse: the shader's only use of it is the shadow block's occulters, and without any
     # glu_sunlight returns 1 before it looks (lit_frag.glsl), so the other bodies keep zeros there.
-    eclipsed = shadow_ubo is not _ubos.cache["no shadows"][0]
+    eclipsed = shadow_ubo is not ubos.cache["no shadows"][0]
     values = (g.emissive[:], g.ambient[:], g.diffuse[:], g.specular[:], g.shininess,
               g.true_radii_km[:] if eclipsed else None, g.radii[:] if eclipsed else None)
     made = ubos.bodies.get(key)

@@ -18,6 +18,7 @@ import numpy as np
 from ..core import starfield
 from . import frame_state
 from .matrices import ops as M
+from .matrices import raw_bytes
 
 CORE_SIGMA_PX = 0.6          # FWHM 1.4 px: the minimum footprint, still sampled without aliasing
 HALO_SIGMA_PX = 4.0
@@ -72,7 +73,7 @@ def _sky_rotation(scene, ob=_NOT_GIVEN, world=None):
     ob: the scene's Stars object (or None) when the caller has it; world: its world matrix (draw.matrices
     backend, as draw_scene evaluated it), which is then not read again."""
     if world is not None:
-        key = world.tobytes() if isinstance(world, np.ndarray) else bytes(world)
+        key = raw_bytes(world)
         hit = _rotations.get(key)
         if hit is None:
             hit = _remember_rotation(key, np.array([M.column(world, i) for i in range(3)], dtype=np.float64).T)

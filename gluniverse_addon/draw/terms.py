@@ -16,7 +16,7 @@ import numpy as np
 from ..core import atmosphere, bodies, floats, limb, rings
 from . import batches, frame_state, term_shaders
 from .matrices import ops as M
-from .matrices import target_block
+from .matrices import raw_bytes, target_block
 
 _gpu = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
@@ -57,11 +57,6 @@ _params = {}
 
 def atmosphere_lut(earth_ob):
     return _texture("atm_lut", lambda: atmosphere.transmittance_lut(_atmosphere_params(earth_ob)))
-
-
-def _raw(m):
-    """The bytes of a matrix of either draw.matrices backend (or any NumPy array): a cheap cache key."""
-    return m.tobytes() if isinstance(m, np.ndarray) else bytes(m)
 
 
 _memo = {}
@@ -115,7 +110,7 @@ def ring_block(scene, saturn_ob, saturn_mv, frame):
         return _BLOCK16.pack(*rings.block_values(M.point(saturn_mv), (x / n, y / n, z / n), a * s, c * s, r_in * s,
                                                  r_out * s, bodies.get("Sun").radius_equatorial_km
                                                  / math.sqrt(sx * sx + sy * sy + sz * sz)))
-    return _remember("rings", (_raw(saturn_mv), s, sx, sy, sz), make)
+    return _remember("rings", (raw_bytes(saturn_mv), s, sx, sy, sz), make)
 
 
 def limb_block(sun_ob, sun_mv):
