@@ -1,8 +1,13 @@
 """Registers every Blender class, property, handler and keymap of the add-on, in order.
 
-PropertyGroups first (the rest refers to them); unregister runs the list backwards.
+PropertyGroups first (the rest refers to them); unregister runs the list backwards.  A process that
+ends with the add-on registered unregisters it at interpreter exit (atexit, before Blender's own exit:
+docs/drawing.md, "Teardown").
 """
+import atexit
+
 _registered = False
+_exit_hook = False
 
 
 def _modules():
@@ -30,6 +35,10 @@ def register():
             module.unregister()
         raise
     _registered = True
+    global _exit_hook
+    if not _exit_hook:
+        atexit.register(unregister)
+        _exit_hook = True
 
 
 def unregister():

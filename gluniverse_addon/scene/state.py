@@ -7,13 +7,15 @@ string-keyed custom property; `version` lets later releases migrate saved files.
 
 Blender stores float properties in float32; the epoch Julian date and the days per frame need
 float64, so each is kept as an exact pair of float32 (hi + lo, about 48 bits) behind a property.
+The classes' methods and update callbacks come from state_methods, a module without bpy (see there).
 """
 import bpy
-import numpy as np
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty,
                        FloatVectorProperty, IntProperty, PointerProperty, StringProperty)
 
 from ..core import constants
+from .state_methods import BodyMethods, SceneMethods, join_double, split_double  # noqa: F401
+from .state_methods import redraw_areas as _redraw
 
 STATE_VERSION = 2
 SHADING_MODELS = [("blinn", "Blinn-Phong", "Half-vector highlight (2016 default)"),
@@ -30,31 +32,9 @@ PRESET_ITEMS = [("NONE", "None", "Not built by GL-Universe")] + [(p, p, "") for 
 SCALE_ITEMS = [(m, m, "") for m in constants.SCALES]
 
 
-def _redraw_areas(self, context):
-    screen = getattr(context, "screen", None)
-    for area in (screen.areas if screen else []):
-        if area.type == "VIEW_3D":
-            area.tag_redraw()
-
-
-# Blender 4.2's bpy module crashes at interpreter exit when a registered property holds a Python
-# update callback; headless there is no viewport to redraw, so the callback is left out.
-_redraw = None if (bpy.app.version < (4, 3, 0) and not bpy.app.binary_path) else _redraw_areas
-
-
 def _colour(name, default, description):
     return FloatVectorProperty(name=name, description=description, subtype="COLOR",
                                size=3, default=default, min=0.0, soft_max=1.0, max=100.0, update=_redraw)
-
-
-def split_double(x):
-    """(hi, lo) float32 pair whose sum is x to about 48 bits."""
-    hi = float(np.float32(x))
-    return hi, float(np.float32(float(x) - hi))
-
-
-def join_double(pair):
-    return float(pair[0]) + float(pair[1])
 
 
 class GLU_PG_owned(bpy.types.PropertyGroup):
@@ -62,7 +42,7 @@ class GLU_PG_owned(bpy.types.PropertyGroup):
     id: PointerProperty(type=bpy.types.ID)
 
 
-class GLU_PG_body(bpy.types.PropertyGroup):
+class GLU_PG_body(BodyMethods, bpy.types.PropertyGroup):
     version: IntProperty(name="Version", default=STATE_VERSION)
     body: StringProperty(name="Body", description="The body this object shows")
     role: EnumProperty(name="Role", items=ROLES, default="NONE")
@@ -87,27 +67,8 @@ class GLU_PG_body(bpy.types.PropertyGroup):
     default_shininess: FloatProperty(default=50.0)
     saved_display: StringProperty(name="Saved Display", description="display_type before viewport drawing")
 
-    @property
-    def radius(self):
-        """Equatorial radius in scene units."""
-        return float(self.radii[0])
 
-    def set_material(self, material, *, as_default=True):
-        for key in constants.MATERIAL_COLOURS:
-            setattr(self, key, material[key])
-            if as_default:
-                setattr(self, "default_" + key, material[key])
-        self.shininess = material["shininess"]
-        if as_default:
-            self.default_shininess = material["shininess"]
-
-    def reset_material(self):
-        for key in constants.MATERIAL_COLOURS:
-            setattr(self, key, getattr(self, "default_" + key))
-        self.shininess = self.default_shininess
-
-
-class GLU_PG_scene(bpy.types.PropertyGroup):
+class GLU_PG_scene(SceneMethods, bpy.types.PropertyGroup):
     version: IntProperty(name="Version", default=STATE_VERSION)
     # What the scene was built from (written once per build, read by every room).
     preset: EnumProperty(name="Preset", items=PRESET_ITEMS, default="NONE")
@@ -155,29 +116,6 @@ class GLU_PG_scene(bpy.types.PropertyGroup):
     star_brightness: FloatProperty(name="Star Brightness", default=1.0, min=1e-3, max=1e3, update=_redraw)
     limiting_magnitude: FloatProperty(name="Limiting Magnitude", description="Faintest stars drawn (V); the "
                                       "catalogue holds stars to V 9", default=8.0, min=-2.0, max=9.0, update=_redraw)
-
-    @property
-    def built(self):
-        return self.preset != "NONE"
-
-    @property
-    def epoch_jd(self):
-        return join_double(self.epoch_jd_parts)
-
-    @epoch_jd.setter
-    def epoch_jd(self, value):
-        self.epoch_jd_parts = split_double(value)
-
-    @property
-    def days_per_frame(self):
-        return join_double(self.days_per_frame_parts)
-
-    @days_per_frame.setter
-    def days_per_frame(self, value):
-        self.days_per_frame_parts = split_double(value)
-
-    def owned_ids(self):
-        return [item.id for item in self.owned if item.id is not None]
 
 
 CLASSES = (GLU_PG_owned, GLU_PG_body, GLU_PG_scene)

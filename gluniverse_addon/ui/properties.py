@@ -4,6 +4,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, St
 
 from ..scene.options import DEFAULT_DATE
 from ..core.bodies import BODY_NAMES
+from ..scene.state_methods import BuildMethods
 
 PRESET_ITEMS = [("heliocentric", "Heliocentric (2016)", "The 2016 scene: Sun at the centre"),
                 ("geocentric", "Geocentric (2016)", "The 2016 scene: Earth at the centre"),
@@ -14,7 +15,7 @@ SCALE_ITEMS = [("classic", "Classic", "The 2016 numbers (classic presets)"),
 BODY_ITEMS = [(n, n, f"Put {n} at the origin") for n in BODY_NAMES]
 
 
-class GLU_PG_build(bpy.types.PropertyGroup):
+class GLU_PG_build(BuildMethods, bpy.types.PropertyGroup):
     preset: EnumProperty(name="Preset", items=PRESET_ITEMS, default="heliocentric")
     date: StringProperty(name="Date (UTC)", description="ISO 8601, e.g. 2024-04-08T18:17:00Z", default=DEFAULT_DATE)
     days_per_frame: FloatProperty(name="Days per Frame", description="Simulated days per frame (solar_system)",
@@ -31,21 +32,6 @@ class GLU_PG_build(bpy.types.PropertyGroup):
     textures: BoolProperty(name="Textures", description="Off: flat white bodies", default=True)
     orbit_curves: BoolProperty(name="Orbit Curves", default=False,
                                description="Orbits as curve objects, for EEVEE and Cycles (solar_system)")
-
-    def options(self):
-        """The build_scene keyword arguments these settings stand for."""
-        opts = {"frame_start": self.frame_start, "frame_end": self.frame_end, "textures": self.textures,
-                "tolerance_px": self.tolerance_px}
-        if self.segments:
-            opts["segments"] = self.segments
-        if self.rings:
-            opts["rings"] = self.rings
-        if self.preset == "solar_system":
-            opts.update(date=self.date, days_per_frame=self.days_per_frame, scale=self.scale,
-                        orbit_curves=self.orbit_curves)
-            if self.scale == "true":
-                opts["focus"] = self.focus
-        return opts
 
 
 def register():
