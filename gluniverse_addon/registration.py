@@ -47,8 +47,8 @@ def unregister():
         return
     import bpy
     from .scene import state as props
-    from .draw import batches
-    batches.invalidate()
+    from .draw.cache import CACHE
+    CACHE.clear()
     for module in reversed(_modules()):
         if module is props and not hasattr(bpy.types.Object, "gl_universe"):
             continue

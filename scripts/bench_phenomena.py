@@ -45,6 +45,7 @@ def _aim(scene, body, radii, sun_side=0.6):
 def bench_shadows(rep, quick, plot):
     from gluniverse_addon.core import shadows
     from gluniverse_addon.draw import shadow_state
+    from gluniverse_addon.draw.cache import CACHE
     from gluniverse_addon.scene import build_scene, frame_to_jd
     repeat = 3 if quick else 7
     scene = build_scene("solar_system", date="2024-04-08T18:17:20Z", frame_end=240, days_per_frame=1 / 1440)
@@ -60,7 +61,7 @@ def bench_shadows(rep, quick, plot):
     jd = frame_to_jd(scene, 1)
     cold, warm = [], []
     for _ in range(repeat):
-        shadow_state.clear()
+        CACHE.clear()
         t0 = time.perf_counter()
         shadow_state.blocks(scene, 1.0, lambda body: np.eye(3))      # a window's first frame
         t1 = time.perf_counter()

@@ -1,7 +1,7 @@
 """The draw routine's caches never show a stale frame.  Between two draws of the same frame, each edit
 below reaches the next draw: the frame changes, and it equals the frame drawn after emptying every cache
-(uniform buffers, light and term blocks, overlay geometry and marker blocks, label widths, orbit paths, per-frame
-ephemeris and shadows)."""
+(draw.cache.CACHE.clear(): batches, uniform buffers, textures, shaders, light and term blocks, overlay geometry
+and marker blocks, label widths, orbit paths, the sky's views, per-frame ephemeris and shadows)."""
 import numpy as np
 import pytest
 
@@ -10,18 +10,8 @@ W, H = 160, 90
 
 
 def empty_caches():
-    from gluniverse_addon.draw import overlays, scene_draw, shadow_state, terms
-    scene_draw._ubos = None
-    scene_draw._light.clear()
-    terms._memo.clear()
-    overlays._geometry.clear()
-    overlays._marker_ubos.clear()
-    overlays._heads.clear()
-    overlays._colours_of.clear()
-    overlays._widths.clear()
-    overlays._path_frames.clear()
-    overlays._paths._grids.clear()
-    shadow_state.clear()                      # and frame_state's snapshots
+    from gluniverse_addon.draw.cache import CACHE
+    CACHE.clear()
 
 
 def draw(scene, *, for_render=True):
@@ -232,3 +222,60 @@ def test_a_true_scale_frame_skips_what_it_cannot_see(gpu_ready, monkeypatch):
     culled = draw(scene)
     assert sum(answers) >= 5                       # most planets are far outside a view of the Sun
     assert np.array_equal(culled, without_culling(monkeypatch, scene))
+
+
+# What draw/ may keep at module level besides constants: the one draw cache, and the shader files' text
+# (read once per process, no GPU object).
+MODULE_STATE = {"cache.CACHE", "shader_source.source"}
+
+
+def module_state():
+    """{module.name} of the module-level mutable containers in gluniverse_addon/draw: dicts, lists, sets, byte
+    arrays, writable arrays, functools caches and instances of the package's classes (a cache object), each
+    counted once, in the module that defines it (its class's or function's module, else the first by name)."""
+    import functools
+    import importlib
+    import pkgutil
+    import types
+    import gluniverse_addon.draw as draw
+    places = {}                               # id -> (value, [(module name, attribute)])
+    for info in pkgutil.iter_modules(draw.__path__):
+        module = importlib.import_module(f"gluniverse_addon.draw.{info.name}")
+        for name, value in vars(module).items():
+            if name.startswith("__"):
+                continue
+            own_instance = not isinstance(value, (types.ModuleType, type, types.FunctionType, types.BuiltinFunctionType)) \
+                and hasattr(value, "__dict__") and type(value).__module__.startswith("gluniverse_addon")
+            if isinstance(value, (dict, list, set, bytearray, functools._lru_cache_wrapper)) or own_instance or \
+                    (isinstance(value, np.ndarray) and value.flags.writeable):
+                places.setdefault(id(value), (value, []))[1].append((module.__name__, name))
+    found = set()
+    for value, where in places.values():
+        home = getattr(value, "__module__", None) if isinstance(value, functools._lru_cache_wrapper) \
+            else type(value).__module__
+        mine = [w for w in where if w[0] == home] or sorted(where)
+        found.add(f"{mine[0][0].rsplit('.', 1)[1]}.{mine[0][1]}")
+    return found
+
+
+def test_the_draw_modules_keep_no_state_but_the_draw_cache():
+    """Every GPU object and memo of draw/ is in CACHE, which clear() empties in one call: a new module-level
+    table would escape it (and unregister, file loads, undo and Blender's exit would not drop it)."""
+    found = module_state()
+    assert found == MODULE_STATE, sorted(found ^ MODULE_STATE)
+    assert len(found) <= 4
+
+
+def test_clear_empties_every_table(system):
+    """After drawing a solar_system frame with the sky, the terms and every overlay, most tables of CACHE hold
+    something, and clear() leaves every one empty."""
+    from gluniverse_addon.draw.cache import CACHE
+    g = system.gl_universe
+    g.show_orbits = g.show_labels = True
+    draw(system)
+    tables = {k: v for k, v in vars(CACHE).items() if isinstance(v, (dict, list, set))}
+    assert sum(bool(v) for v in tables.values()) >= 20, sorted(k for k, v in tables.items() if not v)
+    assert CACHE.ubos is not None and CACHE.orbit_paths._grids
+    CACHE.clear()
+    assert not [k for k, v in vars(CACHE).items() if isinstance(v, (dict, list, set)) and v]
+    assert CACHE.ubos is None and CACHE.last_bound is None and not CACHE.orbit_paths._grids

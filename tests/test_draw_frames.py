@@ -126,6 +126,7 @@ def test_batches_follow_mesh_edits_and_rebuilds(gpu_ready):
     rebuilt mesh gets its own batch, and batches of deleted meshes are dropped."""
     import bpy
     from gluniverse_addon.draw import batches
+    from gluniverse_addon.draw.cache import CACHE
     from gluniverse_addon.draw.shaders import lit_shader
     from gluniverse_addon.scene.mesh import uv_sphere_mesh
     scene = bpy.context.scene
@@ -152,7 +153,7 @@ def test_batches_follow_mesh_edits_and_rebuilds(gpu_ready):
         again = uv_sphere_mesh("probe", 32, 32, 2.0, 2.0)               # same name, maybe same address
         assert batches.body_batch(lit_shader(), again) not in (first, edited)
         live = {m.session_uid for m in bpy.data.meshes}
-        assert all(uid in live for _, uid in batches._batches)          # the deleted mesh's batch is gone
+        assert all(uid in live for _, uid in CACHE.batches)          # the deleted mesh's batch is gone
     finally:
         bpy.app.handlers.depsgraph_update_post.remove(batches.on_depsgraph_update)
 

@@ -47,7 +47,8 @@ def scalar_candidates(jd):
 @pytest.mark.parametrize("focus", ["Sun", "Earth", "Moon", "Jupiter"])
 def test_exact_positions_are_the_cores_world_positions(focus):
     from gluniverse_addon.draw import frame_state
-    frame_state.clear()
+    from gluniverse_addon.draw.cache import CACHE
+    CACHE.clear()
     scene = fake_scene(ECLIPSE_2024, days_per_frame=0.37, focus=focus)
     for frame in (1, 2, 31, 32, 33, 70.25, -3):
         got = frame_state.exact_positions(scene, frame)
@@ -64,10 +65,11 @@ def test_exact_positions_are_the_cores_world_positions(focus):
 
 def test_a_frames_snapshot_does_not_depend_on_the_frames_drawn_before():
     from gluniverse_addon.draw import frame_state
+    from gluniverse_addon.draw.cache import CACHE
     scene = fake_scene(ECLIPSE_2024, days_per_frame=0.5)
-    frame_state.clear()
+    CACHE.clear()
     alone = frame_state.heliocentric(scene, 40.5)
-    frame_state.clear()
+    CACHE.clear()
     for frame in (1, 2, 3, 39.5, 41.5, 100):
         frame_state.heliocentric(scene, frame)
     after = frame_state.heliocentric(scene, 40.5)
@@ -80,7 +82,8 @@ def test_a_frames_snapshot_does_not_depend_on_the_frames_drawn_before():
 
 def test_a_new_build_gets_new_positions_at_the_same_frame():
     from gluniverse_addon.draw import frame_state
-    frame_state.clear()
+    from gluniverse_addon.draw.cache import CACHE
+    CACHE.clear()
     first = frame_state.exact_positions(fake_scene(ECLIPSE_2024, build_id="a"), 5)["Mars"]
     later = frame_state.exact_positions(fake_scene(ECLIPSE_2024 + 100.0, build_id="b"), 5)["Mars"]
     assert np.array_equal(later, positions.world_positions(ECLIPSE_2024 + 104.0, "true")["Mars"])
@@ -89,7 +92,8 @@ def test_a_new_build_gets_new_positions_at_the_same_frame():
 
 def test_the_window_stops_at_the_ends_of_the_models_range():
     from gluniverse_addon.draw import frame_state
-    frame_state.clear()
+    from gluniverse_addon.draw.cache import CACHE
+    CACHE.clear()
     hi = ephemeris.TABLE2_RANGE[1]
     scene = fake_scene(hi - 10.0, days_per_frame=1.0)      # frames 12 .. 31 of the window are past the end
     snap = frame_state.heliocentric(scene, 5)
@@ -126,7 +130,8 @@ def test_the_pre_pass_over_a_window_is_the_pre_pass_of_each_date():
 def test_shadow_blocks_of_a_frame_come_from_its_windows_pre_pass():
     from gluniverse_addon.core import shadows
     from gluniverse_addon.draw import shadow_state
-    shadow_state.clear()
+    from gluniverse_addon.draw.cache import CACHE
+    CACHE.clear()
     minute = 1.0 / 1440.0
     scene = fake_scene(ECLIPSE_2024 - 20 * minute, days_per_frame=minute, scale="compressed")
     for frame in (21, 5, 40):                           # frame 21 is the greatest eclipse

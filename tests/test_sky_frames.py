@@ -196,12 +196,12 @@ def test_display_frames_are_the_srgb_encoding_of_the_linear_ones(j2000_scene):
 
 def test_missing_star_file_warns_once_and_draws_nothing(j2000_scene, monkeypatch):
     from gluniverse_addon.core import starfield
-    from gluniverse_addon.draw import sky
+    from gluniverse_addon.draw.cache import CACHE
 
     def missing(path=None):
         raise FileNotFoundError("textures/stars.npz is missing")
     monkeypatch.setattr(starfield, "load", missing)
-    monkeypatch.setattr(sky, "_state", {})
+    monkeypatch.setattr(CACHE, "sky", {})
     view, proj = look((1.0, 0.0, 0.0)), perspective(40.0, W, H)
     with pytest.warns(UserWarning, match="no star sky"):
         img = sky_frame(j2000_scene, view, proj, W, H)
@@ -235,13 +235,13 @@ def test_remembered_views_and_star_batches_never_show_a_stale_sky(j2000_scene):
     magnitude: each change between two draws (the view turning, the limit, the brightness, the frame size,
     the sRGB target) reaches the next frame, which equals the frame drawn with nothing remembered; going
     back to an earlier view gives that view's frame again, bit for bit."""
-    from gluniverse_addon.draw import sky
+    from gluniverse_addon.draw.cache import CACHE
     g = j2000_scene.gl_universe
 
     def cold(view, proj, w=W, h=H, **kw):
-        sky._views.clear()
-        for key in [k for k in sky._state if k[0] in ("star batch", "ubo")]:
-            del sky._state[key]
+        CACHE.sky_views.clear()
+        for key in [k for k in CACHE.sky if k[0] in ("star batch", "ubo")]:
+            del CACHE.sky[key]
         return sky_frame(j2000_scene, view, proj, w, h, **kw)
 
     sirius = ecliptic_vector(*BRIGHT["Sirius"][:2])

@@ -9,52 +9,37 @@ from __future__ import annotations
 
 import numpy as np
 
-_batches = {}
-_textures = {}
-_flat = {}                 # flat colour as stored -> its texture in _textures (rounded to 6 digits)
-_terms = {}
-_bounds = {}               # mesh session_uid -> bounding radius of its batch
-_last = [None]             # the bound of the mesh body_batch() was last asked for
-_dirty = set()
-
-
-def invalidate():
-    _batches.clear()
-    _bounds.clear()
-    _last[0] = None
-    _textures.clear()
-    _flat.clear()
-    _dirty.clear()
+from .cache import CACHE
 
 
 def mark_dirty(mesh_uid):
     """The geometry of the mesh with this session_uid changed: rebuild its batches at the next draw."""
-    _dirty.add(mesh_uid)
+    CACHE.dirty.add(mesh_uid)
 
 
 def cache_size():
-    return len(_batches)
+    return len(CACHE.batches)
 
 
 def _evict_dead():
     import bpy
     live = {me.session_uid for me in bpy.data.meshes}
-    for key in [k for k in _batches if k[1] not in live]:
-        del _batches[key]
-    for uid in [u for u in _bounds if u not in live]:
-        del _bounds[uid]
+    for key in [k for k in CACHE.batches if k[1] not in live]:
+        del CACHE.batches[key]
+    for uid in [u for u in CACHE.bounds if u not in live]:
+        del CACHE.bounds[uid]
 
 
 def body_batch(shader, me):
     """The mesh's batch for `shader`, rebuilt only after a geometry edit (mark_dirty)."""
     uid = me.session_uid
     key = (id(shader), uid)
-    if uid in _dirty:
-        for stale in [k for k in _batches if k[1] == uid]:
-            del _batches[stale]
-        _bounds.pop(uid, None)
-        _dirty.discard(uid)
-    batch = _batches.get(key)
+    if uid in CACHE.dirty:
+        for stale in [k for k in CACHE.batches if k[1] == uid]:
+            del CACHE.batches[stale]
+        CACHE.bounds.pop(uid, None)
+        CACHE.dirty.discard(uid)
+    batch = CACHE.batches.get(key)
     if batch is None:
         from ..scene.mesh import mesh_arrays
         _evict_dead()
@@ -65,30 +50,28 @@ def body_batch(shader, me):
         # geocentric Sun's core as white triangles from stale memory).  So the format is made here.
         wanted = {name for name, kind in shader.attrs_info_get() if kind is not None}
         data = {k: v for k, v in {"pos": co, "nor": nor, "uv": uv}.items() if k in wanted}
-        batch = _batches[key] = triangles(data)
-        _bounds[uid] = float(np.sqrt(np.max(np.einsum("ij,ij->i", co, co)))) if len(co) else 0.0
-    _last[0] = _bounds.get(uid)
+        batch = CACHE.batches[key] = triangles(data)
+        CACHE.bounds[uid] = float(np.sqrt(np.max(np.einsum("ij,ij->i", co, co)))) if len(co) else 0.0
+    CACHE.last_bound = CACHE.bounds.get(uid)
     return batch
 
 
 def last_bound():
     """The bounding radius (the largest distance of a vertex from the origin) of the mesh body_batch() was
     last asked for, as its batch was built: call it right after body_batch()."""
-    return _last[0]
+    return CACHE.last_bound
 
 
 def term_batch(shader, key, make):
     """A batch of generated geometry (the rings' annulus, the atmosphere shell) for `shader`, made once
     per key from make() -> {attribute: array}."""
     full = (id(shader), key)
-    batch = _terms.get(full)
+    batch = CACHE.term_batches.get(full)
     if batch is None:
         from gpu_extras.batch import batch_for_shader
-        batch = _terms[full] = batch_for_shader(shader, "TRIS", make())
+        batch = CACHE.term_batches[full] = batch_for_shader(shader, "TRIS", make())
     return batch
 
-
-_formats = {}
 
 
 def vertex_buffer(content):
@@ -96,9 +79,9 @@ def vertex_buffer(content):
     (batch_for_shader's work less its shader introspection)."""
     import gpu
     layout = tuple((name, int(data.shape[1])) for name, data in content.items())
-    fmt = _formats.get(layout)
+    fmt = CACHE.formats.get(layout)
     if fmt is None:
-        fmt = _formats[layout] = gpu.types.GPUVertFormat()
+        fmt = CACHE.formats[layout] = gpu.types.GPUVertFormat()
         for name, width in layout:
             fmt.attr_add(id=name, comp_type="F32", len=width, fetch_mode="FLOAT")
     vbo = gpu.types.GPUVertBuf(fmt, len(next(iter(content.values()))))
@@ -156,25 +139,23 @@ def albedo_texture(ob, g=None):
         import gpu
         return gpu.texture.from_image(image)
     raw = tuple(g.flat_color[:])
-    tex = _flat.get(raw)
+    tex = CACHE.flat.get(raw)
     if tex is None:
         import gpu
         colour = tuple(round(float(c), 6) for c in raw)
-        tex = _textures.get(colour)
+        tex = CACHE.textures.get(colour)
         if tex is None:
             data = np.array([*colour, 1.0], dtype=np.float32)
             buf = gpu.types.Buffer("FLOAT", 4, data)
-            tex = _textures[colour] = gpu.types.GPUTexture((1, 1), format="RGBA32F", data=buf)
-        _flat[raw] = tex
+            tex = CACHE.textures[colour] = gpu.types.GPUTexture((1, 1), format="RGBA32F", data=buf)
+        CACHE.flat[raw] = tex
     return tex
 
 
 def on_undo(*_args):
     """undo_post / redo_post handler: an undo step re-reads the meshes it changed (keeping their session_uid), so
-    every mesh batch is made again at the next draw."""
-    _batches.clear()
-    _bounds.clear()
-    _last[0] = None
+    every mesh batch is made again at the next draw (with everything else the draw cache holds)."""
+    CACHE.clear()
 
 
 def on_depsgraph_update(scene, depsgraph):

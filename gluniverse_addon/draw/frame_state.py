@@ -18,12 +18,11 @@ import numpy as np
 from ..core import bodies, ephemeris, positions
 from ..scene.build import frame_to_jd
 from ..scene.ownership import is_owned
+from .cache import CACHE
 from .matrices import ops as M
 
 WINDOW_FRAMES = 64
 _CACHE_FRAMES = 4 * WINDOW_FRAMES
-_snapshots = {}
-_cache = {}
 
 
 class Snapshot(NamedTuple):
@@ -38,19 +37,13 @@ class Snapshot(NamedTuple):
     index: int
 
 
-def clear():
-    """Forget the cached snapshots and exact positions (the next frame is computed cold)."""
-    _snapshots.clear()
-    _cache.clear()
-
-
 def heliocentric(scene, frame):
     """The Snapshot of a solar_system scene at `frame` (ephemeris.position(..., model="auto") at
     frame_to_jd(scene, frame)), computed with the other frames of its window."""
     g = scene.gl_universe
     frame = float(frame)
     key = (g.build_id, frame)
-    hit = _snapshots.get(key)
+    hit = CACHE.snapshots.get(key)
     if hit is not None:
         return hit
     base = math.floor(frame)
@@ -66,13 +59,13 @@ def heliocentric(scene, frame):
     names = [n for n in bodies.BODY_NAMES if n != "Sun"]
     helio = {n: ephemeris.position(n, jds) for n in names}
     moon_geo = ephemeris.position("Moon", jds, center="earth")
-    if len(_snapshots) + len(frames) > _CACHE_FRAMES:
-        _snapshots.clear()
+    if len(CACHE.snapshots) + len(frames) > _CACHE_FRAMES:
+        CACHE.snapshots.clear()
     window = {"jds": jds, "helio": helio}
     for i, f in enumerate(frames):
-        _snapshots[(g.build_id, f)] = Snapshot(float(jds[i]), {n: helio[n][i] for n in names}, moon_geo[i],
+        CACHE.snapshots[(g.build_id, f)] = Snapshot(float(jds[i]), {n: helio[n][i] for n in names}, moon_geo[i],
                                                window, i)
-    return _snapshots[key]
+    return CACHE.snapshots[key]
 
 
 def exact_positions(scene, frame):
@@ -81,12 +74,12 @@ def exact_positions(scene, frame):
     if g.preset != "solar_system" or g.scale != "true":
         return None
     key = (g.build_id, float(frame))
-    hit = _cache.get(key)
+    hit = CACHE.exact_positions.get(key)
     if hit is None:
-        if len(_cache) >= _CACHE_FRAMES:
-            _cache.clear()
+        if len(CACHE.exact_positions) >= _CACHE_FRAMES:
+            CACHE.exact_positions.clear()
         snap = heliocentric(scene, frame)
-        hit = _cache[key] = positions.world_positions_from(snap.helio, snap.moon_geo, g.scale, g.focus)
+        hit = CACHE.exact_positions[key] = positions.world_positions_from(snap.helio, snap.moon_geo, g.scale, g.focus)
     return hit
 
 

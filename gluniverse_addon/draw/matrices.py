@@ -16,7 +16,7 @@ except ImportError:            # plain Blender: no pyglm in its Python
     glm = None
 
 BACKEND = "pyglm" if glm is not None else "numpy"
-_TARGETS = {True: np.array([1, 0, 0, 0], np.float32).tobytes(), False: np.zeros(4, np.float32).tobytes()}
+_TARGETS = (np.zeros(4, np.float32).tobytes(), np.array([1, 0, 0, 0], np.float32).tobytes())   # [encode_srgb]
 
 
 class _Glm:

@@ -1,12 +1,11 @@
-"""Shaders of the sky and the overlays (create_from_info, once per process).
+"""Shaders of the sky and the overlays (create_from_info, once per draw cache: draw.cache).
 
 Vulkan/Metal-safe: no geometry stage, no #version, no uniforms in the GLSL; sizes are quads
 built from triangles, never line_width_set / point_size_set.
 """
 from __future__ import annotations
 
-from functools import cache
-
+from .cache import gpu_cached
 from .shader_source import source
 
 
@@ -19,7 +18,7 @@ def _sky_info():
     return info
 
 
-@cache
+@gpu_cached
 def star_shader():
     """Catalogue stars: one quad per star (dir, corner, flux = linear RGB x 10^(-0.4 V))."""
     import gpu
@@ -36,7 +35,7 @@ def star_shader():
     return gpu.shader.create_from_info(info)
 
 
-@cache
+@gpu_cached
 def sky_background_shader():
     """The diffuse unresolved sky: a UV sphere of directions sampling an ecliptic map."""
     import gpu
@@ -69,7 +68,7 @@ def _coverage_shader(info, inputs, iface_name, vertex_file):
     return gpu.shader.create_from_info(info)
 
 
-@cache
+@gpu_cached
 def line_shader():
     """Orbit lines: NDC positions, RGBA, and shape = (offset px, half width px)."""
     import gpu
@@ -77,7 +76,7 @@ def line_shader():
                             "glu_line_iface", "line_vert.glsl")
 
 
-@cache
+@gpu_cached
 def marker_shader():
     """Marker discs projected on the GPU: a slot index and a corner per vertex, the bodies in the GluMarkers
     block; line_shader's fragment stage (coverage over one pixel)."""

@@ -17,8 +17,8 @@ import numpy as np
 
 from ..core import bodies as core_bodies
 from ..core import floats
-from ..core import orbits
 from . import batches
+from .cache import CACHE
 from .overlay_shaders import line_shader, marker_shader
 
 LINE_HALF_WIDTH_PX = 0.75
@@ -38,18 +38,15 @@ def settings(scene):
 
 def body_colour(name):
     """The body's flat colour from bodies.toml, lifted towards white so it reads on black (read-only)."""
-    out = _colours.get(name)
+    out = CACHE.body_colours.get(name)
     if out is None:
         try:
             c = np.asarray(core_bodies.get(name).flat_color, dtype=np.float64)
         except (KeyError, ValueError):
             c = np.ones(3)
-        out = _colours[name] = 0.35 + 0.65 * c / max(c.max(), 1e-6)
+        out = CACHE.body_colours[name] = 0.35 + 0.65 * c / max(c.max(), 1e-6)
         out.setflags(write=False)
     return out
-
-
-_colours = {}
 
 
 # ----------------------------------------------------------------------------- geometry (NumPy)
@@ -287,21 +284,21 @@ def _orbit_paths(scene, positions):
         # gets one sidereal month (over a long animation its precessing loops become a rope).
         span_days = span if name == "Sun" else None
         head = (getattr(g, "build_id", None), mode, focus, span_days, name)
-        cached = _path_frames.get(head + (frame,))
+        cached = CACHE.path_frames.get(head + (frame,))
         if cached is None:
             base = math.floor(frame)
             frames = [float(base - base % PATH_WINDOW + i) + (frame - base) for i in range(PATH_WINDOW)]
             try:
-                made = _paths.paths(name, [frame_to_jd(scene, f) for f in frames], mode=mode, focus=focus,
+                made = CACHE.orbit_paths.paths(name, [frame_to_jd(scene, f) for f in frames], mode=mode, focus=focus,
                                     span_days=span_days)
             except ValueError:                 # a frame of the window beyond the model's range: this one alone
                 frames = [frame]
-                made = [_paths.path(name, frame_to_jd(scene, frame), mode=mode, focus=focus, span_days=span_days)]
-            if len(_path_frames) + len(frames) > _PATH_ENTRIES:
-                _path_frames.clear()
+                made = [CACHE.orbit_paths.path(name, frame_to_jd(scene, frame), mode=mode, focus=focus, span_days=span_days)]
+            if len(CACHE.path_frames) + len(frames) > _PATH_ENTRIES:
+                CACHE.path_frames.clear()
             for f, path in zip(frames, made):
-                _path_frames[head + (f,)] = path
-            cached = _path_frames[head + (frame,)]
+                CACHE.path_frames[head + (f,)] = path
+            cached = CACHE.path_frames[head + (frame,)]
         age, pts = cached
         if len(pts):
             out[name] = (age, pts + (np.asarray(p, dtype=np.float64) - pts[0]))
@@ -310,25 +307,20 @@ def _orbit_paths(scene, positions):
 
 PATH_WINDOW = 32
 _PATH_ENTRIES = 2 * PATH_WINDOW * len(core_bodies.BODY_NAMES)      # two windows: about 12 MB of paths
-_path_frames = {}
-_paths = orbits.PathCache()
-_font = {"id": 0}
-
-
-_widths = {}
+_FONT_ID = 0
 
 
 def text_size_fn(font_px):
     """name -> (width, height) px of a label at font_px (blf measures each text once per font and size)."""
     import blf
-    fid = _font["id"]
+    fid = _FONT_ID
 
     def measure(name):
         key = (fid, font_px, name)
-        tw = _widths.get(key)
+        tw = CACHE.label_widths.get(key)
         if tw is None:
             blf.size(fid, font_px)
-            tw = _widths[key] = blf.dimensions(fid, name)[0]
+            tw = CACHE.label_widths[key] = blf.dimensions(fid, name)[0]
         return tw, font_px
     return measure
 
@@ -341,7 +333,6 @@ def _paths_key(scene):
             scene.frame_end)
 
 
-_geometry = {}
 _GEOMETRY_ENTRIES = 8
 
 
@@ -352,7 +343,7 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     key = (s["orbits"], s["labels"], size, view.tobytes(), proj.tobytes(),
            tuple((n, p, radii.get(n)) for n, p in positions.items()),
            _paths_key(scene) if s["orbits"] else None)
-    hit = _geometry.get(key)
+    hit = CACHE.overlay_geometry.get(key)
     if hit is not None:
         return hit
     projected = project_bodies(positions, radii, view, proj, size)
@@ -364,9 +355,9 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
         if len(pos):                             # line_shader's attributes
             batch = batches.triangles({"pos": _float32(pos), "color": _float32(color), "shape": _float32(shape)})
     layout = label_layout(projected, text_size_fn(font_px(size)), size) if s["labels"] else None
-    if len(_geometry) >= _GEOMETRY_ENTRIES:
-        _geometry.clear()
-    hit = _geometry[key] = (projected, batch, layout)
+    if len(CACHE.overlay_geometry) >= _GEOMETRY_ENTRIES:
+        CACHE.overlay_geometry.clear()
+    hit = CACHE.overlay_geometry[key] = (projected, batch, layout)
     return hit
 
 
@@ -458,12 +449,12 @@ _SLOTS = struct.Struct(f"={4 * MARKER_SLOTS}f")
 def _marker_head(proj, size):
     """The block's projection (column-major) and viewport, made once per projection and size."""
     key = (proj.tobytes(), size)
-    head = _heads.get(key)
+    head = CACHE.marker_heads.get(key)
     if head is None:
-        if len(_heads) > 16:
-            _heads.clear()
+        if len(CACHE.marker_heads) > 16:
+            CACHE.marker_heads.clear()
         rows = proj.tolist()
-        head = _heads[key] = _HEAD.pack(*(v for column in zip(*rows) for v in column), float(size[0]), float(size[1]),
+        head = CACHE.marker_heads[key] = _HEAD.pack(*(v for column in zip(*rows) for v in column), float(size[0]), float(size[1]),
                                         MARKER_RADIUS_PX, 1.0 if rows[3][3] == 0 else 0.0)
     return head
 
@@ -496,39 +487,31 @@ def marker_blocks(positions, radii, view, projection, size):
     out = []
     for chunk, start in enumerate(range(0, len(names), MARKER_SLOTS)):
         part = names[start:start + MARKER_SLOTS]
-        colours = _colours_of.get(part)
+        colours = CACHE.marker_colours.get(part)
         if colours is None:
-            if len(_colours_of) > 64:
-                _colours_of.clear()
-            colours = _colours_of[part] = _marker_colours([body_colour(n)[:3].tolist() for n in part])
+            if len(CACHE.marker_colours) > 64:
+                CACHE.marker_colours.clear()
+            colours = CACHE.marker_colours[part] = _marker_colours([body_colour(n)[:3].tolist() for n in part])
         raw = head + _marker_eyes(eyes[start:start + MARKER_SLOTS]) + colours
-        if chunk == len(_marker_ubos):
+        if chunk == len(CACHE.marker_ubos):
             import gpu
-            _marker_ubos.append([gpu.types.GPUUniformBuf(raw), raw])
-        elif _marker_ubos[chunk][1] != raw:
-            _marker_ubos[chunk][0].update(raw)
-            _marker_ubos[chunk][1] = raw
-        out.append((_marker_ubos[chunk][0], len(part)))
+            CACHE.marker_ubos.append([gpu.types.GPUUniformBuf(raw), raw])
+        elif CACHE.marker_ubos[chunk][1] != raw:
+            CACHE.marker_ubos[chunk][0].update(raw)
+            CACHE.marker_ubos[chunk][1] = raw
+        out.append((CACHE.marker_ubos[chunk][0], len(part)))
     return out
-
-
-_heads = {}
-_colours_of = {}         # names -> their colour array
-_marker_ubos = []          # [buffer, the bytes it holds] per chunk of MARKER_SLOTS bodies
 
 
 def _marker_batch(shader):
     """MARKER_SLOTS quads of (corner, slot) for marker_shader(), made once (drawn for as many slots as hold a
     body)."""
-    batch = _slots.get(id(shader))
+    batch = CACHE.marker_batches.get(id(shader))
     if batch is None:
         corner = np.array([c for _ in range(MARKER_SLOTS) for c in _CORNERS], dtype=np.float32)
         slot = np.repeat(np.arange(MARKER_SLOTS, dtype=np.float32), len(_CORNERS))[:, None]
-        batch = _slots[id(shader)] = batches.triangles({"corner": corner, "slot": slot})
+        batch = CACHE.marker_batches[id(shader)] = batches.triangles({"corner": corner, "slot": slot})
     return batch
-
-
-_slots = {}
 
 
 def _draw_labels(layout, size):
@@ -538,7 +521,7 @@ def _draw_labels(layout, size):
     from mathutils import Matrix
     w, h = size
     px = font_px(size)
-    fid = _font["id"]
+    fid = _FONT_ID
     with gpu.matrix.push_pop(), gpu.matrix.push_pop_projection():
         gpu.matrix.load_identity()
         gpu.matrix.load_projection_matrix(Matrix(((2 / w, 0, 0, -1), (0, 2 / h, 0, -1), (0, 0, -1, 0),

@@ -16,6 +16,7 @@ from ..core import floats
 from ..core import lighting as params
 from ..scene.ownership import body_objects
 from . import batches, frame_state, overlays, shadow_state, sky, terms
+from .cache import CACHE
 from .matrices import ops as M
 from .matrices import target_block
 from .shaders import lit_shader, sun_shader, unlit_shader
@@ -67,29 +68,23 @@ class _Ubos:
         return ubo
 
 
-_light = {}
-
-
 def _light_block(scene, sun_view):
     """pack_light(light_dict(scene, sun_view), ...) with the validation and packing of what is not the
     Sun's place done once per set of values (the scene's light settings)."""
     g = scene.gl_universe
     key = (tuple(g.light_ambient[:]), tuple(g.light_color[:]), g.kc, g.kl, g.kq, tuple(g.global_ambient[:]),
            g.shading_model)
-    rest = _light.get(key)
+    rest = CACHE.light.get(key)
     if rest is None:
-        if len(_light) > 8:
-            _light.clear()
+        if len(CACHE.light) > 8:
+            CACHE.light.clear()
         light = {"position": np.zeros(3), "ambient": key[0], "color": key[1], "kc": key[2], "kl": key[3],
                  "kq": key[4], "directional": False}
-        rest = _light[key] = params.pack_light(light, key[5], key[6], np.zeros(3)).tobytes()[12:]
+        rest = CACHE.light[key] = params.pack_light(light, key[5], key[6], np.zeros(3)).tobytes()[12:]
     x, y, z = floats.xyz(sun_view)
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
         raise ValueError("light.position: every component must be finite")
     return _VEC3.pack(x, y, z) + rest          # pack_light: the position less the eye (the origin), float32
-
-
-_ubos = None
 
 
 def _shown(ob, for_render):
@@ -111,9 +106,9 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     markers (antialiased by their own coverage, tested against the bound depth buffer).
     """
     import gpu
-    global _ubos
-    if _ubos is None:
-        _ubos = _Ubos()
+    if CACHE.ubos is None:
+        CACHE.ubos = _Ubos()
+    ubos = CACHE.ubos
     view_rows = np.asarray(view_matrix, dtype=np.float64)
     proj_rows = np.asarray(projection_matrix, dtype=np.float64)
     view = M.from_rows(view_rows)
@@ -136,7 +131,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         mvs = {name: M.mul(view, world) for name, world in worlds.items() if name != "Stars"}
         # Shade in view space: the eye is the origin and the light sits at view @ sun (float64).
         sun_view = M.point(mvs["Sun"]) if "Sun" in mvs else M.point(view)
-        light_ubo = _ubos.get("light", _light_block(scene, sun_view))
+        light_ubo = ubos.get("light", _light_block(scene, sun_view))
         layers.append(_prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode_srgb, for_render,
                                       frame))
     if overlay_layer:
@@ -161,18 +156,15 @@ def frustum_planes(proj_rows):
     remembered for the last projections)."""
     p = np.asarray(proj_rows, dtype=np.float64)
     key = p.tobytes()
-    hit = _planes.get(key)
+    hit = CACHE.planes.get(key)
     if hit is None:
         planes = np.array([p[3] + p[0], p[3] - p[0], p[3] + p[1], p[3] - p[1], p[3] + p[2], p[3] - p[2]])
-        if len(_planes) > 16:
-            _planes.clear()
+        if len(CACHE.planes) > 16:
+            CACHE.planes.clear()
         norms = np.linalg.norm(planes[:, :3], axis=1)
         keep = norms > 0.0                        # an infinite far plane (p[3] = p[2]) bounds nothing
-        hit = _planes[key] = tuple(map(tuple, (planes[keep] / norms[keep][:, None]).tolist()))
+        hit = CACHE.planes[key] = tuple(map(tuple, (planes[keep] / norms[keep][:, None]).tolist()))
     return hit
-
-
-_planes = {}
 
 
 def outside(planes, bound, model_view):
@@ -195,7 +187,7 @@ def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode
     transparent terms over them: every block made now, returns the call that draws them.  mvs: {body:
     model-view} (view @ world, draw.matrices backend)."""
     g = scene.gl_universe
-    ubos = _ubos
+    ubos = CACHE.ubos
     proj_bytes = M.col_major(M.from_rows(proj_rows))
     planes = frustum_planes(proj_rows)
     shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
@@ -267,7 +259,7 @@ def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_
         return None
     g = ob.gl_universe      # the PropertyGroup's own limits keep every value in range
     tex = batches.albedo_texture(ob, g)
-    ubos = _ubos
+    ubos = CACHE.ubos
     # Slices: one RNA call per vector ([:] is a third faster than unpacking the property array).  The bytes
     # made of them are made again only when a value changed.  The true scale (km per object unit) is read
     # only for a body in eclipse: the shader's only use of it is the shadow block's occulters, and without any

@@ -1,12 +1,11 @@
-"""Shaders, created once per process with gpu.shader.create_from_info.
+"""Shaders, created once per draw cache (draw.cache) with gpu.shader.create_from_info.
 
 Light and material parameters live in uniform buffers (GPUUniformBuf): push
 constants over 128 bytes are not portable across Blender's GPU backends.
 """
 from __future__ import annotations
 
-from functools import cache
-
+from .cache import gpu_cached
 from .shader_source import source
 
 
@@ -16,7 +15,7 @@ def _lighting_blocks(info):
     info.uniform_buf(1, "GluMaterial", "material")
 
 
-@cache
+@gpu_cached
 def eval_shader():
     """Evaluates glu_shade() on per-sample inputs read from three RGBA32F textures."""
     import gpu
@@ -65,25 +64,25 @@ def _body_info(fragment_file, term=None, block=None):
     return gpu.shader.create_from_info(info)
 
 
-@cache
+@gpu_cached
 def lit_shader():
     """Textured bodies with the lighting model, eclipse shadows and the rings' shadow."""
     return _body_info("lit_frag.glsl", "rings.glsl")
 
 
-@cache
+@gpu_cached
 def sun_shader():
     """The Sun's lit surface with limb darkening (Neckel & Labs 1994)."""
     return _body_info("sun_frag.glsl", "limb.glsl")
 
 
-@cache
+@gpu_cached
 def unlit_shader():
     """The Sun's unlit core (the 2016 'simple colour' shader)."""
     return _body_info("unlit_frag.glsl")
 
 
-@cache
+@gpu_cached
 def blit_shader():
     """Draws a linear RGBA texture over the bound framebuffer, sRGB encoded (the viewport composite)."""
     import gpu

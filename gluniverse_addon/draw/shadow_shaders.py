@@ -1,8 +1,7 @@
-"""Shaders of the eclipse-shadow contract (shaders/shadows.glsl), created once per process."""
+"""Shaders of the eclipse-shadow contract (shaders/shadows.glsl), created once per draw cache (draw.cache)."""
 from __future__ import annotations
 
-from functools import cache
-
+from .cache import gpu_cached
 from .shader_source import source
 
 
@@ -16,7 +15,7 @@ def declare_shadow_block(info, slot):
     info.uniform_buf(slot, "GluShadows", "shadows")
 
 
-@cache
+@gpu_cached
 def shadow_eval_shader():
     """Evaluates the shadow functions on per-sample inputs from three RGBA32F textures."""
     import gpu

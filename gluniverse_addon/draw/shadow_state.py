@@ -14,9 +14,10 @@ import numpy as np
 
 from ..core import bodies, ephemeris, shadows
 from . import frame_state
+from .cache import CACHE
 
 NO_SHADOW = np.zeros((6, 4), dtype=np.float32)
-_cache = {}
+NO_SHADOW.setflags(write=False)
 _CACHE_FRAMES = 16
 _MARGIN = 1.5                     # slack on the reach test: keeps bodies whose shadow might just touch
 
@@ -54,13 +55,10 @@ def candidates_many(helio):
     return out
 
 
-_radii = {}
-
-
 def _radius(name):
-    r = _radii.get(name)
+    r = CACHE.sphere_radii.get(name)
     if r is None:
-        r = _radii[name] = shadows.sphere_radius(name)
+        r = CACHE.sphere_radii[name] = shadows.sphere_radius(name)
     return r
 
 
@@ -70,16 +68,16 @@ def blocks(scene, frame, axes_of):
     if g.preset != "solar_system":
         return {}
     key = (g.build_id, float(frame))
-    hit = _cache.get(key)
+    hit = CACHE.shadow_blocks.get(key)
     if hit is None:
-        if len(_cache) >= _CACHE_FRAMES:
-            _cache.clear()
+        if len(CACHE.shadow_blocks) >= _CACHE_FRAMES:
+            CACHE.shadow_blocks.clear()
         snap = frame_state.heliocentric(scene, frame)
         found = snap.window.get("candidates")
         if found is None:                     # the pre-pass of the frame's whole window at once
             found = snap.window["candidates"] = candidates_many(snap.window["helio"])
             _prefetch(snap.window["jds"], found)
-        hit = _cache[key] = {body: shadows.shadow_block(body, snap.jd, occluders=occ, axes=axes_of(body))
+        hit = CACHE.shadow_blocks[key] = {body: shadows.shadow_block(body, snap.jd, occluders=occ, axes=axes_of(body))
                              for body, occ in found[snap.index].items()}
     return hit
 
@@ -99,9 +97,3 @@ def _prefetch(jds, found):
         shadows.prefetch(sorted(names), [float(jds[i]) for i in frames])
     except ValueError:                        # a date the model cannot give: each frame on its own
         pass
-
-
-def clear():
-    """Forget the blocks and the ephemeris snapshots they came from (the next frame is computed cold)."""
-    _cache.clear()
-    frame_state.clear()

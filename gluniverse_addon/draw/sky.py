@@ -17,6 +17,7 @@ import numpy as np
 
 from ..core import starfield
 from . import frame_state
+from .cache import CACHE
 from .matrices import ops as M
 from .matrices import raw_bytes
 
@@ -35,9 +36,6 @@ BACKGROUND_LEVEL = 0.015
 BACKGROUND_PERCENTILE = 99.0
 BACKGROUND_CONTRAST = 2.0
 BACKGROUND_BV = 0.8          # integrated old-disc starlight is yellowish
-
-_state = {}
-
 
 def settings(scene):
     """(star_brightness, limiting_magnitude) from scene.gl_universe, checked."""
@@ -74,7 +72,7 @@ def _sky_rotation(scene, ob=_NOT_GIVEN, world=None):
     backend, as draw_scene evaluated it), which is then not read again."""
     if world is not None:
         key = raw_bytes(world)
-        hit = _rotations.get(key)
+        hit = CACHE.sky_rotations.get(key)
         if hit is None:
             hit = _remember_rotation(key, np.array([M.column(world, i) for i in range(3)], dtype=np.float64).T)
         return hit
@@ -84,21 +82,18 @@ def _sky_rotation(scene, ob=_NOT_GIVEN, world=None):
     if ob is None:
         return np.eye(3)
     rows = tuple(tuple(r[:3]) for r in ob.matrix_world[:3])
-    hit = _rotations.get(rows)
+    hit = CACHE.sky_rotations.get(rows)
     if hit is None:
         hit = _remember_rotation(rows, np.array(rows, dtype=np.float64))
     return hit
 
 
 def _remember_rotation(key, m3):
-    if len(_rotations) > 8:
-        _rotations.clear()
+    if len(CACHE.sky_rotations) > 8:
+        CACHE.sky_rotations.clear()
     u, _, vt = np.linalg.svd(m3)
-    hit = _rotations[key] = u @ vt
+    hit = CACHE.sky_rotations[key] = u @ vt
     return hit
-
-
-_rotations = {}
 
 
 TILE_CELLS = 8               # cube-map cells per face edge: 384 sky tiles of about 11 degrees
@@ -157,11 +152,11 @@ def _catalogue():
     """(the star file's arrays, each star's RGB flux (n, 3), which stars have a proper motion), made once:
     the colours (a blackbody per star, 0.2 s) do not depend on the date."""
     data = starfield.load()
-    hit = _state.get("catalogue")
+    hit = CACHE.sky.get("catalogue")
     if hit is None or hit[0] is not data:
         rgb = starfield.blackbody_rgb(starfield.bv_temperature(data["bv"].astype(np.float64)))
         flux = rgb * 10 ** (-0.4 * data["vmag"].astype(np.float64))[:, None]
-        hit = _state["catalogue"] = (data, flux, np.any(data["pm"] != 0, axis=1))
+        hit = CACHE.sky["catalogue"] = (data, flux, np.any(data["pm"] != 0, axis=1))
     return hit
 
 
@@ -169,18 +164,18 @@ def _fixed_stars():
     """(vertex buffer of the stars without a proper motion, in tile order and by V within a tile; each one's
     tile; each one's V), made once: their directions do not depend on the date."""
     data, flux, moving = _catalogue()
-    hit = _state.get("fixed stars")
+    hit = CACHE.sky.get("fixed stars")
     if hit is None or hit[0] is not data:
         fixed = np.nonzero(~moving)[0]
         u = _directions(data, fixed, starfield.JD_J2000)
         tiles = _tile_index(u)
         order = np.argsort(tiles, kind="stable")        # the catalogue is sorted by V: kept per tile
         vmag = data["vmag"].astype(np.float64)[fixed][order]
-        for k in [k for k in _state if k[0] == "star batch"]:
-            del _state[k]
-        hit = _state["fixed stars"] = (data, _star_quads(u[order], flux[fixed][order]), tiles[order], vmag)
-        if "cones" not in _state:
-            _state["cones"] = _tile_cones()
+        for k in [k for k in CACHE.sky if k[0] == "star batch"]:
+            del CACHE.sky[k]
+        hit = CACHE.sky["fixed stars"] = (data, _star_quads(u[order], flux[fixed][order]), tiles[order], vmag)
+        if "cones" not in CACHE.sky:
+            CACHE.sky["cones"] = _tile_cones()
     return hit[1:]
 
 
@@ -189,16 +184,16 @@ def _moving_stars(epoch_year):
     per year (a dozen stars: Barnard's star moves 10 arcsec a year)."""
     data, flux, moving = _catalogue()
     key = ("moving stars", epoch_year)
-    hit = _state.get(key)
+    hit = CACHE.sky.get(key)
     if hit is None or hit[0] is not data:
-        for k in [k for k in _state if k[0] == "moving stars"]:
-            del _state[k]
+        for k in [k for k in CACHE.sky if k[0] == "moving stars"]:
+            del CACHE.sky[k]
         idx = np.nonzero(moving)[0]
         vbo = None
         if len(idx):
             u = _directions(data, idx, starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
             vbo = _star_quads(u, flux[idx])
-        hit = _state[key] = (data, vbo, data["vmag"].astype(np.float64)[idx])
+        hit = CACHE.sky[key] = (data, vbo, data["vmag"].astype(np.float64)[idx])
     return hit[1:]
 
 
@@ -218,17 +213,17 @@ def _star_batch(epoch_year, limit):
     the stars of neighbouring tiles are contiguous and a view's tiles take a few draw calls, not one each;
     a new year rebuilds the dozen moving stars only."""
     key = ("star batch", epoch_year, limit)
-    hit = _state.get(key)
+    hit = CACHE.sky.get(key)
     data = starfield.load()
     if hit is not None and hit[0] is data:                   # the buffers below are made of that file
         return hit[1:]
     fixed, tiles, vmag = _fixed_stars()
     moving, moving_vmag = _moving_stars(epoch_year)
-    for k in [k for k in _state if k[0] == "star batch"]:
-        del _state[k]
+    for k in [k for k in CACHE.sky if k[0] == "star batch"]:
+        del CACHE.sky[k]
     keep = np.nonzero(vmag <= limit)[0]
     starts = np.searchsorted(tiles[keep], np.arange(6 * TILE_CELLS ** 2 + 1))
-    hit = _state[key] = (data, _indexed(fixed, keep), starts,
+    hit = CACHE.sky[key] = (data, _indexed(fixed, keep), starts,
                          _indexed(moving, np.nonzero(moving_vmag <= limit)[0]))
     return hit[1:]
 
@@ -241,7 +236,7 @@ def star_ranges(starts, rotation, projection, height):
     p = np.asarray(projection, dtype=np.float64)
     visible = counts > 0
     if CULL_TILES and abs(p[3, 3]) < 0.5 and p[1, 1] > 0.0:
-        centres, radii = _state["cones"]
+        centres, radii = CACHE.sky["cones"]
         cam = centres @ np.asarray(rotation, dtype=np.float64).T
         margin = (MAX_RADIUS_PX + 2.0) * 2.0 / (p[1, 1] * height)      # the largest quad, in radians (an upper bound)
         reach = -np.sin(np.minimum(radii + margin, np.pi / 2))
@@ -261,7 +256,7 @@ def star_ranges(starts, rotation, projection, height):
 def _background_texture():
     import gpu
     key = ("background",)
-    if key not in _state:
+    if key not in CACHE.sky:
         img = starfield.blur(starfield.diffuse_map(starfield.load()), 4)
         ref = np.percentile(img, BACKGROUND_PERCENTILE)
         tint = starfield.blackbody_rgb(starfield.bv_temperature(BACKGROUND_BV))
@@ -270,8 +265,8 @@ def _background_texture():
         h, w = level.shape
         buf = gpu.types.Buffer("FLOAT", w * h * 4, rgba.astype(np.float32).ravel())
         tex = gpu.types.GPUTexture((w, h), format="RGBA32F", data=buf)
-        _state[key] = tex
-    return _state[key]
+        CACHE.sky[key] = tex
+    return CACHE.sky[key]
 
 
 def _sphere_batch(shader, segments=96, rings=48):
@@ -279,7 +274,7 @@ def _sphere_batch(shader, segments=96, rings=48):
     south pole), the seam column doubled so u runs 0..1."""
     from gpu_extras.batch import batch_for_shader
     key = ("sphere", id(shader))
-    if key not in _state:
+    if key not in CACHE.sky:
         u = np.linspace(0.0, 1.0, segments + 1)
         v = np.linspace(0.0, 1.0, rings + 1)
         uu, vv = np.meshgrid(u, v)
@@ -288,10 +283,10 @@ def _sphere_batch(shader, segments=96, rings=48):
         i = np.arange((rings + 1) * (segments + 1)).reshape(rings + 1, segments + 1)
         a, b, c, e = i[:-1, :-1], i[:-1, 1:], i[1:, 1:], i[1:, :-1]
         tris = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, e], -1).reshape(-1, 3)])
-        _state[key] = batch_for_shader(shader, "TRIS", {
+        CACHE.sky[key] = batch_for_shader(shader, "TRIS", {
             "dir": d.reshape(-1, 3).astype(np.float32), "uv": np.stack([uu, vv], -1).reshape(-1, 2).astype(np.float32)},
             indices=tris.astype(np.int32))
-    return _state[key]
+    return CACHE.sky[key]
 
 
 def _draw_background(ubo):
@@ -307,12 +302,12 @@ def _draw_background(ubo):
 def _ubo(key, block):
     """The sky's uniform buffer, updated only when `block` is another array than the one it holds."""
     import gpu
-    hit = _state.get(key)
+    hit = CACHE.sky.get(key)
     if hit is None:
-        hit = _state[key] = (gpu.types.GPUUniformBuf(block.tobytes()), block)
+        hit = CACHE.sky[key] = (gpu.types.GPUUniformBuf(block.tobytes()), block)
     elif hit[1] is not block:
         hit[0].update(block.tobytes())
-        hit = _state[key] = (hit[0], block)
+        hit = CACHE.sky[key] = (hit[0], block)
     return hit[0]
 
 
@@ -329,21 +324,15 @@ def sky_block(rotation, projection, size, brightness, encode_srgb):
     return block.astype(np.float32)
 
 
-_views = {}
-
-
 def _view_rotation(view, sky_rotation):
     """view[:3, :3] @ sky_rotation, remembered per view (a NumPy product costs 0.1 ms cold, each frame)."""
     key = view.tobytes()
-    hit = _products.get(key)
+    hit = CACHE.sky_products.get(key)
     if hit is None or hit[0] is not sky_rotation:
-        if len(_products) > 8:
-            _products.clear()
-        hit = _products[key] = (sky_rotation, view[:3, :3] @ sky_rotation)
+        if len(CACHE.sky_products) > 8:
+            CACHE.sky_products.clear()
+        hit = CACHE.sky_products[key] = (sky_rotation, view[:3, :3] @ sky_rotation)
     return hit[1]
-
-
-_products = {}
 
 
 def _epoch_year(scene, frame):
@@ -387,8 +376,8 @@ def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_o
     try:
         starfield.load()
     except (OSError, ValueError, KeyError) as exc:       # missing or unreadable: warn once, no sky
-        if not _state.get("warned"):
-            _state["warned"] = True
+        if not CACHE.sky.get("warned"):
+            CACHE.sky["warned"] = True
             warnings.warn(f"GL-Universe: no star sky ({exc})")
         return None
     view = np.asarray(view, dtype=np.float64)
@@ -400,11 +389,11 @@ def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_o
     # The ranges and the block depend on the rotation, not the eye's place: made once while the view turns not.
     key = (rotation.tobytes(), np.asarray(projection, dtype=np.float64).tobytes(), w, h, limit, brightness,
            bool(encode_srgb), epoch_year, CULL_TILES)
-    hit = _views.get(key)
+    hit = CACHE.sky_views.get(key)
     if hit is None or hit[0] is not batch:
-        if len(_views) > 8:
-            _views.clear()
-        hit = _views[key] = (batch, star_ranges(starts, rotation, projection, h) if batch is not None else [],
+        if len(CACHE.sky_views) > 8:
+            CACHE.sky_views.clear()
+        hit = CACHE.sky_views[key] = (batch, star_ranges(starts, rotation, projection, h) if batch is not None else [],
                              sky_block(rotation, projection, (w, h), brightness, encode_srgb))
     _, ranges, block = hit
     ubo = _ubo("ubo", block)

@@ -22,31 +22,29 @@ none is lost however small.
 """
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 from ..scene.mesh import mesh_arrays
+from .cache import CACHE, gpu_cached
 from .shader_source import source
 
 MARGIN_PX = 1.25          # samples lie within 0.71 px of the pixel centre; the rest is slack
-_inner_cache = {}
 
 
 def _inner_radius(me, radii):
     """The smallest distance from the centre to a face plane of the mesh, in unit-sphere space of `radii`
     (1 for the true ellipsoid; a UV sphere's facets lie inside it), and the largest vertex radius."""
     key = (me.session_uid, len(me.vertices), len(me.loops), tuple(round(r, 9) for r in radii))
-    hit = _inner_cache.get(key)
+    hit = CACHE.inner_radii.get(key)
     if hit is None:
-        if len(_inner_cache) > 256:
-            _inner_cache.clear()
+        if len(CACHE.inner_radii) > 256:
+            CACHE.inner_radii.clear()
         co = np.asarray(mesh_arrays(me)[0], dtype=np.float64).reshape(-1, 3, 3) / np.asarray(radii, np.float64)
         n = np.cross(co[:, 1] - co[:, 0], co[:, 2] - co[:, 0])
         norm = np.linalg.norm(n, axis=1)
         ok = norm > 1e-12 * max(float(norm.max()), 1e-300)
         dist = np.abs(np.einsum("ij,ij->i", n[ok], co[ok, 0])) / norm[ok]
-        hit = _inner_cache[key] = (float(dist.min()) if len(dist) else 0.0,
+        hit = CACHE.inner_radii[key] = (float(dist.min()) if len(dist) else 0.0,
                                    float(np.linalg.norm(co.reshape(-1, 3), axis=1).max()))
     return hit
 
@@ -88,6 +86,8 @@ def _near_z(inv_proj):
 
 _CUBE = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=np.float64)
 _SQUARE = np.array([[x, y, 0.0, 1.0] for x in (-1, 1) for y in (-1, 1)], dtype=np.float64)
+_CUBE.setflags(write=False)
+_SQUARE.setflags(write=False)
 
 
 def edge_quads(bodies, rings, proj, width, height):
@@ -189,7 +189,7 @@ def mask_pixels(quads, width, height):
 
 # ----------------------------------------------------------------------------- shaders
 
-@cache
+@gpu_cached
 def mask_shader():
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
@@ -221,22 +221,22 @@ def _screen_shader(fragment, samplers, weight=False):
     return gpu.shader.create_from_info(info)
 
 
-@cache
+@gpu_cached
 def sum_shader():
     return _screen_shader("edge_sum_frag.glsl", ("edge_mask", "pass_frame"))
 
 
-@cache
+@gpu_cached
 def resolve_shader():
     return _screen_shader("edge_resolve_frag.glsl", ("edge_mask", "pass_sum", "sky"), weight=True)
 
 
-@cache
+@gpu_cached
 def copy_shader():
     return _screen_shader("edge_copy_frag.glsl", ("source_frame",))
 
 
-@cache
+@gpu_cached
 def zero_shader():
     return _screen_shader("edge_zero_frag.glsl", ())
 

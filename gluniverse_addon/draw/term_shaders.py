@@ -6,8 +6,9 @@ in front of its own stage source.  eval_shader(term) builds the evaluator gpu_ev
 """
 from __future__ import annotations
 
-from functools import cache
+from types import MappingProxyType
 
+from .cache import gpu_cached
 from .shader_source import source
 
 MARKER = "/* glu: functions */"
@@ -22,6 +23,8 @@ TERMS = {
     "limb": ("limb.glsl", "GluLimb", "u_limb", None, "GLU_TERM_LIMB"),
     "glare": ("limb.glsl", "GluLimb", "u_limb", None, "GLU_TERM_GLARE"),
 }
+
+TERMS = MappingProxyType(TERMS)        # read-only
 
 
 def _split(file_name):
@@ -41,7 +44,7 @@ def functions(file_name):
     return _split(file_name)[1]
 
 
-@cache
+@gpu_cached
 def eval_shader(term):
     """Evaluates one term on per-sample inputs from three RGBA32F textures (in0..in2)."""
     import gpu
@@ -82,7 +85,7 @@ def _draw_info(name, file_name, struct, block, sampler, fragment_file):
     return gpu.shader.create_from_info(info)
 
 
-@cache
+@gpu_cached
 def ring_draw_shader():
     """Draws the ring annulus (vertex `pos`) with glu_ring_shade: uniform blocks GluTermView tv,
     GluRings u_rings, GluLight lgt_block; sampler ring_table (the profile, n x 1 RGBA32F).
@@ -90,7 +93,7 @@ def ring_draw_shader():
     return _draw_info("glu_ring_iface", "rings.glsl", "GluRings", "u_rings", "ring_table", "ring_frag.glsl")
 
 
-@cache
+@gpu_cached
 def atmosphere_draw_shader():
     """Draws the atmosphere shell (a sphere of the top radius, vertex `pos`) with glu_atmosphere:
     uniform blocks GluTermView tv, GluAtmosphere u_atmosphere (its eye member set), GluLight
@@ -99,7 +102,7 @@ def atmosphere_draw_shader():
                       "atmosphere_frag.glsl")
 
 
-@cache
+@gpu_cached
 def glare_draw_shader():
     """Draws the Sun's glare on a view-facing quad (glare_vertices, view space: model-view = identity):
     uniform blocks GluTermView tv, GluLimb u_limb (its centre member set), GluLight lgt_block.

@@ -15,10 +15,10 @@ import numpy as np
 
 from ..core import atmosphere, bodies, floats, limb, rings
 from . import batches, frame_state, term_shaders
+from .cache import CACHE
 from .matrices import ops as M
 from .matrices import raw_bytes, target_block
 
-_gpu = {}
 VIEWPORT_ATMOSPHERE_SAMPLES = 8
 RENDER_ATMOSPHERE_SAMPLES = 16
 GLARE_EXTENT = 4.0              # Sun radii
@@ -29,10 +29,10 @@ def wanted(scene):
 
 
 def _texture(key, make):
-    tex = _gpu.get(key)
+    tex = CACHE.term_textures.get(key)
     if tex is None:
         from ..gpu_eval_terms import table_texture
-        tex = _gpu[key] = table_texture(make())
+        tex = CACHE.term_textures[key] = table_texture(make())
     return tex
 
 
@@ -43,33 +43,27 @@ def ring_table():
 def _atmosphere_params(earth_ob):
     """The Earth's medium at the body's true radius (one dict per radius: read it, do not change it)."""
     r_km = float(earth_ob.gl_universe.true_radii_km[0])
-    hit = _params.get(r_km)
+    hit = CACHE.atmosphere_params.get(r_km)
     if hit is None:
-        if len(_params) > 8:
-            _params.clear()
-        hit = _params[r_km] = dict(atmosphere.EARTH, radius=r_km,
+        if len(CACHE.atmosphere_params) > 8:
+            CACHE.atmosphere_params.clear()
+        hit = CACHE.atmosphere_params[r_km] = dict(atmosphere.EARTH, radius=r_km,
                                    top=r_km + (atmosphere.EARTH["top"] - atmosphere.EARTH["radius"]))
     return hit
-
-
-_params = {}
 
 
 def atmosphere_lut(earth_ob):
     return _texture("atm_lut", lambda: atmosphere.transmittance_lut(_atmosphere_params(earth_ob)))
 
 
-_memo = {}
-
-
 def _remember(name, key, make):
     """make() for this key, or the value it gave last time `name` was asked with the same key: the terms'
     blocks are made once for the same view and frame (redraws and supersampling passes repeat them)."""
-    hit = _memo.get(name)
+    hit = CACHE.term_memo.get(name)
     if hit is not None and hit[0] == key:
         return hit[1]
     value = make()
-    _memo[name] = (key, value)
+    CACHE.term_memo[name] = (key, value)
     return value
 
 
@@ -148,18 +142,15 @@ def atmosphere_block(params, samples, scale, centre):
     """atmosphere.pack(params, samples, scale=scale, eye_km=-centre / scale) as bytes, the part that is not
     the eye packed once per medium, sample count and scale (the eye moves every frame)."""
     key = (params["radius"], params["top"], samples, scale)
-    head = _atmosphere_heads.get(key)
+    head = CACHE.atmosphere_heads.get(key)
     if head is None:
-        if len(_atmosphere_heads) > 8:
-            _atmosphere_heads.clear()
-        head = _atmosphere_heads[key] = atmosphere.pack(params, samples, scale=scale).tobytes()[:-16]
+        if len(CACHE.atmosphere_heads) > 8:
+            CACHE.atmosphere_heads.clear()
+        head = CACHE.atmosphere_heads[key] = atmosphere.pack(params, samples, scale=scale).tobytes()[:-16]
     e = [-c / scale for c in floats.xyz(centre)]
     if not all(map(math.isfinite, e)):
         raise ValueError(f"eye_km: expected 3 finite numbers, got {e!r}")
     return head + _VEC4.pack(e[0], e[1], e[2], 0.0)
-
-
-_atmosphere_heads = {}
 
 
 def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos, *, encode_srgb, for_render,

@@ -1,7 +1,7 @@
 """The GL-Universe draw handler in the 3D viewport (SpaceView3D, POST_VIEW).
 
 Added once, removed on disable and unregister, re-established after a file load when the
-scene had it on, harmless in background mode (the callback never runs there).  While it is on,
+scene had it on (a load also empties the draw cache), harmless in background mode (the callback never runs there).  While it is on,
 the bodies' own display is set to bounds so Blender's shading does not z-fight with ours;
 turning it off restores each object's display type.  The callback never raises: the first
 error is reported once and the handler turns itself off.
@@ -12,6 +12,7 @@ import bpy
 
 from ..scene.ownership import body_objects
 from . import batches
+from .cache import CACHE
 
 _handle = None
 _last_error = None
@@ -56,9 +57,6 @@ def draw_callback():
         bpy.app.timers.register(_remove_later, first_interval=0.0)   # not from inside the callback
 
 
-_frame = {}
-
-
 def _draw_composited(scene, depsgraph, view, window):
     """Draw the scene in linear light into an offscreen of the target's size, then encode it to sRGB
     over the viewport: additive sky light then adds in linear light, exactly as in rendered frames."""
@@ -68,19 +66,19 @@ def _draw_composited(scene, depsgraph, view, window):
     from .shaders import blit_shader
     w, h = gpu.state.viewport_get()[2:]
     target = gpu.state.active_framebuffer_get()     # making an offscreen unbinds it: bind it back below
-    off = _frame.get("offscreen")
+    off = CACHE.viewport_frame.get("offscreen")
     if off is None or (off.width, off.height) != (w, h):
         if off is not None:
             off.free()
-        off = _frame["offscreen"] = gpu.types.GPUOffScreen(w, h, format="RGBA16F")
+        off = CACHE.viewport_frame["offscreen"] = gpu.types.GPUOffScreen(w, h, format="RGBA16F")
     with off.bind():
         fb = gpu.state.active_framebuffer_get()
         fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
         draw_scene(scene, depsgraph, view, window, encode_srgb=False, for_render=False)
     shader = blit_shader()
-    batch = _frame.get("batch")
+    batch = CACHE.viewport_frame.get("batch")
     if batch is None:
-        batch = _frame["batch"] = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
+        batch = CACHE.viewport_frame["batch"] = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
         with target.bind():
@@ -94,14 +92,6 @@ def _draw_composited(scene, depsgraph, view, window):
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
-
-
-def free():
-    """Release the viewport's offscreen (on unregister)."""
-    off = _frame.pop("offscreen", None)
-    if off is not None:
-        off.free()
-    _frame.clear()
 
 
 def _remove_later():
@@ -148,6 +138,7 @@ def _redraw():
 
 @bpy.app.handlers.persistent
 def _on_load_post(*_args):
+    CACHE.clear()                  # the new file's meshes and images are other data
     remove()
     scene = bpy.context.scene
     if scene is not None and getattr(scene, "gl_universe", None) is not None and scene.gl_universe.viewport:
@@ -173,4 +164,3 @@ def unregister():
         if batches.on_undo in handlers:
             handlers.remove(batches.on_undo)
     remove()
-    free()
