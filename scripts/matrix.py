@@ -6,9 +6,10 @@ Each version gets its own virtual environment under .venv-matrix/<major.minor>, 
 Python 3.11 and requirements.txt with only the bpy pin changed (so the other pins match the
 main .venv). An environment whose stamp matches is reused. Without pytest arguments the run is
 `-m "not slow"` (the subprocess suites take minutes per version). The table has one row per
-version: passed, failed, errors, skipped, wall seconds up to pytest's summary and a note (a run
-that hangs at interpreter exit, as the 4.5 bpy module can, is killed after its summary). The exit
-status is non-zero when a version failed to install or had failures.
+version: passed, failed, errors, skipped, wall seconds up to pytest's summary, the process's exit status
+and a note. A run whose process does not end by itself is a failure like a failed test: one that crashes
+at interpreter exit (a signal: -11 is SIGSEGV) or hangs there (killed `grace_s` after its summary, exit
+"hang"). The exit status is non-zero when a version failed to install, had failures or did not exit 0.
 """
 import argparse
 import os
@@ -74,9 +75,9 @@ def parse_summary(text):
 def run_suite(py, pytest_args, log_path, *, timeout_s=3600.0, grace_s=30.0):
     """Run pytest with interpreter `py` from the repository root, output into log_path.
 
-    Returns (counts, seconds, note). Some bpy modules hang at interpreter exit (4.5): once the
-    summary line is written the run gets `grace_s` to exit, then it is killed (note "killed after
-    summary"); a run past `timeout_s` is killed too (note "timeout").
+    Returns (counts, seconds, exit, note): exit is pytest's exit status, or "hang" when the process
+    was still running `grace_s` after its summary line (note "killed after summary (exit hang)"), or
+    "timeout" past `timeout_s`.
     """
     start = time.monotonic()
     note, summary_at = "", None
@@ -98,23 +99,31 @@ def run_suite(py, pytest_args, log_path, *, timeout_s=3600.0, grace_s=30.0):
             proc.wait()
     seconds = (summary_at or time.monotonic()) - start
     output = Path(log_path).read_text(errors="replace")
-    if not note and proc.returncode not in (0, 1):
-        note = f"exit status {proc.returncode} after summary" if SUMMARY.search(output) else \
-            f"exit status {proc.returncode}"
-    return parse_summary(output), seconds, note
+    if note:
+        status = "hang" if note.startswith("killed") else "timeout"
+    else:
+        status = proc.returncode
+        if status not in (0, 1):
+            note = f"exit status {status} after summary" if SUMMARY.search(output) else f"exit status {status}"
+    return parse_summary(output), seconds, status, note
+
+
+def passed(counts, status):
+    """A version passes when its tests ran without failures or errors and its process exited 0 by itself."""
+    return counts["failed"] == 0 and counts["errors"] == 0 and counts["passed"] > 0 and status == 0
 
 
 def format_table(rows):
-    """Markdown table: version | passed | failed | errors | skipped | seconds | note."""
-    lines = ["| Blender (bpy) | passed | failed | errors | skipped | seconds | note |",
-             "|---|---:|---:|---:|---:|---:|---|"]
-    for version, counts, seconds, *rest in rows:
-        note = rest[0] if rest else ""
+    """Markdown table: version | passed | failed | errors | skipped | seconds | exit | note.
+    rows: (version, counts or None (not installed), seconds, exit status, note)."""
+    lines = ["| Blender (bpy) | passed | failed | errors | skipped | seconds | exit | note |",
+             "|---|---:|---:|---:|---:|---:|---:|---|"]
+    for version, counts, seconds, status, note in rows:
         if counts is None:
-            lines.append(f"| {version} | install failed | | | | | {note} |")
+            lines.append(f"| {version} | install failed | | | | | | {note} |")
         else:
             cells = " | ".join(str(counts[k]) for k in SUMMARY_KEYS)
-            lines.append(f"| {version} | {cells} | {seconds:.0f} | {note} |")
+            lines.append(f"| {version} | {cells} | {seconds:.0f} | {status} | {note} |")
     return "\n".join(lines)
 
 
@@ -136,16 +145,16 @@ def main(argv=None):
                 py = ensure_env(version, log)
             except (subprocess.CalledProcessError, OSError) as exc:
                 print(f"matrix: bpy {version} did not install ({exc}); see {log.name}", file=sys.stderr)
-                rows.append((version, None, 0.0, f"see {log.name}"))
+                rows.append((version, None, 0.0, "", f"see {log.name}"))
                 ok = False
                 continue
         if args.install_only:
             print(f"matrix: bpy {version} ready at {py}")
             continue
         print(f"matrix: running pytest {' '.join(pytest_args)} on bpy {version} ...", file=sys.stderr, flush=True)
-        counts, seconds, note = run_suite(py, pytest_args, logs / f"pytest-{version}.log")
-        ok = ok and counts["failed"] == 0 and counts["errors"] == 0 and counts["passed"] > 0
-        rows.append((version, counts, seconds, note))
+        counts, seconds, status, note = run_suite(py, pytest_args, logs / f"pytest-{version}.log")
+        ok = ok and passed(counts, status)
+        rows.append((version, counts, seconds, status, note))
     if not args.install_only:
         print(format_table(rows))
     return 0 if ok else 1

@@ -36,13 +36,27 @@ def test_summary_line_counts(line, want):
     assert tuple(counts[k] for k in ("passed", "failed", "errors", "skipped")) == want
 
 
-def test_table_has_a_row_per_version():
+def test_table_has_a_row_per_version_with_its_exit_status():
     m = _matrix()
-    table = m.format_table([("4.2.23", {"passed": 3, "failed": 1, "errors": 0, "skipped": 2}, 12.4),
-                            ("4.5.15", None, 0.0)])
+    table = m.format_table([("4.2.23", {"passed": 3, "failed": 1, "errors": 0, "skipped": 2}, 12.4, 1, ""),
+                            ("4.5.15", {"passed": 3, "failed": 0, "errors": 0, "skipped": 0}, 5.0, "hang",
+                             "killed after summary (exit hang)"),
+                            ("5.0.1", None, 0.0, "", "see install-5.0.1.log")])
     lines = table.splitlines()
-    assert lines[2] == "| 4.2.23 | 3 | 1 | 0 | 2 | 12 |  |"
-    assert "install failed" in lines[3]
+    assert lines[0].split("|")[7].strip() == "exit"
+    assert lines[2] == "| 4.2.23 | 3 | 1 | 0 | 2 | 12 | 1 |  |"
+    assert lines[3] == "| 4.5.15 | 3 | 0 | 0 | 0 | 5 | hang | killed after summary (exit hang) |"
+    assert "install failed" in lines[4]
+
+
+def test_an_exit_failure_fails_the_version():
+    m = _matrix()
+    clean = {"passed": 3, "failed": 0, "errors": 0, "skipped": 0}
+    assert m.passed(clean, 0)
+    for status in (-11, 139, "hang", "timeout", 1):
+        assert not m.passed(clean, status), status
+    assert not m.passed(dict(clean, failed=1), 0)
+    assert not m.passed(dict(clean, passed=0), 0)
 
 
 def test_a_run_that_hangs_after_its_summary_is_killed_and_counted(tmp_path):
@@ -51,6 +65,20 @@ def test_a_run_that_hangs_after_its_summary_is_killed_and_counted(tmp_path):
     fake = tmp_path / "python"
     fake.write_text("#!/bin/sh\necho '3 passed, 1 skipped in 0.50s'\nexec sleep 600\n")
     fake.chmod(0o755)
-    counts, seconds, note = m.run_suite(fake, [], tmp_path / "log.txt", grace_s=1.0)
+    counts, seconds, status, note = m.run_suite(fake, [], tmp_path / "log.txt", grace_s=1.0)
     assert (counts["passed"], counts["skipped"]) == (3, 1)
-    assert "killed after summary" in note and seconds < 30
+    assert status == "hang" and "killed after summary" in note and seconds < 30
+    assert not m.passed(counts, status)
+
+
+def test_a_run_that_crashes_after_its_summary_shows_the_signal(tmp_path):
+    """A stand-in 'python' that prints a clean summary and then dies of SIGSEGV, as bpy 4.2 did at exit."""
+    m = _matrix()
+    fake = tmp_path / "python"
+    fake.write_text("#!/bin/sh\necho '3 passed in 0.50s'\nkill -SEGV $$\n")
+    fake.chmod(0o755)
+    counts, _, status, note = m.run_suite(fake, [], tmp_path / "log.txt", grace_s=5.0)
+    assert counts["passed"] == 3 and counts["failed"] == 0
+    assert status == -11 and note == "exit status -11 after summary"
+    assert not m.passed(counts, status)
+    assert "| -11 |" in m.format_table([("4.2.23", counts, 1.0, status, note)])
