@@ -163,4 +163,6 @@ def unregister():
     for handlers in (bpy.app.handlers.undo_post, bpy.app.handlers.redo_post):
         if batches.on_undo in handlers:
             handlers.remove(batches.on_undo)
+    if bpy.app.timers.is_registered(_remove_later):        # an error's pending turn-off: nothing left to run
+        bpy.app.timers.unregister(_remove_later)
     remove()
