@@ -59,13 +59,19 @@ def test_an_exit_failure_fails_the_version():
     assert not m.passed(dict(clean, passed=0), 0)
 
 
-def test_a_run_that_hangs_after_its_summary_is_killed_and_counted(tmp_path):
-    """A stand-in 'python' that prints a pytest summary and then never exits."""
+def _fake_run(tmp_path, script, grace_s):
+    """run_suite on a stand-in 'python' running this shell script."""
     m = _matrix()
     fake = tmp_path / "python"
-    fake.write_text("#!/bin/sh\necho '3 passed, 1 skipped in 0.50s'\nexec sleep 600\n")
+    fake.write_text("#!/bin/sh\n" + script)
     fake.chmod(0o755)
-    counts, seconds, status, note = m.run_suite(fake, [], tmp_path / "log.txt", grace_s=1.0)
+    return m, m.run_suite(fake, [], tmp_path / "log.txt", grace_s=grace_s)
+
+
+def test_a_run_that_hangs_after_its_summary_is_killed_and_counted(tmp_path):
+    """A stand-in 'python' that prints a pytest summary and then never exits."""
+    m, (counts, seconds, status, note) = _fake_run(tmp_path, "echo '3 passed, 1 skipped in 0.50s'\nexec sleep 600\n",
+                                                   1.0)
     assert (counts["passed"], counts["skipped"]) == (3, 1)
     assert status == "hang" and "killed after summary" in note and seconds < 30
     assert not m.passed(counts, status)
@@ -73,11 +79,7 @@ def test_a_run_that_hangs_after_its_summary_is_killed_and_counted(tmp_path):
 
 def test_a_run_that_crashes_after_its_summary_shows_the_signal(tmp_path):
     """A stand-in 'python' that prints a clean summary and then dies of SIGSEGV, as bpy 4.2 did at exit."""
-    m = _matrix()
-    fake = tmp_path / "python"
-    fake.write_text("#!/bin/sh\necho '3 passed in 0.50s'\nkill -SEGV $$\n")
-    fake.chmod(0o755)
-    counts, _, status, note = m.run_suite(fake, [], tmp_path / "log.txt", grace_s=5.0)
+    m, (counts, _, status, note) = _fake_run(tmp_path, "echo '3 passed in 0.50s'\nkill -SEGV $$\n", 5.0)
     assert counts["passed"] == 3 and counts["failed"] == 0
     assert status == -11 and note == "exit status -11 after summary"
     assert not m.passed(counts, status)
