@@ -18,7 +18,7 @@ def _modules():
 
 
 def register():
-    global _registered
+    global _registered, _exit_hook
     if _registered:
         return
     import bpy
@@ -35,7 +35,6 @@ def register():
             module.unregister()
         raise
     _registered = True
-    global _exit_hook
     if not _exit_hook:
         atexit.register(unregister)
         _exit_hook = True
