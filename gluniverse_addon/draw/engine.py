@@ -12,10 +12,12 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
 
     samples: antialiasing samples at the edges (draw.supersample: the frame is shaded once per pixel,
     and once per sample where a silhouette crosses the pixel); default scene.gl_universe.aa_samples.
+    A panoramic camera (type 'PANO': the fisheyes and equirectangular, read as Cycles reads them) is drawn
+    as cube faces resampled on the GPU (draw.panorama), each face antialiased as a perspective frame.
     """
     import gpu
     from .. import gpu_context
-    from . import antialias, frame_state, supersample
+    from . import antialias, frame_state, panorama, supersample
     from .scene_draw import draw_scene
     gpu_context.ensure()
     cam = scene.camera
@@ -25,11 +27,16 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
         frame = scene.frame_current + scene.frame_subframe
     if samples is None:
         samples = scene.gl_universe.aa_samples
+    view = np.linalg.inv(frame_state.camera_world(scene, depsgraph, frame))
+    offsets = antialias.offsets_px(samples)
+    cam_data = cam.evaluated_get(depsgraph).data
+    if panorama.is_panoramic(cam_data):
+        lens = panorama.lens_of(cam_data, width, height, (scene.render.pixel_aspect_x, scene.render.pixel_aspect_y))
+        return panorama.render(scene, depsgraph, view, lens, width, height, frame=frame, offsets=offsets,
+                               clip=(cam_data.clip_start, cam_data.clip_end))
     proj = np.array(cam.evaluated_get(depsgraph).calc_matrix_camera(
         depsgraph, x=width, y=height, scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y),
         dtype=np.float64)
-    view = np.linalg.inv(frame_state.camera_world(scene, depsgraph, frame))
-    offsets = antialias.offsets_px(samples)
     if len(offsets) > 1:
         def draw_layers(jitter, *, sky, scene_layer, overlays):
             draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,

@@ -293,7 +293,15 @@ def _draw(shader, batch, samplers=(), *, weight=None, value=None):
 # ----------------------------------------------------------------------------- the passes
 
 def render(draw_layers, quads, width, height, offsets):
-    """The supersampled frame as a float (h, w, 4) array (linear, alpha = 1).
+    """The supersampled frame as a float (h, w, 4) array (linear, alpha = 1): render_texture() read back."""
+    frame, frame_fb = render_texture(draw_layers, quads, width, height, offsets)
+    with frame_fb.bind():
+        return read_frame(frame_fb, width, height)
+
+
+def render_texture(draw_layers, quads, width, height, offsets):
+    """(texture, framebuffer) of the supersampled frame, RGBA32F, linear, left on the GPU (the panorama's
+    faces are resampled from there).
 
     draw_layers(jitter_ndc_xy, sky=..., scene_layer=..., overlays=...) draws those layers of the frame into
     the bound framebuffer; quads: edge_quads() of the frame (None: no edges on screen); offsets: the
@@ -320,13 +328,11 @@ def render(draw_layers, quads, width, height, offsets):
         else:
             with frame_fb.bind():
                 draw_layers((0.0, 0.0), sky=False, scene_layer=True, overlays=True)
-        with frame_fb.bind():
-            px = read_frame(frame_fb, width, height)
     finally:
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
-    return px
+    return frame, frame_fb
 
 
 def read_frame(fb, width, height):

@@ -1,0 +1,208 @@
+"""Blender's panoramic cameras as Cycles reads them, and the cube faces that cover one, in float64.
+
+A Lens holds the fields of a Blender camera of type 'PANO' that shape its picture.  directions()
+maps image coordinates (u, v in [0, 1], u right, v up) to unit view directions in camera space
+(x right, y up, the view axis -z), by Cycles' own laws (intern/cycles/kernel/camera/projection.h,
+with the panorama camera's axis swap of intern/cycles/blender/camera.cpp):
+
+- FISHEYE_EQUIDISTANT: r = |2 (u, v) - 1| (1 at the middle of the image's sides), angle from the
+  axis theta = r * fov / 2, nothing where r > 1;
+- FISHEYE_EQUISOLID: (u, v) - 1/2 scaled by the sensor (mm), r = |.|, theta = 2 asin(r / 2 lens),
+  nothing beyond r = 2 lens sin(fov / 4);
+- EQUIRECTANGULAR: longitude lon_min + u (lon_max - lon_min) to the right of the axis, latitude
+  lat_min + v (lat_max - lat_min) above it.
+
+The GL frame is drawn as cube faces around the eye (plan()): a face is a 90 degree perspective view
+along a camera-space axis, cropped to the part the image sees, with a margin of MARGIN_TEXELS texels
+so that the resample's bilinear lookups near a face's edge read texels drawn by that face itself.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+KINDS = ("FISHEYE_EQUIDISTANT", "FISHEYE_EQUISOLID", "EQUIRECTANGULAR")
+KIND_CODES = {kind: i for i, kind in enumerate(KINDS)}     # the resample shader's u_kind
+MARGIN_TEXELS = 3
+PLAN_GRID = 193                   # directions sampled per image side to find each face's crop
+
+# The cube's faces: (forward, up) in camera space.  The side faces keep the camera's up; the top and
+# bottom faces' up points away from the view axis at the image's top and bottom, so text drawn in a
+# face reads upright in a fisheye or equirectangular frame.
+FACES = {
+    "front": ((0.0, 0.0, -1.0), (0.0, 1.0, 0.0)),
+    "right": ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0)),
+    "left": ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0)),
+    "top": ((0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
+    "bottom": ((0.0, -1.0, 0.0), (0.0, 0.0, -1.0)),
+    "back": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
+}
+
+
+class Lens(NamedTuple):
+    """A panoramic camera's picture: kind (one of KINDS), fov (radians, the fisheyes), lens (mm,
+    equisolid), sensor (width, height) in mm as Cycles fits it to the image (equisolid), and the
+    latitude / longitude ranges (radians, equirectangular)."""
+    kind: str
+    fov: float = math.pi
+    lens: float = 10.5
+    sensor: tuple = (36.0, 36.0)
+    lat_min: float = -math.pi / 2
+    lat_max: float = math.pi / 2
+    lon_min: float = -math.pi
+    lon_max: float = math.pi
+
+
+def check_lens(lens):
+    """The Lens, or ValueError naming the field and its range."""
+    if lens.kind not in KINDS:
+        raise ValueError(f"panorama_type: must be one of {', '.join(KINDS)}, got {lens.kind!r}")
+    if not (math.isfinite(lens.fov) and 0.0 < lens.fov <= 2.0 * math.pi):
+        raise ValueError(f"fisheye_fov: must be within (0, 360] degrees, got {math.degrees(lens.fov)!r}")
+    if not (math.isfinite(lens.lens) and lens.lens > 0.0):
+        raise ValueError(f"fisheye_lens: must be > 0 mm, got {lens.lens!r}")
+    if not all(math.isfinite(s) and s > 0.0 for s in lens.sensor):
+        raise ValueError(f"sensor: width and height must be > 0 mm, got {lens.sensor!r}")
+    if not -math.pi / 2 - 1e-6 <= lens.lat_min < lens.lat_max <= math.pi / 2 + 1e-6:   # float32 fields
+        raise ValueError("latitude_min, latitude_max: must satisfy -90 <= min < max <= 90 degrees")
+    if not (math.isfinite(lens.lon_min) and math.isfinite(lens.lon_max) and lens.lon_min < lens.lon_max):
+        raise ValueError("longitude_min, longitude_max: must be finite with min < max")
+    return lens
+
+
+def sensor_fit(sensor_width, sensor_height, fit, width, height):
+    """(width, height) of the sensor in mm as Cycles fits it to a width x height image."""
+    horizontal = width >= height if fit == "AUTO" else fit == "HORIZONTAL"
+    if horizontal:
+        size = sensor_width
+        return size, size * height / width
+    size = sensor_height if fit == "VERTICAL" else sensor_width
+    return size * width / height, size
+
+
+def _axis_angle(theta, cos_phi, sin_phi):
+    s = np.sin(theta)
+    return np.stack([cos_phi * s, sin_phi * s, -np.cos(theta)], axis=-1)
+
+
+def directions(lens, u, v):
+    """(directions (..., 3), valid (...)) for image coordinates u, v (arrays in [0, 1]): unit camera-space
+    view directions; where valid is False the image shows nothing (outside a fisheye's circle)."""
+    u = np.asarray(u, dtype=np.float64)
+    v = np.asarray(v, dtype=np.float64)
+    if lens.kind == "EQUIRECTANGULAR":
+        lon = lens.lon_min + u * (lens.lon_max - lens.lon_min)
+        lat = lens.lat_min + v * (lens.lat_max - lens.lat_min)
+        d = np.stack([np.cos(lat) * np.sin(lon), np.sin(lat), -np.cos(lat) * np.cos(lon)], axis=-1)
+        return d, np.ones(u.shape, dtype=bool)
+    if lens.kind == "FISHEYE_EQUIDISTANT":
+        x, y = 2.0 * u - 1.0, 2.0 * v - 1.0
+        r = np.hypot(x, y)
+        theta = r * (lens.fov / 2.0)
+        valid = r <= 1.0
+    else:
+        x, y = (u - 0.5) * lens.sensor[0], (v - 0.5) * lens.sensor[1]
+        r = np.hypot(x, y)
+        rmax = 2.0 * lens.lens * math.sin(lens.fov / 4.0)
+        theta = 2.0 * np.arcsin(np.clip(r / (2.0 * lens.lens), 0.0, 1.0))
+        valid = (r <= rmax) & (r <= 2.0 * lens.lens)
+    safe = np.where(r > 0.0, r, 1.0)
+    return _axis_angle(theta, np.where(r > 0.0, x / safe, 1.0), np.where(r > 0.0, y / safe, 0.0)), valid
+
+
+def image_point(lens, direction):
+    """(u, v) of a camera-space direction (3,) in the image: the fisheyes' inverse laws and the
+    equirectangular one (for checks: stars, the view axis)."""
+    d = np.asarray(direction, dtype=np.float64)
+    d = d / np.linalg.norm(d)
+    if lens.kind == "EQUIRECTANGULAR":
+        lon = math.atan2(d[0], -d[2])
+        lat = math.asin(max(-1.0, min(1.0, d[1])))
+        return ((lon - lens.lon_min) / (lens.lon_max - lens.lon_min),
+                (lat - lens.lat_min) / (lens.lat_max - lens.lat_min))
+    theta = math.acos(max(-1.0, min(1.0, -d[2])))
+    rho = math.hypot(d[0], d[1])
+    c, s = (d[0] / rho, d[1] / rho) if rho > 0.0 else (1.0, 0.0)
+    if lens.kind == "FISHEYE_EQUIDISTANT":
+        r = theta / (lens.fov / 2.0)
+        return 0.5 + 0.5 * r * c, 0.5 + 0.5 * r * s
+    if lens.kind == "FISHEYE_EQUISOLID":
+        r = 2.0 * lens.lens * math.sin(theta / 2.0)
+        return 0.5 + r * c / lens.sensor[0], 0.5 + r * s / lens.sensor[1]
+    raise ValueError(f"image_point: not defined for {lens.kind}")
+
+
+class Face(NamedTuple):
+    """One cube face to draw: rotation (3, 3) camera -> face view space (rows: right, up, back);
+    crop (a0, b0, a1, b1) in the face's image plane at unit distance (the whole face is [-1, 1]^2);
+    size (width, height) in texels; texel = 2 / n, the face's texel size at unit distance."""
+    name: str
+    rotation: np.ndarray
+    crop: tuple
+    size: tuple
+
+
+def face_rotation(name, turn=None):
+    """Camera -> face view-space rotation of face `name`, after turning the cube by `turn` (3, 3)."""
+    f, up = (np.asarray(a, dtype=np.float64) for a in FACES[name])
+    if turn is not None:
+        f, up = turn @ f, turn @ up
+    right = np.cross(f, up)
+    return np.stack([right, up, -f])
+
+
+def face_texels(lens, width, height):
+    """Texels across a whole cube face so that its centre texel subtends no more than the image's
+    pixel at the image centre (the finest step across and along the axis there)."""
+    u0, v0 = 0.5, 0.5
+    d, _ = directions(lens, np.array([u0, u0 + 1.0 / width, u0]), np.array([v0, v0, v0 + 1.0 / height]))
+    step = min(math.acos(min(1.0, float(d[0] @ d[1]))), math.acos(min(1.0, float(d[0] @ d[2]))))
+    return max(8, math.ceil(2.0 / step))
+
+
+def plan(lens, width, height, *, max_texels=16384, turn=None):
+    """The faces (list of Face) that cover a width x height image of `lens`: each face's crop is the box of
+    the image directions whose major axis is that face, found on a PLAN_GRID^2 grid over the image (its
+    edges included), widened by MARGIN_TEXELS texels and by one grid step's reach, on the face's texel grid."""
+    check_lens(lens)
+    n = min(face_texels(lens, width, height), max_texels)
+    t = np.linspace(0.0, 1.0, PLAN_GRID)
+    d, valid = directions(lens, *np.meshgrid(t, t))
+    d = d[valid]
+    # A grid step's angular reach bounds how far the true region passes the sampled one.
+    step = 2.0 * float(np.max(np.abs(np.diff(directions(lens, t, np.full_like(t, 0.5))[0], axis=0))))
+    if lens.kind != "EQUIRECTANGULAR":
+        d = np.concatenate([d, [[0.0, 0.0, -1.0]]])
+    faces = []
+    for name in FACES:
+        rot = face_rotation(name, turn)
+        local = d @ rot.T                         # (right, up, back) in the face
+        depth = -local[:, 2]
+        mine = (depth > 0.0) & (depth >= np.abs(local[:, 0])) & (depth >= np.abs(local[:, 1]))
+        mine |= (depth > 0.0) & (np.maximum(np.abs(local[:, 0]), np.abs(local[:, 1])) <= depth * (1.0 + 2.0 * step))
+        if not mine.any():
+            continue
+        a = local[mine, 0] / depth[mine]
+        b = local[mine, 1] / depth[mine]
+        pad = MARGIN_TEXELS * 2.0 / n + 2.0 * step
+        lo = np.maximum(np.array([a.min(), b.min()]) - pad, -1.0 - MARGIN_TEXELS * 2.0 / n)
+        hi = np.minimum(np.array([a.max(), b.max()]) + pad, 1.0 + MARGIN_TEXELS * 2.0 / n)
+        i0 = np.floor((lo + 1.0) * n / 2.0).astype(int)
+        i1 = np.ceil((hi + 1.0) * n / 2.0).astype(int)
+        size = (int(i1[0] - i0[0]), int(i1[1] - i0[1]))
+        crop = tuple(float(x) for x in (2.0 * i0[0] / n - 1.0, 2.0 * i0[1] / n - 1.0,
+                                        2.0 * i1[0] / n - 1.0, 2.0 * i1[1] / n - 1.0))
+        faces.append(Face(name, rot, crop, size))
+    return faces
+
+
+def face_projection(crop, near, far):
+    """The off-axis perspective projection (4, 4 rows, OpenGL clip space) of a face's crop."""
+    a0, b0, a1, b1 = crop
+    l, r, bot, top = a0 * near, a1 * near, b0 * near, b1 * near
+    return np.array([[2.0 * near / (r - l), 0.0, (r + l) / (r - l), 0.0],
+                     [0.0, 2.0 * near / (top - bot), (top + bot) / (top - bot), 0.0],
+                     [0.0, 0.0, -(far + near) / (far - near), -2.0 * far * near / (far - near)],
+                     [0.0, 0.0, -1.0, 0.0]])

@@ -1,0 +1,153 @@
+"""Panoramic frames (fisheye, equisolid, equirectangular): cube faces drawn by draw_scene, resampled on the GPU.
+
+core.panorama.plan() picks the faces the image needs (4 or 5 for a fisheye up to 180 degrees, the
+front and the near parts of the sides; all five but the back up to 250.5 degrees; six beyond) and
+crops each to what the image sees.  Each face is drawn like a perspective frame, the edge-masked
+supersampling included (draw.supersample, per face), into an RGBA32F texture kept on the GPU; one
+full-screen pass (panorama_frag.glsl) then computes every pixel's direction by the camera's law,
+picks the face that sees it nearest its middle and interpolates it bilinearly.  A face is drawn a few
+texels past its edges, so the interpolation near an edge reads that face's own texels and the frame
+is continuous across the edges.
+"""
+from __future__ import annotations
+
+import struct
+from functools import cache
+
+import numpy as np
+
+from ..core import panorama as core
+from .shader_source import source
+
+_BLOCK = struct.Struct("=" + "4f" * 33)          # GluPanorama (panorama_types.glsl)
+
+
+def is_panoramic(cam_data):
+    """True for a camera whose type is 'PANO' (whatever its panorama_type: lens_of says if it is drawn)."""
+    return cam_data.type == "PANO"
+
+
+def lens_of(cam_data, width, height, pixel_aspect=(1.0, 1.0)):
+    """core.panorama.Lens of a Blender camera of type 'PANO' for a width x height frame; ValueError naming
+    panorama_type where GL_UNIVERSE does not draw that type."""
+    kind = cam_data.panorama_type
+    if kind not in core.KINDS:
+        raise ValueError(f"panorama_type: GL_UNIVERSE draws {', '.join(core.KINDS)}, not {kind!r}")
+    sensor = core.sensor_fit(cam_data.sensor_width, cam_data.sensor_height, cam_data.sensor_fit,
+                             width * pixel_aspect[0], height * pixel_aspect[1])
+    return core.check_lens(core.Lens(kind, float(cam_data.fisheye_fov), float(cam_data.fisheye_lens), sensor,
+                                     float(cam_data.latitude_min), float(cam_data.latitude_max),
+                                     float(cam_data.longitude_min), float(cam_data.longitude_max)))
+
+
+def _block(lens, faces, width, height):
+    rows = []
+    for i in range(6):
+        rot = faces[i].rotation if i < len(faces) else np.eye(3)
+        rows += [(*rot[k], 0.0) for k in range(3)]
+    crops = [faces[i].crop if i < len(faces) else (-1.0, -1.0, 1.0, 1.0) for i in range(6)]
+    texels = [(*faces[i].size, 0.0, 0.0) if i < len(faces) else (1.0, 1.0, 0.0, 0.0) for i in range(6)]
+    values = [x for row in rows + crops + texels for x in row]
+    values += [core.KIND_CODES[lens.kind], lens.fov, lens.lens, len(faces), *lens.sensor, width, height,
+               lens.lat_min, lens.lat_max, lens.lon_min, lens.lon_max]
+    return _BLOCK.pack(*values)
+
+
+@cache
+def resample_shader():
+    import gpu
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(source("panorama_types.glsl"))
+    info.uniform_buf(0, "GluPanorama", "u_pano")
+    for i in range(6):
+        info.sampler(i, "FLOAT_2D", f"face{i}")
+    info.vertex_in(0, "VEC2", "pos")
+    info.fragment_out(0, "VEC4", "fragColor")
+    info.vertex_source(source("blit_vert.glsl"))
+    info.fragment_source(source("panorama_frag.glsl"))
+    return gpu.shader.create_from_info(info)
+
+
+def face_view(rotation, view):
+    """World -> face view space: the face's rotation after the camera's view matrix (float64)."""
+    r = np.eye(4)
+    r[:3, :3] = rotation
+    return r @ np.asarray(view, dtype=np.float64)
+
+
+def resample(lens, faces, textures, width, height):
+    """The panoramic frame (height, width, 4) float32, linear, row 0 at the bottom, from the faces' textures."""
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+    from .supersample import read_frame
+    shader = resample_shader()
+    ubo = gpu.types.GPUUniformBuf(_block(lens, faces, width, height))
+    batch = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
+    out = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
+    try:
+        with out.bind():
+            fb = gpu.state.active_framebuffer_get()
+            gpu.state.depth_test_set("NONE")
+            gpu.state.depth_mask_set(False)
+            gpu.state.blend_set("NONE")
+            shader.bind()
+            shader.uniform_block("u_pano", ubo)
+            for i in range(6):
+                shader.uniform_sampler(f"face{i}", textures[min(i, len(textures) - 1)])
+            batch.draw(shader)
+            return read_frame(fb, width, height)
+    finally:
+        gpu.state.depth_test_set(saved[0])
+        gpu.state.depth_mask_set(saved[1])
+        gpu.state.blend_set(saved[2])
+        out.free()
+
+
+def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip, turn=None):
+    """The panoramic frame of `lens` seen from the camera at `view` (world -> camera, float64): (height,
+    width, 4) float32 linear, alpha 1.  offsets: the edge passes' sub-pixel offsets (draw.antialias.
+    offsets_px), applied per face in face texels; clip: (near, far) of the camera; turn: a rotation (3, 3)
+    of the cube in camera space (None: faces along the camera's axes; the seam test turns it)."""
+    import gpu
+    from . import antialias, supersample
+    from .scene_draw import draw_scene
+    limit = int(gpu.capabilities.max_texture_size_get())
+    faces = core.plan(lens, width, height, max_texels=limit - 2 * core.MARGIN_TEXELS, turn=turn)
+    near, far = clip
+
+    def draw_face(face):
+        fview = face_view(face.rotation, view)
+        proj = core.face_projection(face.crop, near, far)
+        w, h = face.size
+        if len(offsets) > 1:
+            def draw_layers(jitter, *, sky, scene_layer, overlays):
+                draw_scene(scene, depsgraph, fview, antialias.jitter_projection(proj, jitter), encode_srgb=False,
+                           frame=frame, sky_layer=sky, scene_layer=scene_layer, overlay_layer=overlays)
+            quads = supersample.scene_quads(scene, depsgraph, fview, proj, w, h, frame)
+            return supersample.render_texture(draw_layers, quads, w, h, offsets)
+        off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
+        with off.bind():
+            fb = gpu.state.active_framebuffer_get()
+            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+            draw_scene(scene, depsgraph, fview, proj, encode_srgb=False, frame=frame)
+        return off.texture_color, off
+
+    drawn = [draw_face(face) for face in faces]     # (texture, what keeps it alive)
+    try:
+        return resample(lens, faces, [tex for tex, _ in drawn], width, height)
+    finally:
+        for _, keep in drawn:
+            if isinstance(keep, gpu.types.GPUOffScreen):
+                keep.free()
+
+
+def face_memory_bytes(lens, width, height, samples):
+    """GPU bytes a panoramic frame holds at its peak: every face's RGBA32F texture, the largest face's
+    drawing buffers (depth, and with supersampling the edge passes' five more), and the output with its
+    readback."""
+    faces = core.plan(lens, width, height)
+    texels = [w * h for w, h in (f.size for f in faces)]
+    per_face = 4 + (16 * 3 + 4 + 1 if samples > 1 else 0)
+    return int(16 * sum(texels) + per_face * max(texels) + 2 * 16 * width * height)
+
