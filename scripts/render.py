@@ -35,9 +35,11 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from gluniverse_addon.core.constants import CLASSIC_PRESETS as CLASSIC, MAX_FRAME, PRESETS  # noqa: E402
+from gluniverse_addon.core.panorama import PROJECTIONS  # noqa: E402
 
 ENGINES = {"gl": "GL_UNIVERSE", "eevee": None, "cycles": "CYCLES", "workbench": "BLENDER_WORKBENCH"}
 MAX_RESOLUTION = 65536                         # Blender's resolution_x/_y limit
+DEFAULT_RESOLUTIONS = {"fisheye": (1024, 1024), "equisolid": (1024, 1024), "equirect": (2048, 1024)}
 DEFAULT_DATE = "2024-04-08T18:17:00Z"          # the builder's default (scene/options.py)
 MIN_DAYS_PER_FRAME = 1e-6                      # the builder's bounds (scene/options.py): 86 ms per frame
 MAX_DAYS_PER_FRAME = 3650.0
@@ -179,7 +181,15 @@ def parser():
     p.add_argument("--eclipse-kind", choices=("solar", "lunar"), default="solar",
                    help="with --eclipse: the Moon's shadow on the Earth or the Earth's on the Moon")
     p.add_argument("--frames", type=parse_frames, default="1-4", help="N, N-M or a comma list: 1-120, 7, 1,5,9-12")
-    p.add_argument("--resolution", type=parse_resolution, default="1280x720", help="WIDTHxHEIGHT in pixels")
+    p.add_argument("--resolution", type=parse_resolution, default=None,
+                   help="WIDTHxHEIGHT in pixels (default: 1280x720; 1024x1024 for fisheye and equisolid, "
+                        "2048x1024 for equirect)")
+    p.add_argument("--projection", choices=PROJECTIONS, default="perspective",
+                   help="the camera's projection (gl and cycles engines): a dome master is fisheye at --fov 180")
+    p.add_argument("--fov", type=_number(float, 10.0, 360.0), default=180.0,
+                   help="field of view of fisheye and equisolid, in degrees")
+    p.add_argument("--tilt", type=_number(float, -90.0, 90.0), default=0.0,
+                   help="dome tilt in degrees: the camera pitched up, its aim that far below the image centre")
     p.add_argument("--engine", choices=sorted(ENGINES), default="gl",
                    help="gl: GL-Universe's own lighting (fast path); the others render through Blender")
     p.add_argument("--shading", choices=("blinn", "phong"), default="blinn", help="specular model (gl engine)")
@@ -285,6 +295,11 @@ def check_args(args):
         except ValueError:
             raise UsageError(f"--camera: {camera!r} is not 'default', 'top' or a body of the {args.preset} "
                              f"preset ({', '.join(names)})") from None
+    if args.projection != "perspective" and args.engine in ("eevee", "workbench"):
+        raise UsageError(f"--projection: {args.engine} draws only perspective and orthographic cameras "
+                         f"(use --engine gl or cycles for {args.projection})")
+    if args.resolution is None:
+        args.resolution = DEFAULT_RESOLUTIONS.get(args.projection, (1280, 720))
     args.out = check_out_dir(args.out)
 
 
@@ -748,6 +763,11 @@ def setup_scene(bpy, args):
         _top_view(scene, args.preset, args.date_frame)
     elif args.camera != "default":
         _aim_camera(scene, args.camera)
+    from gluniverse_addon.scene import camera
+    try:
+        camera.set_projection(scene.camera, args.projection, fov=args.fov, tilt=args.tilt, resolution=args.resolution)
+    except ValueError as exc:
+        raise UsageError(f"--{exc}") from None
     return scene
 
 

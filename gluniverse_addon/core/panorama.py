@@ -23,10 +23,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-KINDS = ("FISHEYE_EQUIDISTANT", "FISHEYE_EQUISOLID", "EQUIRECTANGULAR")
-KIND_CODES = {kind: i for i, kind in enumerate(KINDS)}     # the resample shader's u_kind
+PROJECTIONS = ("perspective", "fisheye", "equisolid", "equirect")      # the names scene.camera sets
+PANORAMA_TYPES = {"fisheye": "FISHEYE_EQUIDISTANT", "equisolid": "FISHEYE_EQUISOLID", "equirect": "EQUIRECTANGULAR"}
+KINDS = tuple(PANORAMA_TYPES.values())                # the Camera.panorama_type values drawn
+KIND_CODES = {kind: i for i, kind in enumerate(KINDS)}     # the resample shader's u_pano.lens.x
 MARGIN_TEXELS = 3
-PLAN_GRID = 193                   # directions sampled per image side to find each face's crop
+PLAN_GRID = 769                   # directions sampled per image side to find each face's crop
 
 # The cube's faces: (forward, up) in camera space.  The side faces keep the camera's up; the top and
 # bottom faces' up points away from the view axis at the image's top and bottom, so text drawn in a
@@ -165,37 +167,46 @@ def face_texels(lens, width, height):
 def plan(lens, width, height, *, max_texels=16384, turn=None):
     """The faces (list of Face) that cover a width x height image of `lens`: each face's crop is the box of
     the image directions whose major axis is that face, found on a PLAN_GRID^2 grid over the image (its
-    edges included), widened by MARGIN_TEXELS texels and by one grid step's reach, on the face's texel grid."""
+    edges included), widened by MARGIN_TEXELS texels and by the reach of two grid steps, on the face's
+    texel grid; a face's crop reaches that far past its edges too, so a sliver of a face thinner than a
+    grid step is read from its neighbour's margin."""
     check_lens(lens)
+    key = (lens, width, height, max_texels, None if turn is None else np.asarray(turn, np.float64).tobytes())
+    hit = _plans.get(key)
+    if hit is not None:
+        return hit
     n = min(face_texels(lens, width, height), max_texels)
     t = np.linspace(0.0, 1.0, PLAN_GRID)
     d, valid = directions(lens, *np.meshgrid(t, t))
+    # One grid step's largest angle, times the stretch of a face's plane at its edges (1 + a^2 <= 2) and 2 steps.
+    step = 4.0 * max(float(np.max(np.linalg.norm(np.diff(d, axis=ax)[..., :], axis=-1))) for ax in (0, 1))
     d = d[valid]
-    # A grid step's angular reach bounds how far the true region passes the sampled one.
-    step = 2.0 * float(np.max(np.abs(np.diff(directions(lens, t, np.full_like(t, 0.5))[0], axis=0))))
-    if lens.kind != "EQUIRECTANGULAR":
-        d = np.concatenate([d, [[0.0, 0.0, -1.0]]])
+    pad = MARGIN_TEXELS * 2.0 / n + step
     faces = []
     for name in FACES:
         rot = face_rotation(name, turn)
         local = d @ rot.T                         # (right, up, back) in the face
         depth = -local[:, 2]
         mine = (depth > 0.0) & (depth >= np.abs(local[:, 0])) & (depth >= np.abs(local[:, 1]))
-        mine |= (depth > 0.0) & (np.maximum(np.abs(local[:, 0]), np.abs(local[:, 1])) <= depth * (1.0 + 2.0 * step))
         if not mine.any():
             continue
         a = local[mine, 0] / depth[mine]
         b = local[mine, 1] / depth[mine]
-        pad = MARGIN_TEXELS * 2.0 / n + 2.0 * step
-        lo = np.maximum(np.array([a.min(), b.min()]) - pad, -1.0 - MARGIN_TEXELS * 2.0 / n)
-        hi = np.minimum(np.array([a.max(), b.max()]) + pad, 1.0 + MARGIN_TEXELS * 2.0 / n)
+        lo = np.maximum(np.array([a.min(), b.min()]) - pad, -1.0 - pad)
+        hi = np.minimum(np.array([a.max(), b.max()]) + pad, 1.0 + pad)
         i0 = np.floor((lo + 1.0) * n / 2.0).astype(int)
         i1 = np.ceil((hi + 1.0) * n / 2.0).astype(int)
         size = (int(i1[0] - i0[0]), int(i1[1] - i0[1]))
         crop = tuple(float(x) for x in (2.0 * i0[0] / n - 1.0, 2.0 * i0[1] / n - 1.0,
                                         2.0 * i1[0] / n - 1.0, 2.0 * i1[1] / n - 1.0))
         faces.append(Face(name, rot, crop, size))
+    if len(_plans) > 16:
+        _plans.clear()
+    _plans[key] = faces
     return faces
+
+
+_plans = {}
 
 
 def face_projection(crop, near, far):

@@ -14,8 +14,7 @@ from __future__ import annotations
 
 import math
 
-PROJECTIONS = ("perspective", "fisheye", "equisolid", "equirect")
-PANORAMA_TYPES = {"fisheye": "FISHEYE_EQUIDISTANT", "equisolid": "FISHEYE_EQUISOLID", "equirect": "EQUIRECTANGULAR"}
+from ..core.panorama import PANORAMA_TYPES, PROJECTIONS, sensor_fit
 FOV_RANGE = (10.0, 360.0)                 # Camera.fisheye_fov starts at 10 degrees
 TILT_RANGE = (-90.0, 90.0)
 
@@ -57,7 +56,6 @@ def set_projection(camera, projection, *, fov=180.0, tilt=0.0, resolution=None):
         else:
             data.fisheye_fov = math.radians(fov)
         if projection == "equisolid":
-            from ..core.panorama import sensor_fit
             w, h = resolution or (1, 1)
             sensor = sensor_fit(data.sensor_width, data.sensor_height, data.sensor_fit, w, h)
             lens = min(sensor) / (4.0 * math.sin(math.radians(fov) / 4.0))
