@@ -329,3 +329,82 @@ def test_set_projection_sets_the_fields_cycles_reads():
         with pytest.raises(ValueError, match=field):
             camera.set_projection(cam, args.pop("projection"), **args)
     assert cam.data.type == "PERSP"
+
+
+@pytest.mark.gpu
+def test_the_viewport_says_in_the_header_that_it_draws_a_panoramic_camera_as_perspective(gpu_ready):
+    import bpy
+    import gpu
+    from gluniverse_addon import registration
+    from gluniverse_addon.draw import viewport
+    from gluniverse_addon.scene import camera
+    registration.register()
+    try:
+        bpy.ops.glu.build_scene(preset="heliocentric")
+        scene = bpy.context.window.scene
+        window = bpy.context.window
+        area = next(a for a in window.screen.areas if a.type == "VIEW_3D")
+        region = next(r for r in area.regions if r.type == "WINDOW")
+        off = gpu.types.GPUOffScreen(32, 32, format="RGBA32F")
+        try:
+            with bpy.context.temp_override(window=window, area=area, region=region), off.bind():
+                rv3d = bpy.context.region_data
+                rv3d.view_perspective = "CAMERA"
+                camera.set_projection(scene.camera, "fisheye")
+                viewport.draw_callback()
+                assert "cannot show the fisheye equidistant panorama" in viewport._notices[area.as_pointer()]
+                camera.set_projection(scene.camera, "perspective")
+                viewport.draw_callback()
+                assert viewport._notices[area.as_pointer()] is None
+                camera.set_projection(scene.camera, "equirect")
+                rv3d.view_perspective = "PERSP"
+                viewport.draw_callback()
+                assert viewport._notices[area.as_pointer()] is None        # not looking through the camera
+        finally:
+            off.free()
+        assert viewport.last_error() is None
+    finally:
+        registration.unregister()
+
+
+class _Layout:
+    """Records the fields a panel shows."""
+    def __init__(self, shown):
+        self.shown = shown
+
+    def column(self, **_):
+        return self
+
+    row = column
+
+    def prop(self, data, name, **_):
+        self.shown.append(name)
+
+    def label(self, text="", **_):
+        self.shown.append(text)
+
+
+@pytest.mark.bpy
+def test_the_camera_panel_shows_the_projection_fields_of_each_type():
+    import bpy
+    from gluniverse_addon import registration
+    from gluniverse_addon.scene import build_scene, camera
+    from gluniverse_addon.ui.panels import GLU_PT_camera
+    registration.register()
+    try:
+        scene = build_scene("heliocentric", textures=False)
+        bpy.context.window.scene = scene
+        for projection, fields in (("perspective", {"type"}), ("fisheye", {"type", "panorama_type", "fisheye_fov"}),
+                                   ("equisolid", {"fisheye_fov", "fisheye_lens"}),
+                                   ("equirect", {"latitude_min", "latitude_max", "longitude_min", "longitude_max"})):
+            camera.set_projection(scene.camera, projection)
+            shown = []
+            panel = type("P", (), {"layout": _Layout(shown)})()
+            GLU_PT_camera.draw(panel, bpy.context)
+            assert fields <= set(shown), (projection, shown)
+        scene.camera.data.panorama_type = "MIRRORBALL"
+        shown = []
+        GLU_PT_camera.draw(type("P", (), {"layout": _Layout(shown)})(), bpy.context)
+        assert any("fisheye and equirectangular panoramas only" in s for s in shown)
+    finally:
+        registration.unregister()

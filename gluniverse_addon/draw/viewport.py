@@ -48,12 +48,35 @@ def draw_callback():
         scene = context.scene
         if region_data is None or scene is None or not body_objects(scene):
             return
+        _show_notice(context.area, panorama_notice(scene.camera, region_data.view_perspective))
         _draw_composited(scene, context.evaluated_depsgraph_get(), region_data.view_matrix,
                          region_data.window_matrix)
     except Exception as exc:                  # never raise inside Blender's draw loop
         _last_error = f"{type(exc).__name__}: {exc}"
         print(f"GL-Universe: viewport drawing failed and was turned off: {_last_error}")
         bpy.app.timers.register(_remove_later, first_interval=0.0)   # not from inside the callback
+
+
+def panorama_notice(camera, view_perspective):
+    """The header text for a camera view through a panoramic camera (the viewport draws perspective views
+    only; renders draw the panorama), else None."""
+    if view_perspective != "CAMERA" or camera is None or camera.type != "CAMERA" or camera.data.type != "PANO":
+        return None
+    return (f"GL-Universe: the viewport cannot show the {camera.data.panorama_type.replace('_', ' ').lower()} "
+            "panorama; it draws a perspective view: render (F12) for the panorama")
+
+
+_notices = {}
+
+
+def _show_notice(area, text):
+    """Set the area's header text once per change (None gives the header back)."""
+    if area is None:
+        return
+    key = area.as_pointer()
+    if _notices.get(key) != text:
+        _notices[key] = text
+        area.header_text_set(text)
 
 
 _frame = {}

@@ -111,6 +111,40 @@ class GLU_PT_viewport(_Panel, bpy.types.Panel):
         self.layout.label(text="Fly: Shift+` (WASD, Q/E, Shift faster)", icon="INFO")
 
 
+class GLU_PT_camera(_Panel, bpy.types.Panel):
+    """The scene camera's projection: its own fields, the ones Cycles and GL_UNIVERSE both read."""
+    bl_idname = "GLU_PT_camera"
+    bl_label = "Camera"
+    bl_parent_id = "GLU_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene.camera is not None and context.scene.camera.type == "CAMERA"
+
+    def draw(self, context):
+        cam = context.scene.camera.data
+        col = self.layout.column()
+        col.prop(cam, "type", text="Projection")
+        if cam.type == "PANO":
+            col.prop(cam, "panorama_type", text="Panorama")
+            if cam.panorama_type.startswith("FISHEYE"):
+                col.prop(cam, "fisheye_fov")
+                if cam.panorama_type == "FISHEYE_EQUISOLID":
+                    col.prop(cam, "fisheye_lens")
+            elif cam.panorama_type == "EQUIRECTANGULAR":
+                row = col.row(align=True)
+                row.prop(cam, "latitude_min")
+                row.prop(cam, "latitude_max")
+                row = col.row(align=True)
+                row.prop(cam, "longitude_min")
+                row.prop(cam, "longitude_max")
+            from ..core.panorama import KINDS
+            if cam.panorama_type in KINDS:
+                col.label(text="Renders draw the panorama; the viewport a perspective view", icon="INFO")
+            else:
+                col.label(text="GL-Universe renders fisheye and equirectangular panoramas only", icon="ERROR")
+
+
 class GLU_PT_render(_Panel, bpy.types.Panel):
     bl_idname = "GLU_PT_render"
     bl_label = "Render"
@@ -121,5 +155,5 @@ class GLU_PT_render(_Panel, bpy.types.Panel):
         self.layout.operator(ids.RENDER_ANIMATION, icon="RENDER_ANIMATION")
 
 
-CLASSES = (GLU_PT_main, GLU_PT_lighting, GLU_PT_viewport, GLU_PT_render)
+CLASSES = (GLU_PT_main, GLU_PT_lighting, GLU_PT_viewport, GLU_PT_camera, GLU_PT_render)
 register, unregister = bpy.utils.register_classes_factory(CLASSES)
