@@ -11,6 +11,7 @@ is continuous across the edges.
 """
 from __future__ import annotations
 
+import math
 import struct
 from functools import cache
 
@@ -40,32 +41,69 @@ def lens_of(cam_data, width, height, pixel_aspect=(1.0, 1.0)):
                                      float(cam_data.longitude_min), float(cam_data.longitude_max)))
 
 
-def _block(lens, faces, width, height):
+def atlas_layout(faces, max_size):
+    """((x, y) texel offset of each face, (width, height)) of one texture holding every face: shelves
+    left to right, a new shelf where the next face would pass a width near the square of the faces' area."""
+    area = sum(w * h for w, h in (f.size for f in faces))
+    limit = min(max_size, max(max(f.size[0] for f in faces), math.ceil(1.25 * math.sqrt(area))))
+    offsets, x, y, shelf, width = [], 0, 0, 0, 0
+    for f in faces:
+        w, h = f.size
+        if x and x + w > limit:
+            x, y, shelf = 0, y + shelf, 0
+        offsets.append((x, y))
+        x, shelf, width = x + w, max(shelf, h), max(width, x + w)
+    size = (width, y + shelf)
+    if max(size) > max_size:
+        raise ValueError(f"resolution: the panorama's faces need a {size[0]} x {size[1]} texture, over this GPU's "
+                         f"{max_size}")
+    return offsets, size
+
+
+def _block(lens, faces, offsets, width, height):
     rows = []
     for i in range(6):
         rot = faces[i].rotation if i < len(faces) else np.eye(3)
         rows += [(*rot[k], 0.0) for k in range(3)]
     crops = [faces[i].crop if i < len(faces) else (-1.0, -1.0, 1.0, 1.0) for i in range(6)]
-    texels = [(*faces[i].size, 0.0, 0.0) if i < len(faces) else (1.0, 1.0, 0.0, 0.0) for i in range(6)]
+    texels = [(*faces[i].size, *offsets[i]) if i < len(faces) else (1.0, 1.0, 0.0, 0.0) for i in range(6)]
     values = [x for row in rows + crops + texels for x in row]
     values += [core.KIND_CODES[lens.kind], lens.fov, lens.lens, len(faces), *lens.sensor, width, height,
                lens.lat_min, lens.lat_max, lens.lon_min, lens.lon_max]
     return _BLOCK.pack(*values)
 
 
-@cache
-def resample_shader():
+def _screen_shader(fragment, samplers, *, block=False, offset=False):
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(source("panorama_types.glsl"))
-    info.uniform_buf(0, "GluPanorama", "u_pano")
-    for i in range(6):
-        info.sampler(i, "FLOAT_2D", f"face{i}")
+    if block:
+        info.typedef_source(source("panorama_types.glsl"))
+        info.uniform_buf(0, "GluPanorama", "u_pano")
+    for i, name in enumerate(samplers):
+        info.sampler(i, "FLOAT_2D", name)
+    if offset:
+        info.push_constant("VEC2", "offset")
     info.vertex_in(0, "VEC2", "pos")
     info.fragment_out(0, "VEC4", "fragColor")
     info.vertex_source(source("blit_vert.glsl"))
-    info.fragment_source(source("panorama_frag.glsl"))
+    info.fragment_source(source(fragment))
     return gpu.shader.create_from_info(info)
+
+
+@cache
+def resample_shader():
+    return _screen_shader("panorama_frag.glsl", ("atlas",), block=True)
+
+
+@cache
+def place_shader():
+    return _screen_shader("panorama_place_frag.glsl", ("face",), offset=True)
+
+
+@cache
+def _triangle(shader):
+    from gpu_extras.batch import batch_for_shader
+    return batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
 
 
 def face_view(rotation, view):
@@ -75,32 +113,43 @@ def face_view(rotation, view):
     return r @ np.asarray(view, dtype=np.float64)
 
 
-def resample(lens, faces, textures, width, height):
-    """The panoramic frame (height, width, 4) float32, linear, row 0 at the bottom, from the faces' textures."""
+def _screen_state():
     import gpu
-    from gpu_extras.batch import batch_for_shader
+    gpu.state.depth_test_set("NONE")
+    gpu.state.depth_mask_set(False)
+    gpu.state.blend_set("NONE")
+
+
+def _place(atlas_fb, texture, offset, size):
+    """Copy a face's texture into its place in the atlas."""
+    import gpu
+    shader = place_shader()
+    with atlas_fb.bind():
+        gpu.state.viewport_set(offset[0], offset[1], size[0], size[1])
+        _screen_state()
+        shader.bind()
+        shader.uniform_sampler("face", texture)
+        shader.uniform_float("offset", offset)
+        _triangle(shader).draw(shader)
+
+
+def _resample(lens, faces, offsets, atlas, width, height):
+    """The panoramic frame (height, width, 4) float32, linear, row 0 at the bottom, from the atlas."""
+    import gpu
     from .supersample import read_frame
     shader = resample_shader()
-    ubo = gpu.types.GPUUniformBuf(_block(lens, faces, width, height))
-    batch = batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
+    ubo = gpu.types.GPUUniformBuf(_block(lens, faces, offsets, width, height))
     out = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
-    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     try:
         with out.bind():
             fb = gpu.state.active_framebuffer_get()
-            gpu.state.depth_test_set("NONE")
-            gpu.state.depth_mask_set(False)
-            gpu.state.blend_set("NONE")
+            _screen_state()
             shader.bind()
             shader.uniform_block("u_pano", ubo)
-            for i in range(6):
-                shader.uniform_sampler(f"face{i}", textures[min(i, len(textures) - 1)])
-            batch.draw(shader)
+            shader.uniform_sampler("atlas", atlas)
+            _triangle(shader).draw(shader)
             return read_frame(fb, width, height)
     finally:
-        gpu.state.depth_test_set(saved[0])
-        gpu.state.depth_mask_set(saved[1])
-        gpu.state.blend_set(saved[2])
         out.free()
 
 
@@ -108,46 +157,56 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     """The panoramic frame of `lens` seen from the camera at `view` (world -> camera, float64): (height,
     width, 4) float32 linear, alpha 1.  offsets: the edge passes' sub-pixel offsets (draw.antialias.
     offsets_px), applied per face in face texels; clip: (near, far) of the camera; turn: a rotation (3, 3)
-    of the cube in camera space (None: faces along the camera's axes; the seam test turns it)."""
+    of the cube in camera space (None: faces along the camera's axes; the seam test turns it).
+    Each face is drawn, copied into its place in one atlas texture and freed, so at the peak the GPU holds
+    the atlas, one face's buffers and the output."""
     import gpu
     from . import antialias, supersample
     from .scene_draw import draw_scene
     limit = int(gpu.capabilities.max_texture_size_get())
-    faces = core.plan(lens, width, height, max_texels=limit - 2 * core.MARGIN_TEXELS, turn=turn)
+    faces = core.plan(lens, width, height, max_texels=limit // 2, turn=turn)
+    places, atlas_size = atlas_layout(faces, limit)
     near, far = clip
-
-    def draw_face(face):
-        fview = face_view(face.rotation, view)
-        proj = core.face_projection(face.crop, near, far)
-        w, h = face.size
-        if len(offsets) > 1:
-            def draw_layers(jitter, *, sky, scene_layer, overlays):
-                draw_scene(scene, depsgraph, fview, antialias.jitter_projection(proj, jitter), encode_srgb=False,
-                           frame=frame, sky_layer=sky, scene_layer=scene_layer, overlay_layer=overlays)
-            quads = supersample.scene_quads(scene, depsgraph, fview, proj, w, h, frame)
-            return supersample.render_texture(draw_layers, quads, w, h, offsets)
-        off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
-        with off.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-            draw_scene(scene, depsgraph, fview, proj, encode_srgb=False, frame=frame)
-        return off.texture_color, off
-
-    drawn = [draw_face(face) for face in faces]     # (texture, what keeps it alive)
+    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
+    atlas = gpu.types.GPUTexture(atlas_size, format="RGBA32F")
+    atlas_fb = gpu.types.GPUFrameBuffer(color_slots=atlas)
     try:
-        return resample(lens, faces, [tex for tex, _ in drawn], width, height)
+        for face, place in zip(faces, places):
+            fview = face_view(face.rotation, view)
+            proj = core.face_projection(face.crop, near, far)
+            w, h = face.size
+            if len(offsets) > 1:
+                def draw_layers(jitter, *, sky, scene_layer, overlays):
+                    draw_scene(scene, depsgraph, fview, antialias.jitter_projection(proj, jitter),
+                               encode_srgb=False, frame=frame, sky_layer=sky, scene_layer=scene_layer,
+                               overlay_layer=overlays)
+                quads = supersample.scene_quads(scene, depsgraph, fview, proj, w, h, frame)
+                texture, _ = supersample.render_texture(draw_layers, quads, w, h, offsets)
+                _place(atlas_fb, texture, place, face.size)
+                del texture
+                continue
+            off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
+            try:
+                with off.bind():
+                    fb = gpu.state.active_framebuffer_get()
+                    fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+                    draw_scene(scene, depsgraph, fview, proj, encode_srgb=False, frame=frame)
+                _place(atlas_fb, off.texture_color, place, face.size)
+            finally:
+                off.free()
+        return _resample(lens, faces, places, atlas, width, height)
     finally:
-        for _, keep in drawn:
-            if isinstance(keep, gpu.types.GPUOffScreen):
-                keep.free()
+        gpu.state.depth_test_set(saved[0])
+        gpu.state.depth_mask_set(saved[1])
+        gpu.state.blend_set(saved[2])
 
 
-def face_memory_bytes(lens, width, height, samples):
-    """GPU bytes a panoramic frame holds at its peak: every face's RGBA32F texture, the largest face's
-    drawing buffers (depth, and with supersampling the edge passes' five more), and the output with its
-    readback."""
-    faces = core.plan(lens, width, height)
-    texels = [w * h for w, h in (f.size for f in faces)]
-    per_face = 4 + (16 * 3 + 4 + 1 if samples > 1 else 0)
-    return int(16 * sum(texels) + per_face * max(texels) + 2 * 16 * width * height)
-
+def face_memory_bytes(lens, width, height, samples, max_size=16384):
+    """GPU bytes a panoramic frame holds at its peak: the RGBA32F atlas of the faces, the largest face's
+    drawing buffers (colour and depth; with supersampling the edge passes' four more RGBA32F, one depth and
+    one R8), and the output with its readback."""
+    faces = core.plan(lens, width, height, max_texels=max_size // 2)
+    _, (aw, ah) = atlas_layout(faces, max_size)
+    largest = max(w * h for w, h in (f.size for f in faces))
+    per_face = 20 + (16 * 3 + 4 + 1 if samples > 1 else 0)
+    return int(16 * aw * ah + per_face * largest + 2 * 16 * width * height)

@@ -1,6 +1,6 @@
 /* One pixel of a panoramic frame: its view direction by the camera's law (core/panorama.py, Cycles'
- * laws), the cube face that sees that direction best, and a bilinear lookup there (texelFetch, so the
- * filtering is exact in float32 and never reads past the face's drawn margin). */
+ * laws), the cube face that sees that direction best, and a bilinear lookup in that face's place in the
+ * atlas (texelFetch: the filtering is exact in float32 and never reads past the face's drawn margin). */
 
 vec3 glu_axis_angle(float theta, float c, float s)
 {
@@ -37,16 +37,6 @@ vec4 glu_pano_direction(vec2 uv)
   return vec4(glu_axis_angle(theta, cs.x, cs.y), valid ? 1.0 : 0.0);
 }
 
-vec4 glu_face_texel(int face, ivec2 at)
-{
-  if (face == 0) return texelFetch(face0, at, 0);
-  if (face == 1) return texelFetch(face1, at, 0);
-  if (face == 2) return texelFetch(face2, at, 0);
-  if (face == 3) return texelFetch(face3, at, 0);
-  if (face == 4) return texelFetch(face4, at, 0);
-  return texelFetch(face5, at, 0);
-}
-
 void main()
 {
   vec2 uv = gl_FragCoord.xy / u_pano.sensor.zw;
@@ -72,15 +62,16 @@ void main()
   vec2 ab = best_local.xy / best_depth;
   vec4 crop = u_pano.crop[best];
   vec2 size = u_pano.texels[best].xy;
+  ivec2 place = ivec2(u_pano.texels[best].zw);
   /* Texel centres sit at (k + 0.5) / size of the crop. */
   vec2 t = (ab - crop.xy) / (crop.zw - crop.xy) * size - 0.5;
   vec2 t0 = floor(t);
   vec2 f = t - t0;
   ivec2 lo = clamp(ivec2(t0), ivec2(0), ivec2(size) - 1);
   ivec2 hi = clamp(ivec2(t0) + 1, ivec2(0), ivec2(size) - 1);
-  vec4 c00 = glu_face_texel(best, lo);
-  vec4 c10 = glu_face_texel(best, ivec2(hi.x, lo.y));
-  vec4 c01 = glu_face_texel(best, ivec2(lo.x, hi.y));
-  vec4 c11 = glu_face_texel(best, hi);
+  vec4 c00 = texelFetch(atlas, place + lo, 0);
+  vec4 c10 = texelFetch(atlas, place + ivec2(hi.x, lo.y), 0);
+  vec4 c01 = texelFetch(atlas, place + ivec2(lo.x, hi.y), 0);
+  vec4 c11 = texelFetch(atlas, place + hi, 0);
   fragColor = vec4(mix(mix(c00, c10, f.x), mix(c01, c11, f.x), f.y).rgb, 1.0);
 }
