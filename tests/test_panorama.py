@@ -408,3 +408,22 @@ def test_the_camera_panel_shows_the_projection_fields_of_each_type():
         assert any("fisheye and equirectangular panoramas only" in s for s in shown)
     finally:
         registration.unregister()
+
+
+def test_a_body_beside_a_cube_face_adds_no_edge_pixels_to_it():
+    """supersample.edge_quads: a body whose bounding box only reaches behind the near plane beside the
+    frame (as every body in front of the camera does for a side face) gets the box of its part in front
+    (here none); one the near plane cuts inside the frame is still marked whole."""
+    from gluniverse_addon.draw import supersample
+    proj = panorama.face_projection((-1.0, -1.0, 1.0, 1.0), 0.1, 1000.0)
+    beside = np.eye(4)
+    beside[:3, 3] = (50.0, 0.0, 0.0)
+    assert supersample.edge_quads([(beside, 0.99)], [], proj, 256, 256) is None
+    cut = np.eye(4)
+    cut[:3, 3] = (0.0, 0.0, -0.5)
+    quads = supersample.edge_quads([(cut, 0.99)], [], proj, 256, 256)
+    assert quads["band"][0, 3] == 1.0 and np.allclose(np.abs(quads["pos"]).max(axis=0), 1.0)
+    ahead = np.eye(4)
+    ahead[:3, 3] = (3.0, 0.0, -4.0)                 # in view, its box straddling nothing
+    quads = supersample.edge_quads([(ahead, 0.99)], [], proj, 256, 256)
+    assert quads["band"][0, 3] == 0.0 and quads["pos"][:, 0].min() > 0.3

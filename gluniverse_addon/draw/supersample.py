@@ -64,21 +64,38 @@ def _unproject(inv_proj, ndc_xy, z):
 
 
 def _screen_box(corners_view, proj, width, height, near_z):
-    """NDC box (x0, y0, x1, y1) of view-space points widened by the margin, and whether the points straddle
-    the near plane (then the box is the whole screen); (None, False) off screen or all behind it."""
+    """NDC box (x0, y0, x1, y1) of the convex hull of view-space points, clipped to the part in front of the
+    near plane and widened by the margin, and whether the points straddle that plane; (None, False) off
+    screen or all behind it.  The clipped hull's vertices lie among the points in front and the crossings
+    of the segments between a point in front and one behind."""
     behind = corners_view[:, 2] > near_z
     if np.all(behind):
         return None, False
+    pts = corners_view[~behind]
     if np.any(behind):
-        return (-1.0, -1.0, 1.0, 1.0), True
-    clip = np.concatenate([corners_view, np.ones((len(corners_view), 1))], axis=1) @ np.asarray(proj).T
+        a = pts[:, None, :]
+        b = corners_view[behind][None, :, :]
+        t = (near_z - a[..., 2]) / (b[..., 2] - a[..., 2])
+        cut = (a + (b - a) * t[..., None]).reshape(-1, 3)
+        cut[:, 2] = near_z
+        pts = np.concatenate([pts, cut])
+    clip = np.concatenate([pts, np.ones((len(pts), 1))], axis=1) @ np.asarray(proj).T
     ndc = clip[:, :2] / clip[:, 3:]
     pad = 2.0 * (MARGIN_PX + 1.0) / np.array([width, height])
     lo = np.maximum(ndc.min(axis=0) - pad, -1.0)
     hi = np.minimum(ndc.max(axis=0) + pad, 1.0)
     if np.any(lo >= hi):
         return None, False
-    return (lo[0], lo[1], hi[0], hi[1]), False
+    return (lo[0], lo[1], hi[0], hi[1]), bool(np.any(behind))
+
+
+def _touches_near_plane(centre, extent, inv_proj, near_z):
+    """True when a sphere (view space) reaches the near plane's rectangle: the plane then cuts the body in
+    the frame and the cut is an edge the silhouette test does not see."""
+    rect = _unproject(inv_proj, np.array([[-1.0, -1.0], [1.0, 1.0]]), -1.0)
+    lo, hi = rect.min(axis=0), rect.max(axis=0)
+    nearest = np.array([min(max(centre[0], lo[0]), hi[0]), min(max(centre[1], lo[1]), hi[1]), near_z])
+    return float(np.linalg.norm(centre - nearest)) < extent
 
 
 def _near_z(inv_proj):
@@ -96,8 +113,9 @@ def edge_quads(bodies, rings, proj, width, height):
     bodies: [(A, inner)]: A (4, 4) view-space matrix taking the unit sphere to the body's ellipsoid (its
     model-view times the radii), inner the mesh's inner radius there (_inner_radius); rings: [(A, inner)]:
     A taking the unit disc of the plane z = 0 to the rings' outer edge, inner the inner edge's radius
-    there; proj: camera -> clip (rows), unjittered.  A body whose box reaches behind the near plane is
-    marked whole.
+    there; proj: camera -> clip (rows), unjittered.  A body the near plane cuts inside the frame is marked
+    whole (the whole frame); one that only reaches behind the plane beside the frame gets the box of its part
+    in front (a cube face's view of the bodies around it).
     """
     inv_proj = np.linalg.inv(np.asarray(proj, dtype=np.float64))
     near_z = _near_z(inv_proj)
@@ -109,7 +127,10 @@ def edge_quads(bodies, rings, proj, width, height):
         if not sv[-1] > 0.0:
             continue
         extent = sv[0] + (MARGIN_PX + 1.0) * (fp_const + fp_depth * max(-c[2], 0.0))
-        box, whole = _screen_box(c + extent * _CUBE, proj, width, height, near_z)
+        box, straddles = _screen_box(c + extent * _CUBE, proj, width, height, near_z)
+        whole = straddles and _touches_near_plane(c, extent, inv_proj, near_z)
+        if whole:
+            box = (-1.0, -1.0, 1.0, 1.0)
         if box is not None:
             scale = MARGIN_PX / sv[-1]                  # a pixel footprint in unit-sphere units, at least
             boxes.append((box, np.linalg.inv(a), c, (inner, scale * fp_const, scale * fp_depth, float(whole))))
