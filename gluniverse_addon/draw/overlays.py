@@ -349,7 +349,7 @@ def _overlay_geometry(scene, s, positions, radii, view, proj, size):
     """(projected bodies, batch of the orbit lines or None, label boxes or None), cached by everything they
     are made of: the settings, the matrices, the size, the bodies' positions and radii, and for orbits the
     build, frame and timeline the paths come from.  The markers are not in it (marker_blocks)."""
-    key = (s["orbits"], s["labels"], size, view.tobytes(), proj.tobytes(),
+    key = (s["orbits"], s["labels"], size, font_px(size), view.tobytes(), proj.tobytes(),
            tuple((n, p, radii.get(n)) for n, p in positions.items()),
            _paths_key(scene) if s["orbits"] else None)
     hit = _geometry.get(key)
@@ -444,9 +444,12 @@ def _float32(a):
     return a if a.dtype == np.float32 else a.astype(np.float32)
 
 
+label_frame = None          # (width, height) whose lines set the label size instead of the target's (a panorama's faces)
+
+
 def font_px(size):
-    """Label size: 12 px at 720 lines, at least 10 px."""
-    return max(10, round(size[1] / 60))
+    """Label size: 12 px at 720 lines (of label_frame where it is set), at least 10 px."""
+    return max(10, round((label_frame or size)[1] / 60))
 
 
 MARKER_SLOTS = 16          # bodies per marker draw (marker_types.glsl's arrays)

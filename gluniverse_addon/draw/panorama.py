@@ -161,7 +161,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     Each face is drawn, copied into its place in one atlas texture and freed, so at the peak the GPU holds
     the atlas, one face's buffers and the output."""
     import gpu
-    from . import antialias, supersample
+    from . import antialias, overlays, supersample
     from .scene_draw import draw_scene
     limit = int(gpu.capabilities.max_texture_size_get())
     faces = core.plan(lens, width, height, max_texels=limit // 2, turn=turn)
@@ -170,6 +170,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     atlas = gpu.types.GPUTexture(atlas_size, format="RGBA32F")
     atlas_fb = gpu.types.GPUFrameBuffer(color_slots=atlas)
+    overlays.label_frame = (width, height)        # one label size in every face: the panoramic frame's
     try:
         for face, place in zip(faces, places):
             fview = face_view(face.rotation, view)
@@ -196,6 +197,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
                 off.free()
         return _resample(lens, faces, places, atlas, width, height)
     finally:
+        overlays.label_frame = None
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
