@@ -182,8 +182,8 @@ def parser():
                    help="with --eclipse: the Moon's shadow on the Earth or the Earth's on the Moon")
     p.add_argument("--frames", type=parse_frames, default="1-4", help="N, N-M or a comma list: 1-120, 7, 1,5,9-12")
     p.add_argument("--resolution", type=parse_resolution, default=None,
-                   help="WIDTHxHEIGHT in pixels (default: 1280x720; 1024x1024 for fisheye and equisolid, "
-                        "2048x1024 for equirect)")
+                   help="WIDTHxHEIGHT in pixels (default: 1280x720); fisheye and equisolid 1024x1024, "
+                        "equirect 2048x1024")
     p.add_argument("--projection", choices=PROJECTIONS, default="perspective",
                    help="the camera's projection (gl and cycles engines): a dome master is fisheye at --fov 180")
     p.add_argument("--fov", type=_number(float, 10.0, 360.0), default=180.0,
