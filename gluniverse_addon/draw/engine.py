@@ -18,7 +18,6 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
     import gpu
     from .. import gpu_context
     from . import antialias, frame_state, panorama, supersample
-    from .scene_draw import draw_scene
     gpu_context.ensure()
     cam = scene.camera
     if cam is None:
@@ -37,21 +36,14 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
     proj = np.array(cam.evaluated_get(depsgraph).calc_matrix_camera(
         depsgraph, x=width, y=height, scale_x=scene.render.pixel_aspect_x, scale_y=scene.render.pixel_aspect_y),
         dtype=np.float64)
-    if len(offsets) > 1:
-        def draw_layers(jitter, *, sky, scene_layer, overlays):
-            draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
-                       frame=frame, sky_layer=sky, scene_layer=scene_layer, overlay_layer=overlays)
-        quads = supersample.scene_quads(scene, depsgraph, view, proj, width, height, frame)
-        return supersample.render(draw_layers, quads, width, height, offsets)
-    offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    _, fb, offscreen = supersample.scene_frame(scene, depsgraph, view, proj, width, height, frame=frame,
+                                               offsets=offsets)
     try:
-        with offscreen.bind():
-            fb = gpu.state.active_framebuffer_get()
-            fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-            draw_scene(scene, depsgraph, view, proj, encode_srgb=False, frame=frame)
-            return supersample.read_frame(fb, width, height)
+        with (fb or offscreen).bind():
+            return supersample.read_frame(gpu.state.active_framebuffer_get(), width, height)
     finally:
-        offscreen.free()
+        if offscreen is not None:
+            offscreen.free()
 
 
 class GLU_RE_engine(bpy.types.RenderEngine):

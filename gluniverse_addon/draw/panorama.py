@@ -18,7 +18,6 @@ from functools import cache
 import numpy as np
 
 from ..core import panorama as core
-from .shader_source import source
 
 _BLOCK = struct.Struct("=" + "4f" * 33)          # GluPanorama (panorama_types.glsl)
 
@@ -73,31 +72,16 @@ def _block(lens, faces, offsets, width, height):
     return _BLOCK.pack(*values)
 
 
-def _screen_shader(fragment, samplers, *, block=False, offset=False):
-    import gpu
-    info = gpu.types.GPUShaderCreateInfo()
-    if block:
-        info.typedef_source(source("panorama_types.glsl"))
-        info.uniform_buf(0, "GluPanorama", "u_pano")
-    for i, name in enumerate(samplers):
-        info.sampler(i, "FLOAT_2D", name)
-    if offset:
-        info.push_constant("VEC2", "offset")
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("blit_vert.glsl"))
-    info.fragment_source(source(fragment))
-    return gpu.shader.create_from_info(info)
-
-
 @cache
 def resample_shader():
-    return _screen_shader("panorama_frag.glsl", ("atlas",), block=True)
+    from .supersample import screen_shader
+    return screen_shader("panorama_frag.glsl", ("atlas",), block=("panorama_types.glsl", "GluPanorama", "u_pano"))
 
 
 @cache
 def place_shader():
-    return _screen_shader("panorama_place_frag.glsl", ("face",), offset=True)
+    from .supersample import screen_shader
+    return screen_shader("panorama_place_frag.glsl", ("face",), push=(("VEC2", "offset"),))
 
 
 @cache
@@ -161,8 +145,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     Each face is drawn, copied into its place in one atlas texture and freed, so at the peak the GPU holds
     the atlas, one face's buffers and the output."""
     import gpu
-    from . import antialias, overlays, supersample
-    from .scene_draw import draw_scene
+    from . import overlays, supersample
     limit = int(gpu.capabilities.max_texture_size_get())
     faces = core.plan(lens, width, height, max_texels=limit // 2, turn=turn)
     places, atlas_size = atlas_layout(faces, limit)
@@ -173,28 +156,12 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     overlays.label_frame = (width, height)        # one label size in every face: the panoramic frame's
     try:
         for face, place in zip(faces, places):
-            fview = face_view(face.rotation, view)
             proj = core.face_projection(face.crop, near, far)
-            w, h = face.size
-            if len(offsets) > 1:
-                def draw_layers(jitter, *, sky, scene_layer, overlays):
-                    draw_scene(scene, depsgraph, fview, antialias.jitter_projection(proj, jitter),
-                               encode_srgb=False, frame=frame, sky_layer=sky, scene_layer=scene_layer,
-                               overlay_layer=overlays)
-                quads = supersample.scene_quads(scene, depsgraph, fview, proj, w, h, frame)
-                texture, _ = supersample.render_texture(draw_layers, quads, w, h, offsets)
-                _place(atlas_fb, texture, place, face.size)
-                del texture
-                continue
-            off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
-            try:
-                with off.bind():
-                    fb = gpu.state.active_framebuffer_get()
-                    fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-                    draw_scene(scene, depsgraph, fview, proj, encode_srgb=False, frame=frame)
-                _place(atlas_fb, off.texture_color, place, face.size)
-            finally:
-                off.free()
+            texture, _, offscreen = supersample.scene_frame(scene, depsgraph, face_view(face.rotation, view), proj,
+                                                            *face.size, frame=frame, offsets=offsets)
+            _place(atlas_fb, texture, place, face.size)
+            if offscreen is not None:
+                offscreen.free()
         return _resample(lens, faces, places, atlas, width, height)
     finally:
         overlays.label_frame = None

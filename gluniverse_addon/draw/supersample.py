@@ -228,13 +228,18 @@ def mask_shader():
     return gpu.shader.create_from_info(info)
 
 
-def _screen_shader(fragment, samplers, weight=False):
+def screen_shader(fragment, samplers, *, push=(), block=None):
+    """A full-screen pass (blit_vert.glsl) of `fragment` with float 2D `samplers`, push constants `push`
+    [(type, name)] and optionally one uniform block (typedef file, struct name, block name)."""
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
+    if block is not None:
+        info.typedef_source(source(block[0]))
+        info.uniform_buf(0, block[1], block[2])
     for i, name in enumerate(samplers):
         info.sampler(i, "FLOAT_2D", name)
-    if weight:
-        info.push_constant("FLOAT", "weight")
+    for kind, name in push:
+        info.push_constant(kind, name)
     info.vertex_in(0, "VEC2", "pos")
     info.fragment_out(0, "VEC4", "fragColor")
     info.vertex_source(source("blit_vert.glsl"))
@@ -244,22 +249,22 @@ def _screen_shader(fragment, samplers, weight=False):
 
 @cache
 def sum_shader():
-    return _screen_shader("edge_sum_frag.glsl", ("edge_mask", "pass_frame"))
+    return screen_shader("edge_sum_frag.glsl", ("edge_mask", "pass_frame"))
 
 
 @cache
 def resolve_shader():
-    return _screen_shader("edge_resolve_frag.glsl", ("edge_mask", "pass_sum", "sky"), weight=True)
+    return screen_shader("edge_resolve_frag.glsl", ("edge_mask", "pass_sum", "sky"), push=(("FLOAT", "weight"),))
 
 
 @cache
 def copy_shader():
-    return _screen_shader("edge_copy_frag.glsl", ("source_frame",))
+    return screen_shader("edge_copy_frag.glsl", ("source_frame",))
 
 
 @cache
 def zero_shader():
-    return _screen_shader("edge_zero_frag.glsl", ())
+    return screen_shader("edge_zero_frag.glsl", ())
 
 
 def disjoint_rects(quads, width, height):
@@ -313,13 +318,6 @@ def _draw(shader, batch, samplers=(), *, weight=None, value=None):
 
 # ----------------------------------------------------------------------------- the passes
 
-def render(draw_layers, quads, width, height, offsets):
-    """The supersampled frame as a float (h, w, 4) array (linear, alpha = 1): render_texture() read back."""
-    frame, frame_fb = render_texture(draw_layers, quads, width, height, offsets)
-    with frame_fb.bind():
-        return read_frame(frame_fb, width, height)
-
-
 def render_texture(draw_layers, quads, width, height, offsets):
     """(texture, framebuffer) of the supersampled frame, RGBA32F, linear, left on the GPU (the panorama's
     faces are resampled from there).
@@ -354,6 +352,29 @@ def render_texture(draw_layers, quads, width, height, offsets):
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
     return frame, frame_fb
+
+
+def scene_frame(scene, depsgraph, view, proj, width, height, *, frame, offsets):
+    """The scene drawn with `view` / `proj` (rows) into a new width x height RGBA32F frame, linear, left on
+    the GPU: (texture, framebuffer or None, offscreen or None).  With several `offsets` the edge-masked
+    supersampling (render_texture: its framebuffer comes back); with one, a plain pass into an offscreen,
+    which the caller frees."""
+    import gpu
+    from . import antialias
+    from .scene_draw import draw_scene
+    if len(offsets) > 1:
+        def draw_layers(jitter, *, sky, scene_layer, overlays):
+            draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
+                       frame=frame, sky_layer=sky, scene_layer=scene_layer, overlay_layer=overlays)
+        quads = scene_quads(scene, depsgraph, view, proj, width, height, frame)
+        texture, fb = render_texture(draw_layers, quads, width, height, offsets)
+        return texture, fb, None
+    off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    with off.bind():
+        fb = gpu.state.active_framebuffer_get()
+        fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+        draw_scene(scene, depsgraph, view, proj, encode_srgb=False, frame=frame)
+    return off.texture_color, None, off
 
 
 def read_frame(fb, width, height):
