@@ -109,14 +109,15 @@ def _sun_scene(projection, fov=180.0, size=(256, 256)):
     return scene
 
 
-def _place(scene, target, distance, direction_cam):
-    """The camera at identity rotation (looking down -z, up +y), `target` seen along camera-space
-    direction `direction_cam` at `distance`."""
+def _at_sun(scene, radii, direction_cam):
+    """The camera at identity rotation (looking down -z, up +y), `radii` Sun radii from the Sun's centre,
+    which it sees along camera-space direction `direction_cam`."""
     from mathutils import Matrix, Vector
+    centre, radius = _sun(scene)
     d = np.asarray(direction_cam, dtype=np.float64)
     d /= np.linalg.norm(d)
     scene.camera.parent = None
-    scene.camera.matrix_world = Matrix.Translation(Vector(np.asarray(target) - distance * d))
+    scene.camera.matrix_world = Matrix.Translation(Vector(centre - radii * radius * d))
     scene.view_layers[0].depsgraph.update()
 
 
@@ -160,8 +161,7 @@ def _sun(scene):
 def test_the_view_axis_is_the_image_centre(gpu_ready, projection):
     w, h = (256, 128) if projection == "equirect" else (256, 256)
     scene = _sun_scene(projection, size=(w, h))
-    centre, radius = _sun(scene)
-    _place(scene, centre, 12 * radius, (0.0, 0.0, -1.0))
+    _at_sun(scene, 12, (0.0, 0.0, -1.0))
     x, y, _ = _disc(_frame(scene, w, h, samples=4), (w / 2, h / 2), 12)      # the disc: 7 px in radius
     assert math.hypot(x - w / 2, y - h / 2) < 1.0, (x, y)
 
@@ -170,9 +170,8 @@ def test_the_view_axis_is_the_image_centre(gpu_ready, projection):
 def test_the_equidistant_radius_law_within_one_percent(gpu_ready):
     w = h = 384
     scene = _sun_scene("fisheye", size=(w, h))
-    centre, radius = _sun(scene)
     # The Sun's disc on the axis at 3 radii: its angular radius asin(1/3) spans asin(1/3) / 90 deg of w / 2.
-    _place(scene, centre, 3 * radius, (0.0, 0.0, -1.0))
+    _at_sun(scene, 3, (0.0, 0.0, -1.0))
     expected = math.degrees(math.asin(1 / 3)) / 90.0 * w / 2
     _, _, area = _disc(_frame(scene, w, h, samples=16), (w / 2, h / 2), 1.3 * expected)
     assert abs(math.sqrt(area / math.pi) / expected - 1) < 0.01, (math.sqrt(area / math.pi), expected)
@@ -180,7 +179,7 @@ def test_the_equidistant_radius_law_within_one_percent(gpu_ready):
     for theta_deg, phi_deg in ((30, 20), (60, 135), (85, 250)):
         t, p = math.radians(theta_deg), math.radians(phi_deg)
         direction = (math.sin(t) * math.cos(p), math.sin(t) * math.sin(p), -math.cos(t))
-        _place(scene, centre, 40 * radius, direction)
+        _at_sun(scene, 40, direction)
         r_px = theta_deg / 90.0 * w / 2
         guess = (w / 2 + r_px * math.cos(p), h / 2 + r_px * math.sin(p))
         x, y, _ = _disc(_frame(scene, w, h, samples=4), guess, 15)
@@ -194,10 +193,9 @@ def test_the_equisolid_radius_law_within_one_percent(gpu_ready):
     w = h = 256
     scene = _sun_scene("equisolid", fov=180.0, size=(w, h))
     lens_mm = scene.camera.data.fisheye_lens
-    centre, radius = _sun(scene)
     for theta_deg in (40, 75):
         t = math.radians(theta_deg)
-        _place(scene, centre, 40 * radius, (math.sin(t), 0.0, -math.cos(t)))
+        _at_sun(scene, 40, (math.sin(t), 0.0, -math.cos(t)))
         sensor = scene.camera.data.sensor_height if scene.camera.data.sensor_fit == "VERTICAL" else \
             scene.camera.data.sensor_width
         r_px = 2 * lens_mm * math.sin(t / 2) / sensor * w       # mm on the sensor spread over w pixels
@@ -288,8 +286,7 @@ def test_no_seams_the_frame_does_not_depend_on_where_the_face_edges_lie(gpu_read
 def test_panoramic_frames_are_antialiased(gpu_ready):
     w = h = 96
     scene = _sun_scene("fisheye", size=(w, h))
-    centre, radius = _sun(scene)
-    _place(scene, centre, 2.5 * radius, (0.2, 0.1, -1.0))
+    _at_sun(scene, 2.5, (0.2, 0.1, -1.0))
     reference = _frame(scene, 4 * w, 4 * h, samples=1).reshape(h, 4, w, 4, 3).mean(axis=(1, 3))
     one, many = _frame(scene, w, h, samples=1), _frame(scene, w, h, samples=16)
     edge = np.abs(reference - one).max(axis=-1) > 0.02
