@@ -47,6 +47,22 @@ def test_directions_follow_the_written_out_laws():
     assert np.allclose(lon, -2.0 + 4.5 * u) and np.allclose(lat, -0.5 + 1.5 * v)
 
 
+def test_the_mirror_ball_shows_the_axis_at_the_centre_and_the_back_at_the_rim():
+    """A mirror ball seen along the view axis: at image radius r its normal is asin(r) from the axis and the
+    view reflects to twice that."""
+    rng = np.random.default_rng(5)
+    u, v = rng.uniform(0, 1, 300), rng.uniform(0, 1, 300)
+    d, ok = panorama.directions(panorama.Lens("MIRRORBALL"), u, v)
+    x, y = 2 * u - 1, 2 * v - 1
+    r = np.hypot(x, y)
+    assert np.array_equal(ok, r <= 1)
+    theta = 2 * np.arcsin(np.minimum(r, 1.0))
+    assert np.allclose(np.arccos(np.clip(-d[ok, 2], -1, 1)), theta[ok], atol=1e-6)
+    assert np.allclose(np.arctan2(d[ok, 1], d[ok, 0]), np.arctan2(y[ok], x[ok]), atol=1e-9)
+    assert np.allclose(np.linalg.norm(d, axis=1), 1.0)
+    assert len(panorama.plan(panorama.Lens("MIRRORBALL"), 256, 256)) == 6
+
+
 def test_the_cycles_axes_centre_right_and_top():
     fish = panorama.Lens("FISHEYE_EQUIDISTANT", math.pi)
     d, _ = panorama.directions(fish, np.array([0.5, 1.0, 0.5]), np.array([0.5, 0.5, 1.0]))
@@ -89,7 +105,7 @@ def test_bad_lenses_and_projections_raise():
     with pytest.raises(ValueError, match="fisheye_fov"):
         panorama.check_lens(panorama.Lens("FISHEYE_EQUIDISTANT", 7.0))
     with pytest.raises(ValueError, match="panorama_type"):
-        panorama.check_lens(panorama.Lens("MIRRORBALL"))
+        panorama.check_lens(panorama.Lens("FISHEYE_LENS_POLYNOMIAL"))
     with pytest.raises(ValueError, match="latitude"):
         panorama.check_lens(panorama.Lens("EQUIRECTANGULAR", lat_min=0.5, lat_max=0.2))
 
@@ -105,7 +121,10 @@ def _sun_scene(projection, fov=180.0, size=(256, 256)):
     g = scene.gl_universe
     g.limb_darkening = g.sun_glare = False
     g.show_orbits = g.show_labels = g.show_markers = False
-    camera.set_projection(scene.camera, projection, fov=fov, resolution=size)
+    camera.set_projection(scene.camera, "fisheye" if projection == "mirrorball" else projection, fov=fov,
+                          resolution=size)
+    if projection == "mirrorball":
+        scene.camera.data.panorama_type = "MIRRORBALL"
     return scene
 
 
@@ -157,7 +176,7 @@ def _sun(scene):
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("projection", ["fisheye", "equisolid", "equirect"])
+@pytest.mark.parametrize("projection", ["fisheye", "equisolid", "equirect", "mirrorball"])
 def test_the_view_axis_is_the_image_centre(gpu_ready, projection):
     w, h = (256, 128) if projection == "equirect" else (256, 256)
     scene = _sun_scene(projection, size=(w, h))
@@ -399,10 +418,10 @@ def test_the_camera_panel_shows_the_projection_fields_of_each_type():
             panel = type("P", (), {"layout": _Layout(shown)})()
             GLU_PT_camera.draw(panel, bpy.context)
             assert fields <= set(shown), (projection, shown)
-        scene.camera.data.panorama_type = "MIRRORBALL"
+        scene.camera.data.panorama_type = "FISHEYE_LENS_POLYNOMIAL"
         shown = []
         GLU_PT_camera.draw(type("P", (), {"layout": _Layout(shown)})(), bpy.context)
-        assert any("fisheye and equirectangular panoramas only" in s for s in shown)
+        assert any("draws fisheye, equirectangular and mirror ball panoramas only" in s for s in shown)
     finally:
         registration.unregister()
 

@@ -24,13 +24,17 @@ def _scene(projection, w, h):
     scene.camera.parent = None
     scene.camera.location = centre + offset
     scene.camera.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
-    camera.set_projection(scene.camera, projection, fov=180.0, resolution=(w, h))
+    if projection == "mirrorball":                  # a Camera field only (render.py has no flag for it)
+        camera.set_projection(scene.camera, "fisheye")
+        scene.camera.data.panorama_type = "MIRRORBALL"
+    else:
+        camera.set_projection(scene.camera, projection, fov=180.0, resolution=(w, h))
     dg.update()
     return scene
 
 
 @pytest.mark.parametrize("projection, size", [("fisheye", (160, 160)), ("equisolid", (160, 160)),
-                                              ("equirect", (256, 128))])
+                                              ("equirect", (256, 128)), ("mirrorball", (160, 160))])
 def test_gl_and_cycles_light_the_same_pixels(gpu_ready, projection, size):
     from gluniverse_addon.draw import engine
     w, h = size

@@ -10,7 +10,10 @@ with the panorama camera's axis swap of intern/cycles/blender/camera.cpp):
 - FISHEYE_EQUISOLID: (u, v) - 1/2 scaled by the sensor (mm), r = |.|, theta = 2 asin(r / 2 lens),
   nothing beyond r = 2 lens sin(fov / 4);
 - EQUIRECTANGULAR: longitude lon_min + u (lon_max - lon_min) to the right of the axis, latitude
-  lat_min + v (lat_max - lat_min) above it.
+  lat_min + v (lat_max - lat_min) above it;
+- MIRRORBALL: a mirror ball filling the image's inscribed ellipse seen from afar along the view axis:
+  r = |2 (u, v) - 1| = sin(theta / 2) (the ball's normal at the point is theta / 2 from the axis), so
+  the centre shows the view axis and the rim what is behind the camera.
 
 The GL frame is drawn as cube faces around the eye (plan()): a face is a 90 degree perspective view
 along a camera-space axis, cropped to the part the image sees, with a margin of MARGIN_TEXELS texels
@@ -25,7 +28,7 @@ import numpy as np
 
 PROJECTIONS = ("perspective", "fisheye", "equisolid", "equirect")      # the names scene.camera sets
 PANORAMA_TYPES = {"fisheye": "FISHEYE_EQUIDISTANT", "equisolid": "FISHEYE_EQUISOLID", "equirect": "EQUIRECTANGULAR"}
-KINDS = tuple(PANORAMA_TYPES.values())                # the Camera.panorama_type values drawn
+KINDS = (*PANORAMA_TYPES.values(), "MIRRORBALL")      # the Camera.panorama_type values drawn
 KIND_CODES = {kind: i for i, kind in enumerate(KINDS)}     # the resample shader's u_pano.lens.x
 MARGIN_TEXELS = 3
 PLAN_GRID = 769                   # directions sampled per image side to find each face's crop
@@ -99,6 +102,11 @@ def directions(lens, u, v):
         lat = lens.lat_min + v * (lens.lat_max - lens.lat_min)
         d = np.stack([np.cos(lat) * np.sin(lon), np.sin(lat), -np.cos(lat) * np.cos(lon)], axis=-1)
         return d, np.ones(u.shape, dtype=bool)
+    if lens.kind == "MIRRORBALL":
+        x, y = 2.0 * u - 1.0, 2.0 * v - 1.0
+        rr = x * x + y * y
+        nz = np.sqrt(np.maximum(1.0 - rr, 0.0))        # cos(theta / 2)
+        return np.stack([2.0 * nz * x, 2.0 * nz * y, 1.0 - 2.0 * nz * nz], axis=-1), rr <= 1.0
     if lens.kind == "FISHEYE_EQUIDISTANT":
         x, y = 2.0 * u - 1.0, 2.0 * v - 1.0
         r = np.hypot(x, y)
@@ -112,28 +120,6 @@ def directions(lens, u, v):
         valid = (r <= rmax) & (r <= 2.0 * lens.lens)
     safe = np.where(r > 0.0, r, 1.0)
     return _axis_angle(theta, np.where(r > 0.0, x / safe, 1.0), np.where(r > 0.0, y / safe, 0.0)), valid
-
-
-def image_point(lens, direction):
-    """(u, v) of a camera-space direction (3,) in the image: the fisheyes' inverse laws and the
-    equirectangular one (for checks: stars, the view axis)."""
-    d = np.asarray(direction, dtype=np.float64)
-    d = d / np.linalg.norm(d)
-    if lens.kind == "EQUIRECTANGULAR":
-        lon = math.atan2(d[0], -d[2])
-        lat = math.asin(max(-1.0, min(1.0, d[1])))
-        return ((lon - lens.lon_min) / (lens.lon_max - lens.lon_min),
-                (lat - lens.lat_min) / (lens.lat_max - lens.lat_min))
-    theta = math.acos(max(-1.0, min(1.0, -d[2])))
-    rho = math.hypot(d[0], d[1])
-    c, s = (d[0] / rho, d[1] / rho) if rho > 0.0 else (1.0, 0.0)
-    if lens.kind == "FISHEYE_EQUIDISTANT":
-        r = theta / (lens.fov / 2.0)
-        return 0.5 + 0.5 * r * c, 0.5 + 0.5 * r * s
-    if lens.kind == "FISHEYE_EQUISOLID":
-        r = 2.0 * lens.lens * math.sin(theta / 2.0)
-        return 0.5 + r * c / lens.sensor[0], 0.5 + r * s / lens.sensor[1]
-    raise ValueError(f"image_point: not defined for {lens.kind}")
 
 
 class Face(NamedTuple):

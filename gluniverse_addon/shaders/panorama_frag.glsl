@@ -17,6 +17,12 @@ vec4 glu_pano_direction(vec2 uv)
     float lat = mix(u_pano.ranges.x, u_pano.ranges.y, uv.y);
     return vec4(cos(lat) * sin(lon), sin(lat), -cos(lat) * cos(lon), 1.0);
   }
+  if (kind == 3) {                          /* MIRRORBALL: r = sin(theta / 2) */
+    vec2 q = 2.0 * uv - 1.0;
+    float rr = dot(q, q);
+    float nz = sqrt(max(1.0 - rr, 0.0));
+    return vec4(2.0 * nz * q, 1.0 - 2.0 * nz * nz, rr <= 1.0 ? 1.0 : 0.0);
+  }
   vec2 p;
   float r, theta;
   bool valid;

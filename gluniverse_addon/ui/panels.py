@@ -142,7 +142,8 @@ class GLU_PT_camera(_Panel, bpy.types.Panel):
             if cam.panorama_type in KINDS:
                 col.label(text="Renders draw the panorama; the viewport a perspective view", icon="INFO")
             else:
-                col.label(text="GL-Universe renders fisheye and equirectangular panoramas only", icon="ERROR")
+                col.label(text="GL-Universe draws fisheye, equirectangular and mirror ball panoramas only",
+                          icon="ERROR")
 
 
 class GLU_PT_render(_Panel, bpy.types.Panel):
