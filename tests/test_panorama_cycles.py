@@ -1,5 +1,6 @@
 """One panoramic Blender camera, the same picture in GL_UNIVERSE and in Cycles: the lit pixels overlap
-(IoU >= 0.9), for each panorama type GL_UNIVERSE draws."""
+(IoU >= 0.9), for each panorama type GL_UNIVERSE draws, in square and oblong frames (a fisheye then
+stretches over the frame as Cycles stretches it; the equisolid sensor fits the frame as Cycles fits it)."""
 import pytest
 
 from support.engine_frames import LUMA, blender_frame
@@ -34,7 +35,8 @@ def _scene(projection, w, h):
 
 
 @pytest.mark.parametrize("projection, size", [("fisheye", (160, 160)), ("equisolid", (160, 160)),
-                                              ("equirect", (256, 128)), ("mirrorball", (160, 160))])
+                                              ("equirect", (256, 128)), ("mirrorball", (160, 160)),
+                                              ("fisheye", (224, 128)), ("equisolid", (128, 224))])
 def test_gl_and_cycles_light_the_same_pixels(gpu_ready, projection, size):
     from gluniverse_addon.draw import engine
     w, h = size
