@@ -1,6 +1,8 @@
 """One panoramic Blender camera, the same picture in GL_UNIVERSE and in Cycles: the lit pixels overlap
 (IoU >= 0.9), for each panorama type GL_UNIVERSE draws, in square and oblong frames (a fisheye then
 stretches over the frame as Cycles stretches it; the equisolid sensor fits the frame as Cycles fits it)."""
+import math
+
 import pytest
 
 from support.engine_frames import LUMA, blender_frame
@@ -29,14 +31,19 @@ def _scene(projection, w, h):
         camera.set_projection(scene.camera, "fisheye")
         scene.camera.data.panorama_type = "MIRRORBALL"
     else:
-        camera.set_projection(scene.camera, projection, fov=180.0, resolution=(w, h))
+        camera.set_projection(scene.camera, projection.split()[0], fov=180.0, resolution=(w, h))
+    if projection == "equirect part":
+        cam = scene.camera.data
+        cam.latitude_min, cam.latitude_max = math.radians(-30.0), math.radians(60.0)
+        cam.longitude_min, cam.longitude_max = math.radians(-100.0), math.radians(120.0)
     dg.update()
     return scene
 
 
 @pytest.mark.parametrize("projection, size", [("fisheye", (160, 160)), ("equisolid", (160, 160)),
                                               ("equirect", (256, 128)), ("mirrorball", (160, 160)),
-                                              ("fisheye", (224, 128)), ("equisolid", (128, 224))])
+                                              ("fisheye", (224, 128)), ("equisolid", (128, 224)),
+                                              ("equirect part", (192, 96))])
 def test_gl_and_cycles_light_the_same_pixels(gpu_ready, projection, size):
     from gluniverse_addon.draw import engine
     w, h = size
