@@ -348,37 +348,67 @@ def test_set_projection_sets_the_fields_cycles_reads():
 
 
 @pytest.mark.gpu
-def test_the_viewport_says_in_the_header_that_it_draws_a_panoramic_camera_as_perspective(gpu_ready):
+def test_the_viewport_camera_view_shows_the_panorama_or_says_it_cannot(gpu_ready):
     import bpy
     import gpu
+    from types import SimpleNamespace
+    from mathutils import Matrix
+    from glsl_reference import colour
     from gluniverse_addon import registration
-    from gluniverse_addon.draw import viewport
-    from gluniverse_addon.scene import camera
+    from gluniverse_addon.draw import engine, viewport
+    from gluniverse_addon.scene import build_scene, camera
     registration.register()
     try:
-        bpy.ops.glu.build_scene(preset="heliocentric")
-        scene = bpy.context.window.scene
-        window = bpy.context.window
-        area = next(a for a in window.screen.areas if a.type == "VIEW_3D")
-        region = next(r for r in area.regions if r.type == "WINDOW")
-        off = gpu.types.GPUOffScreen(32, 32, format="RGBA32F")
+        scene = build_scene("heliocentric")
+        bpy.context.window.scene = scene
+        dg = scene.view_layers[0].depsgraph
+        camera.set_projection(scene.camera, "fisheye")
+        scene.render.resolution_x = scene.render.resolution_y = 200
+        dg.update()
+        # The camera frame on a 400 x 300 region looking through the camera (Blender draws a panoramic camera's
+        # view with its lens as a perspective one): a square, centred, as tall as the region.
+        scene.camera.data.type = "PERSP"
+        dg.update()
+        cam = scene.camera.evaluated_get(dg)
+        proj = cam.calc_matrix_camera(dg, x=400, y=300)
+        view = cam.matrix_world.inverted()
+        scene.camera.data.type = "PANO"
+        dg.update()
+        rv3d = SimpleNamespace(view_perspective="CAMERA", perspective_matrix=Matrix(proj) @ view)
+        x, y, fw, fh = viewport.camera_frame_rect(scene, SimpleNamespace(width=400, height=300), rv3d)
+        assert (abs(fw - 300) <= 1 and abs(fh - 300) <= 1 and abs(x - 50) <= 1 and y == 0), (x, y, fw, fh)
+        rv3d.view_perspective = "PERSP"
+        assert viewport.camera_frame_rect(scene, SimpleNamespace(width=400, height=300), rv3d) is None
+        # What the viewport draws there: the render path's panorama of the frame's size (one sample), over black.
+        w, h, rect = 240, 180, (40, 10, 160, 160)
+        off = gpu.types.GPUOffScreen(w, h, format="RGBA32F")
         try:
-            with bpy.context.temp_override(window=window, area=area, region=region), off.bind():
-                rv3d = bpy.context.region_data
-                rv3d.view_perspective = "CAMERA"
-                camera.set_projection(scene.camera, "fisheye")
-                viewport.draw_callback()
-                assert "cannot show the fisheye equidistant panorama" in viewport._notices[area.as_pointer()]
-                camera.set_projection(scene.camera, "perspective")
-                viewport.draw_callback()
-                assert viewport._notices[area.as_pointer()] is None
-                camera.set_projection(scene.camera, "equirect")
-                rv3d.view_perspective = "PERSP"
-                viewport.draw_callback()
-                assert viewport._notices[area.as_pointer()] is None        # not looking through the camera
+            with off.bind():
+                fb = gpu.state.active_framebuffer_get()
+                fb.clear(color=(0, 0, 0, 0), depth=1.0)
+                viewport._draw_composited(scene, dg, np.eye(4), np.eye(4), rect)
+                buf = fb.read_color(0, 0, w, h, 4, 0, "FLOAT")
         finally:
             off.free()
-        assert viewport.last_error() is None
+        buf.dimensions = w * h * 4
+        shown = np.floor(np.clip(np.asarray(buf, dtype=np.float32).reshape(h, w, 4)[..., :3], 0, 1) * 255 + 0.5)
+        rendered = engine.render_pixels(scene, dg, 160, 160, samples=1)[..., :3]
+        inside = shown[10:170, 40:200].astype(int)
+        assert np.abs(inside - colour.to_8bit(rendered).astype(int)).max() <= 1
+        assert inside.max() > 200 and shown[:10].max() == 0 and shown[:, :40].max() == 0
+        # The header: nothing while the panorama shows; a type GL_UNIVERSE does not draw says so.
+        assert viewport.panorama_notice(scene.camera, "CAMERA") is not None
+        scene.camera.data.panorama_type = "FISHEYE_LENS_POLYNOMIAL"
+        rv3d.view_perspective = "CAMERA"
+        assert viewport.camera_frame_rect(scene, SimpleNamespace(width=400, height=300), rv3d) is None
+        assert "cannot show the fisheye lens polynomial panorama" in viewport.panorama_notice(scene.camera, "CAMERA")
+        camera.set_projection(scene.camera, "perspective")
+        assert viewport.panorama_notice(scene.camera, "CAMERA") is None
+        area = SimpleNamespace(as_pointer=lambda: 1, header_text_set=lambda text: texts.append(text))
+        texts = []
+        for text in ("a", "a", None, None, "b"):
+            viewport._show_notice(area, text)
+        assert texts == ["a", None, "b"]                    # set once per change
     finally:
         registration.unregister()
 

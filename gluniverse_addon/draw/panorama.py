@@ -19,7 +19,7 @@ import numpy as np
 
 from ..core import panorama as core
 
-_BLOCK = struct.Struct("=" + "4f" * 33)          # GluPanorama (panorama_types.glsl)
+_BLOCK = struct.Struct("=" + "4f" * 34)          # GluPanorama (panorama_types.glsl)
 
 
 def is_panoramic(cam_data):
@@ -59,7 +59,7 @@ def atlas_layout(faces, max_size):
     return offsets, size
 
 
-def _block(lens, faces, offsets, width, height):
+def _block(lens, faces, offsets, width, height, origin):
     rows = []
     for i in range(6):
         rot = faces[i].rotation if i < len(faces) else np.eye(3)
@@ -68,7 +68,7 @@ def _block(lens, faces, offsets, width, height):
     texels = [(*faces[i].size, *offsets[i]) if i < len(faces) else (1.0, 1.0, 0.0, 0.0) for i in range(6)]
     values = [x for row in rows + crops + texels for x in row]
     values += [core.KIND_CODES[lens.kind], lens.fov, lens.lens, len(faces), *lens.sensor, width, height,
-               lens.lat_min, lens.lat_max, lens.lon_min, lens.lon_max]
+               lens.lat_min, lens.lat_max, lens.lon_min, lens.lon_max, *origin, 0.0, 0.0]
     return _BLOCK.pack(*values)
 
 
@@ -117,31 +117,38 @@ def _place(atlas_fb, texture, offset, size):
         _triangle(shader).draw(shader)
 
 
-def _resample(lens, faces, offsets, atlas, width, height):
-    """The panoramic frame (height, width, 4) float32, linear, row 0 at the bottom, from the atlas."""
+def _resample(lens, faces, offsets, atlas, width, height, into=None):
+    """The panoramic frame from the atlas: (height, width, 4) float32, linear, row 0 at the bottom; or, with
+    `into` = (offscreen, (x, y)), drawn into that offscreen's rectangle at (x, y) (returns None)."""
     import gpu
     from .supersample import read_frame
     shader = resample_shader()
-    ubo = gpu.types.GPUUniformBuf(_block(lens, faces, offsets, width, height))
-    out = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    ubo = gpu.types.GPUUniformBuf(_block(lens, faces, offsets, width, height, (0, 0) if into is None else into[1]))
+    out = gpu.types.GPUOffScreen(width, height, format="RGBA32F") if into is None else into[0]
     try:
         with out.bind():
             fb = gpu.state.active_framebuffer_get()
+            if into is not None:
+                gpu.state.viewport_set(into[1][0], into[1][1], width, height)
             _screen_state()
             shader.bind()
             shader.uniform_block("u_pano", ubo)
             shader.uniform_sampler("atlas", atlas)
             _triangle(shader).draw(shader)
-            return read_frame(fb, width, height)
+            return read_frame(fb, width, height) if into is None else None
     finally:
-        out.free()
+        if into is None:
+            out.free()
 
 
-def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip, turn=None):
+def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip, turn=None, into=None,
+           for_render=True):
     """The panoramic frame of `lens` seen from the camera at `view` (world -> camera, float64): (height,
     width, 4) float32 linear, alpha 1.  offsets: the edge passes' sub-pixel offsets (draw.antialias.
     offsets_px), applied per face in face texels; clip: (near, far) of the camera; turn: a rotation (3, 3)
-    of the cube in camera space (None: faces along the camera's axes; the seam test turns it).
+    of the cube in camera space (None: faces along the camera's axes; the seam test turns it); into:
+    (offscreen, (x, y)) draws the frame into that rectangle of the offscreen instead (the viewport's camera
+    view) and returns None; for_render: draw_scene's.
     Each face is drawn, copied into its place in one atlas texture and freed, so at the peak the GPU holds
     the atlas, one face's buffers and the output."""
     import gpu
@@ -158,11 +165,12 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
         for face, place in zip(faces, places):
             proj = core.face_projection(face.crop, near, far)
             texture, _, offscreen = supersample.scene_frame(scene, depsgraph, face_view(face.rotation, view), proj,
-                                                            *face.size, frame=frame, offsets=offsets)
+                                                            *face.size, frame=frame, offsets=offsets,
+                                                            for_render=for_render)
             _place(atlas_fb, texture, place, face.size)
             if offscreen is not None:
                 offscreen.free()
-        return _resample(lens, faces, places, atlas, width, height)
+        return _resample(lens, faces, places, atlas, width, height, into)
     finally:
         overlays.label_frame = None
         gpu.state.depth_test_set(saved[0])

@@ -354,18 +354,19 @@ def render_texture(draw_layers, quads, width, height, offsets):
     return frame, frame_fb
 
 
-def scene_frame(scene, depsgraph, view, proj, width, height, *, frame, offsets):
+def scene_frame(scene, depsgraph, view, proj, width, height, *, frame, offsets, for_render=True):
     """The scene drawn with `view` / `proj` (rows) into a new width x height RGBA32F frame, linear, left on
     the GPU: (texture, framebuffer or None, offscreen or None).  With several `offsets` the edge-masked
     supersampling (render_texture: its framebuffer comes back); with one, a plain pass into an offscreen,
-    which the caller frees."""
+    which the caller frees.  for_render: draw_scene's (the viewport passes False and one offset)."""
     import gpu
     from . import antialias
     from .scene_draw import draw_scene
     if len(offsets) > 1:
         def draw_layers(jitter, *, sky, scene_layer, overlays):
             draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
-                       frame=frame, sky_layer=sky, scene_layer=scene_layer, overlay_layer=overlays)
+                       for_render=for_render, frame=frame, sky_layer=sky, scene_layer=scene_layer,
+                       overlay_layer=overlays)
         quads = scene_quads(scene, depsgraph, view, proj, width, height, frame)
         texture, fb = render_texture(draw_layers, quads, width, height, offsets)
         return texture, fb, None
@@ -373,7 +374,7 @@ def scene_frame(scene, depsgraph, view, proj, width, height, *, frame, offsets):
     with off.bind():
         fb = gpu.state.active_framebuffer_get()
         fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-        draw_scene(scene, depsgraph, view, proj, encode_srgb=False, frame=frame)
+        draw_scene(scene, depsgraph, view, proj, encode_srgb=False, for_render=for_render, frame=frame)
     return off.texture_color, None, off
 
 

@@ -48,22 +48,46 @@ def draw_callback():
         scene = context.scene
         if region_data is None or scene is None or not body_objects(scene):
             return
-        _show_notice(context.area, panorama_notice(scene.camera, region_data.view_perspective))
-        _draw_composited(scene, context.evaluated_depsgraph_get(), region_data.view_matrix,
-                         region_data.window_matrix)
+        depsgraph = context.evaluated_depsgraph_get()
+        rect = camera_frame_rect(scene, context.region, region_data)
+        _show_notice(context.area, None if rect else panorama_notice(scene.camera, region_data.view_perspective))
+        _draw_composited(scene, depsgraph, region_data.view_matrix, region_data.window_matrix, rect)
     except Exception as exc:                  # never raise inside Blender's draw loop
         _last_error = f"{type(exc).__name__}: {exc}"
         print(f"GL-Universe: viewport drawing failed and was turned off: {_last_error}")
         bpy.app.timers.register(_remove_later, first_interval=0.0)   # not from inside the callback
 
 
+def _through_panoramic_camera(camera, view_perspective):
+    return view_perspective == "CAMERA" and camera is not None and camera.type == "CAMERA" and \
+        camera.data.type == "PANO"
+
+
 def panorama_notice(camera, view_perspective):
-    """The header text for a camera view through a panoramic camera (the viewport draws perspective views
-    only; renders draw the panorama), else None."""
-    if view_perspective != "CAMERA" or camera is None or camera.type != "CAMERA" or camera.data.type != "PANO":
+    """The header text for a camera view through a panoramic camera the viewport cannot draw (a type
+    GL_UNIVERSE does not draw, or a frame off the region), else None."""
+    if not _through_panoramic_camera(camera, view_perspective):
         return None
     return (f"GL-Universe: the viewport cannot show the {camera.data.panorama_type.replace('_', ' ').lower()} "
-            "panorama; it draws a perspective view: render (F12) for the panorama")
+            "panorama here; it draws a perspective view: render (F12) for the panorama")
+
+
+def camera_frame_rect(scene, region, region_data):
+    """(x, y, width, height) in region pixels of the camera's frame, when the view looks through a panoramic
+    camera whose type GL_UNIVERSE draws and the frame is on the region; else None."""
+    from ..core.panorama import KINDS
+    camera = scene.camera
+    if region is None or not _through_panoramic_camera(camera, region_data.view_perspective) or \
+            camera.data.panorama_type not in KINDS:
+        return None
+    from bpy_extras.view3d_utils import location_3d_to_region_2d
+    world = camera.matrix_world
+    pts = [location_3d_to_region_2d(region, region_data, world @ v) for v in camera.data.view_frame(scene=scene)]
+    if any(p is None for p in pts):
+        return None
+    x0, x1 = max(0, round(min(p.x for p in pts))), min(region.width, round(max(p.x for p in pts)))
+    y0, y1 = max(0, round(min(p.y for p in pts))), min(region.height, round(max(p.y for p in pts)))
+    return (x0, y0, x1 - x0, y1 - y0) if x1 - x0 >= 8 and y1 - y0 >= 8 else None
 
 
 _notices = {}
@@ -82,9 +106,11 @@ def _show_notice(area, text):
 _frame = {}
 
 
-def _draw_composited(scene, depsgraph, view, window):
+def _draw_composited(scene, depsgraph, view, window, rect=None):
     """Draw the scene in linear light into an offscreen of the target's size, then encode it to sRGB
-    over the viewport: additive sky light then adds in linear light, exactly as in rendered frames."""
+    over the viewport: additive sky light then adds in linear light, exactly as in rendered frames.
+    rect: the camera frame (camera_frame_rect) where the view looks through a panoramic camera: the
+    panorama (draw.panorama, one sample) fills it, over black."""
     import gpu
     from gpu_extras.batch import batch_for_shader
     from .scene_draw import draw_scene
@@ -99,7 +125,10 @@ def _draw_composited(scene, depsgraph, view, window):
     with off.bind():
         fb = gpu.state.active_framebuffer_get()
         fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
-        draw_scene(scene, depsgraph, view, window, encode_srgb=False, for_render=False)
+        if rect is None:
+            draw_scene(scene, depsgraph, view, window, encode_srgb=False, for_render=False)
+    if rect is not None:
+        _draw_panorama(scene, depsgraph, off, rect)
     shader = blit_shader()
     batch = _frame.get("batch")
     if batch is None:
@@ -117,6 +146,18 @@ def _draw_composited(scene, depsgraph, view, window):
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
+
+
+def _draw_panorama(scene, depsgraph, off, rect):
+    import numpy as np
+    from . import frame_state, panorama
+    x, y, w, h = rect
+    cam = scene.camera.evaluated_get(depsgraph)
+    frame = scene.frame_current + scene.frame_subframe
+    view = np.linalg.inv(frame_state.camera_world(scene, depsgraph, frame))
+    panorama.render(scene, depsgraph, view, panorama.lens_of(cam.data, w, h), w, h, frame=frame,
+                    offsets=np.zeros((1, 2)), clip=(cam.data.clip_start, cam.data.clip_end), into=(off, (x, y)),
+                    for_render=False)
 
 
 def free():

@@ -45,7 +45,7 @@ vec4 glu_pano_direction(vec2 uv)
 
 void main()
 {
-  vec2 uv = gl_FragCoord.xy / u_pano.sensor.zw;
+  vec2 uv = (gl_FragCoord.xy - u_pano.origin.xy) / u_pano.sensor.zw;
   vec4 d = glu_pano_direction(uv);
   if (d.w == 0.0) {
     fragColor = vec4(0.0, 0.0, 0.0, 1.0);

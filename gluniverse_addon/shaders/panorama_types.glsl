@@ -6,4 +6,5 @@ struct GluPanorama {
   vec4 lens;          /* x: kind (core.panorama.KIND_CODES), y: fov (rad), z: focal length (mm), w: faces */
   vec4 sensor;        /* x, y: sensor width, height (mm); z, w: image width, height (px) */
   vec4 ranges;        /* latitude min, max, longitude min, max (rad) */
+  vec4 origin;        /* x, y: the frame's lower left corner in the target (px) */
 };

@@ -140,7 +140,7 @@ class GLU_PT_camera(_Panel, bpy.types.Panel):
                 row.prop(cam, "longitude_max")
             from ..core.panorama import KINDS
             if cam.panorama_type in KINDS:
-                col.label(text="Renders draw the panorama; the viewport a perspective view", icon="INFO")
+                col.label(text="Renders and the viewport's camera view show the panorama", icon="INFO")
             else:
                 col.label(text="GL-Universe draws fisheye, equirectangular and mirror ball panoramas only",
                           icon="ERROR")
