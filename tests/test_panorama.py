@@ -108,6 +108,11 @@ def test_bad_lenses_and_projections_raise():
         panorama.check_lens(panorama.Lens("FISHEYE_LENS_POLYNOMIAL"))
     with pytest.raises(ValueError, match="latitude"):
         panorama.check_lens(panorama.Lens("EQUIRECTANGULAR", lat_min=0.5, lat_max=0.2))
+    with pytest.raises(ValueError, match="fisheye_lens"):
+        panorama.check_lens(panorama.Lens("FISHEYE_EQUISOLID", lens=0.0))
+    # A field the kind does not read (Blender allows a 1800 degree fisheye_fov) is no error.
+    panorama.check_lens(panorama.Lens("EQUIRECTANGULAR", fov=math.radians(1800.0)))
+    panorama.check_lens(panorama.Lens("MIRRORBALL", lat_min=1.0, lat_max=-1.0))
 
 
 # ----------------------------------------------------------------------------- frames

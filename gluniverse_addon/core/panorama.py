@@ -64,12 +64,15 @@ def check_lens(lens):
     """The Lens, or ValueError naming the field and its range."""
     if lens.kind not in KINDS:
         raise ValueError(f"panorama_type: must be one of {', '.join(KINDS)}, got {lens.kind!r}")
-    if not (math.isfinite(lens.fov) and 0.0 < lens.fov <= 2.0 * math.pi):
+    fisheye = lens.kind.startswith("FISHEYE")        # the fields the other kinds leave unread are not checked
+    if fisheye and not (math.isfinite(lens.fov) and 0.0 < lens.fov <= 2.0 * math.pi):
         raise ValueError(f"fisheye_fov: must be within (0, 360] degrees, got {math.degrees(lens.fov)!r}")
-    if not (math.isfinite(lens.lens) and lens.lens > 0.0):
+    if lens.kind == "FISHEYE_EQUISOLID" and not (math.isfinite(lens.lens) and lens.lens > 0.0):
         raise ValueError(f"fisheye_lens: must be > 0 mm, got {lens.lens!r}")
     if not all(math.isfinite(s) and s > 0.0 for s in lens.sensor):
         raise ValueError(f"sensor: width and height must be > 0 mm, got {lens.sensor!r}")
+    if lens.kind != "EQUIRECTANGULAR":
+        return lens
     if not -math.pi / 2 - 1e-6 <= lens.lat_min < lens.lat_max <= math.pi / 2 + 1e-6:   # float32 fields
         raise ValueError("latitude_min, latitude_max: must satisfy -90 <= min < max <= 90 degrees")
     if not (math.isfinite(lens.lon_min) and math.isfinite(lens.lon_max) and lens.lon_min < lens.lon_max):

@@ -1,13 +1,14 @@
-"""Panoramic frames (fisheye, equisolid, equirectangular): cube faces drawn by draw_scene, resampled on the GPU.
+"""Panoramic frames (fisheye, equisolid, equirectangular, mirror ball): cube faces drawn by draw_scene,
+resampled on the GPU.
 
-core.panorama.plan() picks the faces the image needs (4 or 5 for a fisheye up to 180 degrees, the
-front and the near parts of the sides; all five but the back up to 250.5 degrees; six beyond) and
-crops each to what the image sees.  Each face is drawn like a perspective frame, the edge-masked
-supersampling included (draw.supersample, per face), into an RGBA32F texture kept on the GPU; one
-full-screen pass (panorama_frag.glsl) then computes every pixel's direction by the camera's law,
-picks the face that sees it nearest its middle and interpolates it bilinearly.  A face is drawn a few
-texels past its edges, so the interpolation near an edge reads that face's own texels and the frame
-is continuous across the edges.
+core.panorama.plan() picks the faces the image needs (for a fisheye up to 180 degrees the front and the
+front halves of the four sides; all five but the back up to 250.5 degrees; six beyond) and crops each to
+what the image sees.  Each face is drawn like a perspective frame, the edge-masked supersampling
+included (draw.supersample.scene_frame, per face), copied into its place in one RGBA32F atlas on the
+GPU and freed; one full-screen pass (panorama_frag.glsl) then computes every pixel's direction by the
+camera's law, picks the face that sees it nearest its middle and interpolates it bilinearly.  A face is
+drawn a few texels past its edges, so the interpolation near an edge reads that face's own texels and
+the frame is continuous across the edges.
 """
 from __future__ import annotations
 
