@@ -350,6 +350,14 @@ def test_set_projection_sets_the_fields_cycles_reads():
         with pytest.raises(ValueError, match=field):
             camera.set_projection(cam, args.pop("projection"), **args)
     assert cam.data.type == "PERSP"
+    cam.keyframe_insert("rotation_euler", frame=1)
+    with pytest.raises(ValueError, match="tilt: the camera's rotation is animated"):
+        camera.set_projection(cam, "fisheye", tilt=20.0)
+    camera.set_projection(cam, "fisheye")                 # no tilt: nothing to undo
+    cam.animation_data_clear()
+    cam.constraints.new("TRACK_TO")
+    with pytest.raises(ValueError, match="tilt"):
+        camera.set_projection(cam, "fisheye", tilt=20.0)
 
 
 @pytest.mark.gpu

@@ -8,7 +8,7 @@ set_projection(camera, projection, fov=180, tilt=0) sets Camera.type and the pan
 - "equirect": 'PANO', EQUIRECTANGULAR over the whole sphere (longitude -180..180, latitude -90..90).
 tilt (degrees) pitches the camera up about its own x axis: what it was aimed at then sits `tilt` degrees
 below the image centre, towards the bottom edge, where a dome's front is (a dome master's centre is the
-dome's zenith).
+dome's zenith).  A camera whose rotation keys, drivers or constraints set is refused a tilt.
 """
 from __future__ import annotations
 
@@ -44,6 +44,9 @@ def set_projection(camera, projection, *, fov=180.0, tilt=0.0, resolution=None):
     tilt (degrees, the camera pitched up about its own x axis); resolution (width, height) fits the
     equisolid circle to the image (default: the scene render size is not known here, so square)."""
     check(projection, fov, tilt)
+    if tilt and _rotation_driven(camera):
+        raise ValueError("tilt: the camera's rotation is animated or constrained, which would undo the tilt "
+                         "(tilt it in its keys, or parent it to a tilted empty)")
     data = camera.data
     if projection == "perspective":
         data.type = "PERSP"
@@ -67,3 +70,26 @@ def set_projection(camera, projection, *, fov=180.0, tilt=0.0, resolution=None):
     if tilt:
         from mathutils import Matrix
         camera.matrix_basis = camera.matrix_basis @ Matrix.Rotation(math.radians(tilt), 4, "X")
+
+
+def _rotation_driven(ob):
+    """True when keys, drivers or constraints set the object's rotation (a tilt made once would not last)."""
+    if any(c.type in _AIMING and not c.mute for c in ob.constraints):
+        return True
+    anim = ob.animation_data
+    if anim is None:
+        return False
+    curves = list(anim.drivers)
+    action = anim.action
+    if action is not None:
+        if hasattr(action, "fcurves"):                   # Blender 4.2-4.3
+            curves += list(action.fcurves)
+        else:                                           # 4.4+: the slot's channelbag
+            from bpy_extras import anim_utils
+            bag = anim_utils.action_get_channelbag_for_slot(action, anim.action_slot)
+            curves += list(bag.fcurves) if bag is not None else []
+    return any(fc.data_path.startswith("rotation") for fc in curves)
+
+
+_AIMING = {"TRACK_TO", "DAMPED_TRACK", "LOCKED_TRACK", "COPY_ROTATION", "CHILD_OF", "TRANSFORM", "COPY_TRANSFORMS",
+           "LIMIT_ROTATION", "PIVOT", "ACTION"}
