@@ -267,6 +267,43 @@ def test_the_stars_sit_at_their_catalogue_directions(gpu_ready):
     assert checked >= 4
 
 
+@pytest.mark.gpu
+def test_a_star_brings_the_same_light_wherever_it_falls_on_the_faces(gpu_ready):
+    """Sirius at 0 to 70 degrees from a dome master's axis, on the front face's middle and edge and on a side
+    face: its light (the pixels' sum times a pixel's solid angle there, sin(theta) / theta of the centre's in an
+    equidistant fisheye) the same within 8 % (drawn in face pixels alone it fell to 0.4 at the edges)."""
+    from test_sky_frames import BRIGHT, ecliptic_vector
+    from gluniverse_addon.scene import body_objects, build_scene, camera
+    from mathutils import Matrix
+    w = h = 384
+    scene = build_scene("solar_system", date="2000-01-01T12:00:00", scale="compressed")
+    g = scene.gl_universe
+    g.show_orbits = g.show_labels = g.show_markers = g.sun_glare = False
+    for name, ob in body_objects(scene).items():
+        ob.hide_render = name != "Stars"
+    camera.set_projection(scene.camera, "fisheye")
+    scene.camera.parent = None
+    dg = scene.view_layers[0].depsgraph
+    sky = np.array(body_objects(scene)["Stars"].evaluated_get(dg).matrix_world)[:3, :3]
+    star = sky @ ecliptic_vector(*BRIGHT["Sirius"][:2])
+    up = np.cross(star, (0.0, 0.0, 1.0))
+    up /= np.linalg.norm(up)
+    light = []
+    for theta_deg in (0, 44, 46, 70):
+        t = math.radians(theta_deg)
+        axis = star * math.cos(t) + np.cross(up, star) * math.sin(t)        # the star theta right of the axis
+        right = np.cross(axis, up)
+        scene.camera.matrix_world = Matrix([list(right), list(np.cross(right, axis)), list(-axis)]).transposed().to_4x4()
+        dg.update()
+        img = _frame(scene, w, h, samples=1) @ LUMA
+        x = int(w / 2 + theta_deg / 90.0 * w / 2)
+        win = img[h // 2 - 9:h // 2 + 10, x - 9:x + 10]
+        win = win - np.median(np.concatenate([win[0], win[-1], win[:, 0], win[:, -1]]))
+        light.append(win.sum() * (math.sin(t) / t if t else 1.0))
+    light = np.array(light) / light[0]
+    assert np.all(np.abs(light - 1.0) < 0.08), light
+
+
 def _earth_close(projection, w, h):
     from gluniverse_addon.scene import body_objects
     scene = _sun_scene(projection, size=(w, h))

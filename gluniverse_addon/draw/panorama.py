@@ -153,7 +153,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     Each face is drawn, copied into its place in one atlas texture and freed, so at the peak the GPU holds
     the atlas, one face's buffers and the output."""
     import gpu
-    from . import overlays, supersample
+    from . import overlays, sky, supersample
     limit = int(gpu.capabilities.max_texture_size_get())
     faces = core.plan(lens, width, height, max_texels=limit // 2, turn=turn)
     places, atlas_size = atlas_layout(faces, limit)
@@ -162,6 +162,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     atlas = gpu.types.GPUTexture(atlas_size, format="RGBA32F")
     atlas_fb = gpu.types.GPUFrameBuffer(color_slots=atlas)
     overlays.label_frame = (width, height)        # one label size in every face: the panoramic frame's
+    sky.solid_angle_weighting = True              # each star's light the same wherever it falls in a face
     try:
         for face, place in zip(faces, places):
             proj = core.face_projection(face.crop, near, far)
@@ -174,6 +175,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
         return _resample(lens, faces, places, atlas, width, height, into)
     finally:
         overlays.label_frame = None
+        sky.solid_angle_weighting = False
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])

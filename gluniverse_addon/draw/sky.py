@@ -316,8 +316,12 @@ def _ubo(key, block):
     return hit[0]
 
 
-def sky_block(rotation, projection, size, brightness, encode_srgb):
-    """The GluSky uniform block (float32, column-major) for a world->camera rotation (3x3)."""
+solid_angle_weighting = False   # True while draw.panorama draws its cube faces (GluSky.weighting)
+
+
+def sky_block(rotation, projection, size, brightness, encode_srgb, weighted=False):
+    """The GluSky uniform block (float32, column-major) for a world->camera rotation (3x3); weighted: each
+    star drawn at the centre pixel's angular size wherever it falls (a panorama's faces, star_vert.glsl)."""
     rot = np.eye(4)
     rot[:3, :3] = rotation
     proj = np.asarray(projection, dtype=np.float64)
@@ -325,7 +329,8 @@ def sky_block(rotation, projection, size, brightness, encode_srgb):
     block = np.concatenate([rot.T.ravel(), proj.T.ravel(),
                             [w, h, 1.0 / w, 1.0 / h],
                             [energy_scale(brightness), CORE_SIGMA_PX, HALO_SIGMA_PX, HALO_FRACTION],
-                            [1.0 if encode_srgb else 0.0, FOOTPRINT_THRESHOLD, MAX_RADIUS_PX, brightness]])
+                            [1.0 if encode_srgb else 0.0, FOOTPRINT_THRESHOLD, MAX_RADIUS_PX, brightness],
+                            [1.0 if weighted else 0.0, 0.0, 0.0, 0.0]])
     return block.astype(np.float32)
 
 
@@ -399,13 +404,14 @@ def prepare_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_o
     batch, starts, moving = _star_batch(epoch_year, limit)
     # The ranges and the block depend on the rotation, not the eye's place: made once while the view turns not.
     key = (rotation.tobytes(), np.asarray(projection, dtype=np.float64).tobytes(), w, h, limit, brightness,
-           bool(encode_srgb), epoch_year, CULL_TILES)
+           bool(encode_srgb), epoch_year, CULL_TILES, solid_angle_weighting)
     hit = _views.get(key)
     if hit is None or hit[0] is not batch:
         if len(_views) > 8:
             _views.clear()
         hit = _views[key] = (batch, star_ranges(starts, rotation, projection, h) if batch is not None else [],
-                             sky_block(rotation, projection, (w, h), brightness, encode_srgb))
+                             sky_block(rotation, projection, (w, h), brightness, encode_srgb,
+                                       solid_angle_weighting))
     _, ranges, block = hit
     ubo = _ubo("ubo", block)
 
