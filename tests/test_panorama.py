@@ -227,12 +227,9 @@ def test_the_equisolid_radius_law_within_one_percent(gpu_ready):
         assert abs((x - w / 2) / r_px - 1) < 0.01 and abs(y - h / 2) < 1.0, (theta_deg, x, y, r_px)
 
 
-@pytest.mark.gpu
-def test_the_stars_sit_at_their_catalogue_directions(gpu_ready):
-    from test_sky_frames import BRIGHT, ecliptic_vector
+def _sky_dome():
+    """solar_system at J2000 with the sky alone, through a free 180 degree fisheye camera."""
     from gluniverse_addon.scene import body_objects, build_scene, camera
-    from mathutils import Euler
-    w = h = 512
     scene = build_scene("solar_system", date="2000-01-01T12:00:00", scale="compressed")
     g = scene.gl_universe
     g.show_orbits = g.show_labels = g.show_markers = g.sun_glare = False
@@ -240,6 +237,16 @@ def test_the_stars_sit_at_their_catalogue_directions(gpu_ready):
         ob.hide_render = name != "Stars"
     camera.set_projection(scene.camera, "fisheye", fov=180.0)
     scene.camera.parent = None
+    return scene
+
+
+@pytest.mark.gpu
+def test_the_stars_sit_at_their_catalogue_directions(gpu_ready):
+    from test_sky_frames import BRIGHT, ecliptic_vector
+    from gluniverse_addon.scene import body_objects
+    from mathutils import Euler
+    w = h = 512
+    scene = _sky_dome()
     scene.camera.rotation_euler = Euler((math.radians(90), 0.0, math.radians(-90)))   # looking along +x
     scene.frame_set(scene.frame_current)
     dg = scene.view_layers[0].depsgraph
@@ -273,16 +280,10 @@ def test_a_star_brings_the_same_light_wherever_it_falls_on_the_faces(gpu_ready):
     face: its light (the pixels' sum times a pixel's solid angle there, sin(theta) / theta of the centre's in an
     equidistant fisheye) the same within 8 % (drawn in face pixels alone it fell to 0.4 at the edges)."""
     from test_sky_frames import BRIGHT, ecliptic_vector
-    from gluniverse_addon.scene import body_objects, build_scene, camera
+    from gluniverse_addon.scene import body_objects
     from mathutils import Matrix
     w = h = 384
-    scene = build_scene("solar_system", date="2000-01-01T12:00:00", scale="compressed")
-    g = scene.gl_universe
-    g.show_orbits = g.show_labels = g.show_markers = g.sun_glare = False
-    for name, ob in body_objects(scene).items():
-        ob.hide_render = name != "Stars"
-    camera.set_projection(scene.camera, "fisheye")
-    scene.camera.parent = None
+    scene = _sky_dome()
     dg = scene.view_layers[0].depsgraph
     sky = np.array(body_objects(scene)["Stars"].evaluated_get(dg).matrix_world)[:3, :3]
     star = sky @ ecliptic_vector(*BRIGHT["Sirius"][:2])
