@@ -2,7 +2,7 @@
 
     .venv/bin/python scripts/bench_terms.py [--samples 1000000]
 
-Prints a Markdown table: per term, samples/s of the GLSL (gpu_eval_terms; upload, draw and read
+Prints a Markdown table: per term, samples/s of the GLSL (glsl_reference.gpu.terms; upload, draw and read
 back included) and of its float64 NumPy reference; then the 16-ray limb/disc set's worst error of
 the shader's march against the fine quadrature, as a fraction of the brightest value, per sample count.
 """
@@ -34,7 +34,7 @@ def main():
     from glsl_reference import atmosphere as ref_atm
     from glsl_reference import limb as ref_limb
     from glsl_reference import rings as ref_rings
-    from gluniverse_addon import gpu_eval_terms as g
+    from glsl_reference.gpu import terms as g
     from gluniverse_addon.core import atmosphere, limb, rings
     from test_atmosphere import SUN, limb_rays
 

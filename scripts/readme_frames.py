@@ -45,7 +45,7 @@ def main(argv=None):
     sys.path.insert(0, str(ROOT))
     import bpy  # noqa: F401
     from mathutils import Vector
-    from gluniverse_addon import gpu_context
+    from gluniverse_addon.draw import gpu_context
     from gluniverse_addon.core import shadows
     from gluniverse_addon.scene import build_scene, eclipse_view
     gpu_context.ensure()

@@ -290,7 +290,7 @@ def check_args(args):
 
 def check_gpu(args):
     """The gl engine: a GPU context exists and the frame fits its largest texture."""
-    from gluniverse_addon import gpu_context
+    from gluniverse_addon.draw import gpu_context
     gpu_context.ensure()
     import gpu
     limit = int(gpu.capabilities.max_texture_size_get())

@@ -3,7 +3,7 @@
 - docs/phenomena_saturn.png: Saturn on 2017-10-16 (rings open 26.6 deg), ray-traced with the
   float64 references (glsl_reference.raytrace_rings): the planet's shadow on the rings, the rings'
   shadow on the southern hemisphere, the Cassini Division and the Encke Gap;
-- docs/phenomena_earth.png: the Earth's limb with the GLSL atmosphere (gpu_eval_terms), the Sun
+- docs/phenomena_earth.png: the Earth's limb with the GLSL atmosphere (glsl_reference.gpu.terms), the Sun
   90 deg to the right: blue day limb, red at the terminator, nothing on the night side;
 - docs/phenomena_earth_limb.png: a close-up of the day limb 10 deg from the terminator;
 - docs/phenomena_sun.png: the Sun's disc with the GLSL limb darkening and the glare sprite.
@@ -59,7 +59,7 @@ def saturn(width, height):
 
 
 def earth(width, height, close_up=False):
-    from gluniverse_addon import gpu_eval_terms
+    from glsl_reference.gpu import terms as gpu_terms
     from gluniverse_addon.core import atmosphere
     from glsl_reference import raytrace
     atm = atmosphere.EARTH
@@ -78,8 +78,8 @@ def earth(width, height, close_up=False):
     sun = np.array([1.0, 0.0, 0.0])
     block = atmosphere.pack(atm, 16)
     lut = atmosphere.transmittance_lut(atm)
-    sky = gpu_eval_terms.atmosphere(o, d, sun, block, lut)
-    through = gpu_eval_terms.atmosphere_transmittance(o, d, block)
+    sky = gpu_terms.atmosphere(o, d, sun, block, lut)
+    through = gpu_terms.atmosphere_transmittance(o, d, block)
     # the ground: Lambert, albedo 0.3, lit through the atmosphere's optical depth to the Sun
     b = d @ origin
     disc = b * b - (origin @ origin - R * R)
@@ -98,7 +98,7 @@ def earth(width, height, close_up=False):
 
 
 def sun_disc(width, height):
-    from gluniverse_addon import gpu_eval_terms
+    from glsl_reference.gpu import terms as gpu_terms
     from gluniverse_addon.core import limb
     radius = 4.65e-3
     y, x = np.mgrid[0:height, 0:width]
@@ -106,8 +106,8 @@ def sun_disc(width, height):
     theta = np.hypot(x - width / 2 + 0.5, y - height / 2 + 0.5) * scale
     rho = np.minimum(theta / radius, 1.0)
     block = limb.pack(radius, glare_strength=0.05, glare_extent=4.0)
-    f = gpu_eval_terms.limb(np.sqrt(1 - rho.ravel() ** 2), block).reshape(height, width, 3)
-    glare = gpu_eval_terms.glare(theta.ravel(), block).reshape(height, width, 1)
+    f = gpu_terms.limb(np.sqrt(1 - rho.ravel() ** 2), block).reshape(height, width, 3)
+    glare = gpu_terms.glare(theta.ravel(), block).reshape(height, width, 1)
     inside = (theta < radius)[..., None]
     return np.where(inside, 0.7 * f, 0.7 * glare * np.ones(3))
 

@@ -26,6 +26,6 @@ def _blank_blend_file(request):
 
 @pytest.fixture(scope="session")
 def gpu_ready():
-    from gluniverse_addon import gpu_context
+    from gluniverse_addon.draw import gpu_context
     gpu_context.ensure()
     return True

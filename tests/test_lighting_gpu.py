@@ -12,8 +12,8 @@ AU_KM = 149_597_870.7
 
 
 def both(P, N, T, **kw):
-    from gluniverse_addon import gpu_eval
-    g = gpu_eval.shade(P, N, T, **kw)
+    from glsl_reference.gpu import lighting as gpu_lighting
+    g = gpu_lighting.shade(P, N, T, **kw)
     r = ref.shade(P, N, T, **kw)
     _, _, s = ref.terms(P, N, T, **kw)
     return g, r, s
@@ -104,9 +104,9 @@ def test_thirty_au_shades_like_the_origin(gpu_ready, model):
     lgt_far = light(position=(0, 0, 0), kc=1.0, kl=0.0, kq=0.0)
     lgt_local = light(position=tuple(-far), kc=1.0, kl=0.0, kq=0.0)
     kw = dict(material=material(50.0), global_ambient=GLOBAL_AMBIENT, model=model)
-    from gluniverse_addon import gpu_eval
-    g_far = gpu_eval.shade(local + far, N, T, eye=eye_local + far, light=lgt_far, **kw)
-    g_near = gpu_eval.shade(local, N, T, eye=eye_local, light=lgt_local, **kw)
+    from glsl_reference.gpu import lighting as gpu_lighting
+    g_far = gpu_lighting.shade(local + far, N, T, eye=eye_local + far, light=lgt_far, **kw)
+    g_near = gpu_lighting.shade(local, N, T, eye=eye_local, light=lgt_local, **kw)
     r = ref.shade(local, N, T, eye=eye_local, light=lgt_local, **kw)
     _, _, s = ref.terms(local, N, T, eye=eye_local, light=lgt_local, **kw)
     tol = tolerance(r, s, 50.0)
@@ -129,8 +129,8 @@ def test_srgb_8bit_images_match(gpu_ready):
     for model in ("blinn", "phong"):
         kw = dict(eye=[0, 0, 6], light=light((4, 3, 5)), material=material(40.0),
                   global_ambient=GLOBAL_AMBIENT, model=model)
-        from gluniverse_addon import gpu_eval
-        g = colour.to_8bit(gpu_eval.shade(P, N, T, **kw)).astype(int)
+        from glsl_reference.gpu import lighting as gpu_lighting
+        g = colour.to_8bit(gpu_lighting.shade(P, N, T, **kw)).astype(int)
         r = colour.to_8bit(ref.shade(P, N, T, **kw)).astype(int)
         diff = np.abs(g - r).max(axis=1)
         assert diff.max() <= 1
@@ -138,10 +138,10 @@ def test_srgb_8bit_images_match(gpu_ready):
 
 
 def test_gpu_path_refuses_bad_input(gpu_ready):
-    from gluniverse_addon import gpu_eval
+    from glsl_reference.gpu import lighting as gpu_lighting
     with pytest.raises(ValueError, match="material.shininess"):
-        gpu_eval.shade([[0, 0, 0]], [[0, 0, 1]], [[1, 1, 1]], eye=[0, 0, 1], light=light(),
+        gpu_lighting.shade([[0, 0, 0]], [[0, 0, 1]], [[1, 1, 1]], eye=[0, 0, 1], light=light(),
                        material=material(-1.0), global_ambient=GLOBAL_AMBIENT)
     with pytest.raises(ValueError, match="T"):
-        gpu_eval.shade([[0, 0, 0]], [[0, 0, 1]], [[1, 1]], eye=[0, 0, 1], light=light(),
+        gpu_lighting.shade([[0, 0, 0]], [[0, 0, 1]], [[1, 1]], eye=[0, 0, 1], light=light(),
                        material=material(), global_ambient=GLOBAL_AMBIENT)

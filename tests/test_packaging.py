@@ -23,6 +23,8 @@ def test_zip_holds_the_addon_and_nothing_else(extension_zip):
     assert "blender_manifest.toml" in names and "__init__.py" in names
     assert "shaders/lighting.glsl" in names and "core/bodies.toml" in names
     assert not any(n.startswith(("tests/", "glsl_reference/", "scripts/")) or "__pycache__" in n for n in names)
+    assert "draw/gpu_context.py" in names                    # the evaluators stay in glsl_reference/gpu
+    assert not any("gpu_eval" in n or "eval_" in n.rsplit("/", 1)[-1] for n in names)
 
 
 def test_zip_installs_cycles_and_renders(extension_zip, tmp_path):

@@ -64,10 +64,10 @@ def angles(to_sun, sun_r, to_occ, occ_r):
 
 
 def test_random_geometry_agrees_with_the_reference(gpu_ready):
-    from gluniverse_addon import gpu_eval_shadows
+    from glsl_reference.gpu import shadows as gpu_shadows
     p, sun, sun_r, occ, occ_r = random_geometry(200_000, seed=1)
     to_sun, to_occ = f32(sun - p), f32(occ - p)      # the shader gets these float32 differences
-    gpu = gpu_eval_shadows.covered_by(to_sun, sun_r, to_occ, occ_r)
+    gpu = gpu_shadows.covered_by(to_sun, sun_r, to_occ, occ_r)
     want = ref.hidden_by(to_sun, sun_r, to_occ, occ_r)
     R, r, d = angles(to_sun, sun_r, to_occ, occ_r)
     ratio = np.abs(gpu - want) / tolerance(R, r, d, want)
@@ -101,9 +101,9 @@ HARD = {
 
 @pytest.mark.parametrize("case", sorted(HARD))
 def test_disc_overlap_hard_cases(gpu_ready, case):
-    from gluniverse_addon import gpu_eval_shadows
+    from glsl_reference.gpu import shadows as gpu_shadows
     R, r, d = (float(np.float32(x)) for x in HARD[case])
-    got = float(gpu_eval_shadows.disc_covered(R, r, d)[0])
+    got = float(gpu_shadows.disc_covered(R, r, d)[0])
     want = mp_covered(R, r, d) if R > 0 else float(d < r)
     tol = tolerance(np.array(R), np.array(r), np.array(d), want) if R > 0 else 0.0
     assert np.isfinite(got) and abs(got - want) <= tol, (got, want, tol)
@@ -118,8 +118,8 @@ def test_disc_overlap_hard_cases(gpu_ready, case):
     ("occluder behind the point", (1e3, 0, 0), (-50.0, 0, 0), 10.0, 0.0),
     ("acos would round this to 0: 1e-4 rad", (1.5e8, 0, 0), (3.8e5, 38.0, 0), 1737.4, None)])
 def test_conventions(gpu_ready, case, to_sun, to_occ, occ_r, want):
-    from gluniverse_addon import gpu_eval_shadows
-    got = float(gpu_eval_shadows.covered_by([to_sun], 10.0 if want is not None else SUN_KM, [to_occ], occ_r)[0])
+    from glsl_reference.gpu import shadows as gpu_shadows
+    got = float(gpu_shadows.covered_by([to_sun], 10.0 if want is not None else SUN_KM, [to_occ], occ_r)[0])
     if want is None:
         want = float(ref.hidden_by(np.array(to_sun), SUN_KM, np.array(to_occ), occ_r))
         R, r, d = angles(np.array([to_sun], float), np.array([SUN_KM]), np.array([to_occ], float), np.array([occ_r]))
@@ -135,12 +135,12 @@ NASA_2024 = (25 + 17.2 / 60, -(104 + 8.3 / 60))
 def test_glu_sunlight_places_the_2024_umbra_like_core(gpu_ready):
     """glu_sunlight() with core's block on the Earth's surface at greatest eclipse, against the
     float64 reference on the same (float32) block and against core.sunlight()."""
-    from gluniverse_addon import gpu_eval_shadows
+    from glsl_reference.gpu import shadows as gpu_shadows
     block = core.shadow_block("Earth", JD_2024, model="de421")
     lat, lon = np.meshgrid(np.linspace(NASA_2024[0] - 1.6, NASA_2024[0] + 1.6, 161),
                            np.linspace(NASA_2024[1] - 1.8, NASA_2024[1] + 1.8, 181))
     p = core.surface_points("Earth", lat, lon).reshape(-1, 3)
-    gpu = gpu_eval_shadows.sunlight(p, block)
+    gpu = gpu_shadows.sunlight(p, block)
     b = block.astype(np.float64)
     pf = f32(p)
     want = ref.sunlight(pf, b[0, :3], b[0, 3], b[1:5, :3], b[1:5, 3])
@@ -154,7 +154,7 @@ def test_glu_sunlight_places_the_2024_umbra_like_core(gpu_ready):
 
 
 def test_empty_block_is_full_sunlight(gpu_ready):
-    from gluniverse_addon import gpu_eval_shadows
-    assert np.all(gpu_eval_shadows.sunlight(np.zeros((4, 3)), np.zeros((6, 4))) == 1.0)
+    from glsl_reference.gpu import shadows as gpu_shadows
+    assert np.all(gpu_shadows.sunlight(np.zeros((4, 3)), np.zeros((6, 4))) == 1.0)
     with pytest.raises(ValueError, match="^block"):
-        gpu_eval_shadows.sunlight(np.zeros((4, 3)), np.zeros((5, 4)))
+        gpu_shadows.sunlight(np.zeros((4, 3)), np.zeros((5, 4)))

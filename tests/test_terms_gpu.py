@@ -15,8 +15,8 @@ RING_REL = 2e-5      # exp, atan (the phase angle) and the 1-D table on llvmpipe
 
 
 def terms():
-    from gluniverse_addon import gpu_eval_terms
-    return gpu_eval_terms
+    from glsl_reference.gpu import terms as gpu_terms
+    return gpu_terms
 
 
 # ---------------------------------------------------------------- limb darkening and glare
@@ -336,7 +336,6 @@ def _perspective(fovy_deg, aspect, near, far):
 def _gl_rings(width, height, view, projection, rg, sun_world, table):
     from gpu_extras.batch import batch_for_shader
 
-    from gluniverse_addon import gpu_eval_terms
     from gluniverse_addon.core import lighting
     from gluniverse_addon.draw import term_shaders
     n = rg["pole"]
@@ -355,7 +354,7 @@ def _gl_rings(width, height, view, projection, rg, sun_world, table):
     batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.annulus_vertices(rg["r_in"], rg["r_out"])})
     blocks = {"tv": term_shaders.view_block(mv, projection, False), "u_rings": block.tobytes(),
               "lgt_block": lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes()}
-    return _draw_term(shader, batch, blocks, ("ring_table", gpu_eval_terms.table_texture(table)), "ALPHA_PREMULT",
+    return _draw_term(shader, batch, blocks, ("ring_table", term_shaders.table_texture(table)), "ALPHA_PREMULT",
                       "NONE", width, height)
 
 
@@ -437,7 +436,6 @@ def test_gl_rings_frame_matches_the_ray_tracer(gpu_ready, view_name, elevation_d
 def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samples, exposure, table=None):
     from gpu_extras.batch import batch_for_shader
 
-    from gluniverse_addon import gpu_eval_terms
     from gluniverse_addon.core import lighting
     from gluniverse_addon.draw import term_shaders
     world = np.eye(4)
@@ -452,7 +450,7 @@ def _gl_atmosphere(width, height, view, projection, centre, sun_world, atm, samp
     batch = batch_for_shader(shader, "TRIS", {"pos": term_shaders.shell_vertices(atm["top"])})
     blocks = {"tv": term_shaders.view_block(mv, projection, False), "u_atmosphere": block.tobytes(),
               "lgt_block": lighting.pack_light(light, (0, 0, 0), "blinn", (0, 0, 0)).tobytes()}
-    lut = gpu_eval_terms.table_texture(atmosphere.transmittance_lut(atm) if table is None else table)
+    lut = term_shaders.table_texture(atmosphere.transmittance_lut(atm) if table is None else table)
     return _draw_term(shader, batch, blocks, ("atm_lut", lut), "ADDITIVE_PREMULT", "BACK", width, height)
 
 

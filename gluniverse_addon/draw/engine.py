@@ -14,7 +14,7 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
     and once per sample where a silhouette crosses the pixel); default scene.gl_universe.aa_samples.
     """
     import gpu
-    from .. import gpu_context
+    from . import gpu_context
     from . import antialias, frame_state, supersample
     from .scene_draw import draw_scene
     gpu_context.ensure()

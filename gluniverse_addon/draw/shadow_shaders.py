@@ -1,7 +1,5 @@
-"""Shaders of the eclipse-shadow contract (shaders/shadows.glsl), created once per process."""
+"""The eclipse-shadow contract's uniform block (shaders/shadows.glsl), declared for the shaders that sample it."""
 from __future__ import annotations
-
-from functools import cache
 
 from .shader_source import source
 
@@ -14,20 +12,3 @@ def declare_shadow_block(info, slot):
     text = source("shadows.glsl")
     info.typedef_source(text[: text.index("#ifndef GLU_SHADOWS_FUNCTIONS")])
     info.uniform_buf(slot, "GluShadows", "shadows")
-
-
-@cache
-def shadow_eval_shader():
-    """Evaluates the shadow functions on per-sample inputs from three RGBA32F textures."""
-    import gpu
-    info = gpu.types.GPUShaderCreateInfo()
-    declare_shadow_block(info, 0)
-    info.push_constant("INT", "mode")
-    info.sampler(0, "FLOAT_2D", "a_tex")
-    info.sampler(1, "FLOAT_2D", "b_tex")
-    info.sampler(2, "FLOAT_2D", "c_tex")
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("eval_vert.glsl"))
-    info.fragment_source(source("shadow_eval_frag.glsl"))
-    return gpu.shader.create_from_info(info)

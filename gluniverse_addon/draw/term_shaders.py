@@ -2,7 +2,8 @@
 
 Each term file holds its std140 struct, a `/* glu: functions */` line, then its functions.
 types() and functions() split it, so a caller puts the struct in typedef_source and the functions
-in front of its own stage source.  eval_shader(term) builds the evaluator gpu_eval_terms runs.
+in front of its own stage source (glsl_reference/gpu/terms.py builds its evaluators from them too).
+table_texture() uploads the tables the terms sample.
 """
 from __future__ import annotations
 
@@ -41,26 +42,17 @@ def functions(file_name):
     return _split(file_name)[1]
 
 
-@cache
-def eval_shader(term):
-    """Evaluates one term on per-sample inputs from three RGBA32F textures (in0..in2)."""
+def table_texture(table):
+    """A table as an RGBA32F texture read with texelFetch: the ring profile (n, 4) as n x 1, the
+    atmosphere's optical-depth table (rows, columns, 4) as columns x rows."""
     import gpu
-    if term not in TERMS:
-        raise ValueError(f"term: must be one of {sorted(TERMS)}, got {term!r}")
-    file_name, struct, block, table, define = TERMS[term]
-    info = gpu.types.GPUShaderCreateInfo()
-    info.define(define)
-    info.typedef_source(types(file_name))
-    info.uniform_buf(0, struct, block)
-    for slot, name in enumerate(("in0", "in1", "in2")):
-        info.sampler(slot, "FLOAT_2D", name)
-    if table:
-        info.sampler(3, "FLOAT_2D", table)
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "fragColor")
-    info.vertex_source(source("eval_vert.glsl"))
-    info.fragment_source(functions(file_name) + source("eval_terms_frag.glsl"))
-    return gpu.shader.create_from_info(info)
+    import numpy as np
+    t = np.asarray(table, dtype=np.float32)
+    if t.ndim == 2:
+        t = t[None]
+    t = np.ascontiguousarray(t)
+    buf = gpu.types.Buffer("FLOAT", t.size, t.ravel())
+    return gpu.types.GPUTexture((t.shape[1], t.shape[0]), format="RGBA32F", data=buf)
 
 
 def _draw_info(name, file_name, struct, block, sampler, fragment_file):

@@ -31,7 +31,7 @@ def wanted(scene):
 def _texture(key, make):
     tex = _gpu.get(key)
     if tex is None:
-        from ..gpu_eval_terms import table_texture
+        from .term_shaders import table_texture
         tex = _gpu[key] = table_texture(make())
     return tex
 

@@ -1,5 +1,5 @@
 /* Term evaluator: sample i lives at texel (i % width, i / width); one term per GLU_TERM_* define.
- * The term's functions are prepended by gluniverse_addon/draw/term_shaders.py. */
+ * The term's functions are prepended by glsl_reference/gpu/terms.py. */
 void main()
 {
   ivec2 texel = ivec2(gl_FragCoord.xy);

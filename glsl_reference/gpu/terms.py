@@ -7,9 +7,13 @@ Positions must already be relative (to the eye or the body's centre), subtracted
 """
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 
-MAX_WIDTH = 2048
+from gluniverse_addon.draw.term_shaders import TERMS, functions, table_texture, types
+
+from .harness import evaluator, run_per_sample
 
 
 def _rows(name, a, n=None, cols=3):
@@ -27,16 +31,20 @@ def _rows(name, a, n=None, cols=3):
     return a
 
 
-def table_texture(table):
-    """A table as an RGBA32F texture read with texelFetch: the ring profile (n, 4) as n x 1, the
-    atmosphere's optical-depth table (rows, columns, 4) as columns x rows."""
-    import gpu
-    t = np.asarray(table, dtype=np.float32)
-    if t.ndim == 2:
-        t = t[None]
-    t = np.ascontiguousarray(t)
-    buf = gpu.types.Buffer("FLOAT", t.size, t.ravel())
-    return gpu.types.GPUTexture((t.shape[1], t.shape[0]), format="RGBA32F", data=buf)
+@cache
+def eval_shader(term):
+    """Evaluates one term on per-sample inputs from three RGBA32F textures (in0..in2)."""
+    if term not in TERMS:
+        raise ValueError(f"term: must be one of {sorted(TERMS)}, got {term!r}")
+    file_name, struct, block, table, define = TERMS[term]
+
+    def declare(info):
+        info.define(define)
+        info.typedef_source(types(file_name))
+        info.uniform_buf(0, struct, block)
+        if table:
+            info.sampler(3, "FLOAT_2D", table)
+    return evaluator("eval_terms_frag.glsl", ("in0", "in1", "in2"), declare, functions(file_name))
 
 
 def _evaluate(term, inputs, block, table=None):
@@ -44,14 +52,10 @@ def _evaluate(term, inputs, block, table=None):
     n = inputs[0].shape[0]
     if n == 0:
         return np.zeros((0, 4))
-    from . import gpu_context
-    gpu_context.ensure()
-    from .draw.term_shaders import TERMS, eval_shader
-    from .gpu_eval import run_per_sample
     padded = list(inputs) + [np.zeros((n, 1))] * (3 - len(inputs))
     samplers = {TERMS[term][3]: table_texture(table)} if table is not None else None
     return run_per_sample(eval_shader(term), dict(zip(("in0", "in1", "in2"), padded)),
-                          blocks={TERMS[term][2]: block}, samplers=samplers, max_width=MAX_WIDTH)
+                          blocks={TERMS[term][2]: block}, samplers=samplers)
 
 
 def ring_shade(P, V, L, block, table):

@@ -1,18 +1,43 @@
-"""Runs shaders/lighting.glsl on arbitrary samples and returns what the GPU computed.
+"""One sample per pixel: an evaluator shader over a full-screen triangle into an RGBA32F offscreen.
 
-shade() has the signature and meaning of glsl_reference.lighting.shade().  Each
-sample is one pixel of an RGBA32F offscreen buffer; its inputs come from three
-RGBA32F textures.  Positions are made camera-relative in float64 on the CPU
-(P - eye, light - eye) before they are cast to float32, so solar-system
-coordinates shade as accurately as coordinates near the origin.
+Sample i is texel (i % width, i // width) of each input texture and of the output.  The evaluator
+shaders (eval_*.glsl here) include the add-on's GLSL by name (`#include "lighting.glsl"`), resolved
+from gluniverse_addon/shaders.
 """
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import numpy as np
 
-from .core import lighting as params
+from gluniverse_addon.draw import gpu_context, shader_source
 
+HERE = Path(__file__).resolve().parent
 MAX_WIDTH = 2048
+_INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
+
+
+def source(name):
+    """Text of an evaluator shader here, its includes expanded from the add-on's shaders."""
+    text = (HERE / name).read_text(encoding="utf-8")
+    return _INCLUDE.sub(lambda m: shader_source.source(m.group(1)), text)
+
+
+def evaluator(fragment_file, samplers, declare, fragment_prefix=""):
+    """An evaluator shader: `declare(info)` adds its blocks, `samplers` are FLOAT_2D inputs from slot 0;
+    fragment_prefix goes in front of the fragment source (a term's functions)."""
+    import gpu
+    gpu_context.ensure()
+    info = gpu.types.GPUShaderCreateInfo()
+    declare(info)
+    for slot, name in enumerate(samplers):
+        info.sampler(slot, "FLOAT_2D", name)
+    info.vertex_in(0, "VEC2", "pos")
+    info.fragment_out(0, "VEC4", "fragColor")
+    info.vertex_source(source("eval_vert.glsl"))
+    info.fragment_source(fragment_prefix + source(fragment_file))
+    return gpu.shader.create_from_info(info)
 
 
 def sample_texture(rows, width, height):
@@ -34,6 +59,7 @@ def run_per_sample(shader, inputs, *, blocks, samplers=None, ints=None, max_widt
     """
     import gpu
     from gpu_extras.batch import batch_for_shader
+    gpu_context.ensure()
     arrays = {k: np.asarray(v, dtype=np.float64) for k, v in inputs.items()}
     n = next(iter(arrays.values())).shape[0]
     out = np.empty((n, 4))
@@ -69,20 +95,3 @@ def run_per_sample(shader, inputs, *, blocks, samplers=None, ints=None, max_widt
         pixels.dimensions = width * height * 4
         out[start:stop] = np.asarray(pixels, dtype=np.float32).reshape(-1, 4)[:m]
     return out
-
-
-def shade(P, N, T, *, eye, light, material, global_ambient, model="blinn"):
-    """GPU colour of each sample, (n, 3) float64 (float32 values), linear RGB, unclamped."""
-    P, N, T = params.check_samples(P, N, T)
-    n = P.shape[0]
-    light_block = params.pack_light(light, global_ambient, model, eye)
-    material_block = params.pack_material(material)
-    eye = np.asarray(eye, dtype=np.float64)
-    if n == 0:
-        return np.zeros((0, 3))
-
-    from . import gpu_context
-    from .draw.shaders import eval_shader
-    gpu_context.ensure()
-    return run_per_sample(eval_shader(), {"position_tex": P - eye, "normal_tex": N, "albedo_tex": T},
-                          blocks={"light": light_block, "material": material_block})[:, :3]

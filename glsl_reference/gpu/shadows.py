@@ -3,11 +3,17 @@
 covered_by() and disc_covered() have the meaning of glsl_reference.shadows.hidden_by() and
 covered(); sunlight() evaluates glu_sunlight() on points with one GluShadows block (the
 (6, 4) array of core.shadows.shadow_block()).  One sample per pixel of an RGBA32F offscreen
-buffer, inputs from RGBA32F textures, as gpu_eval.py does for the lighting model.
+buffer, inputs from RGBA32F textures (harness.run_per_sample), as lighting.py does for the lighting model.
 """
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
+
+from gluniverse_addon.draw.shadow_shaders import declare_shadow_block
+
+from .harness import evaluator, run_per_sample
 
 BLOCK_SHAPE = (6, 4)
 
@@ -29,6 +35,15 @@ def _block(block):
     if b.shape != BLOCK_SHAPE or not np.all(np.isfinite(b)):
         raise ValueError(f"block: expected a finite {BLOCK_SHAPE} array (core.shadows.shadow_block)")
     return b
+
+
+@cache
+def eval_shader():
+    """Evaluates the shadow functions (push constant `mode`) on per-sample inputs from three RGBA32F textures."""
+    def declare(info):
+        declare_shadow_block(info, 0)
+        info.push_constant("INT", "mode")
+    return evaluator("shadow_eval_frag.glsl", ("a_tex", "b_tex", "c_tex"), declare)
 
 
 def covered_by(to_sun, sun_radius, to_occ, occ_radius):
@@ -62,9 +77,5 @@ def _evaluate(mode, a, b, c, block):
     n = a.shape[0]
     if n == 0:
         return np.zeros(0)
-    from . import gpu_context
-    gpu_context.ensure()
-    from .draw.shadow_shaders import shadow_eval_shader
-    from .gpu_eval import run_per_sample
-    return run_per_sample(shadow_eval_shader(), {"a_tex": a, "b_tex": b, "c_tex": c},
+    return run_per_sample(eval_shader(), {"a_tex": a, "b_tex": b, "c_tex": c},
                           blocks={"shadows": _block(block)}, ints={"mode": mode})[:, 0]
