@@ -285,8 +285,8 @@ def _solar_trajectories(frames):
     """(options, [(name, trajectory, period_frames)]) of the solar_system preset's moving bodies, as the
     builder keys them (scene.paths)."""
     from gluniverse_addon.core import bodies
-    from gluniverse_addon.scene import paths
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core import paths
+    from gluniverse_addon.core.options import validate
     o = validate("solar_system", dict(frame_end=frames, textures=False))
     return o, [(n, paths.trajectory(o, n), paths.period_frames(o, n)) for n in bodies.BODY_NAMES if paths.moving(o, n)]
 
@@ -301,7 +301,7 @@ def bench_keys_solar(rep, quick, plot):
     import bpy
     from gluniverse_addon.core import keyframes, positions
     from gluniverse_addon.scene import fcurves
-    from gluniverse_addon.scene.options import frame_jd
+    from gluniverse_addon.core.options import frame_jd
     frames = 2000 if quick else 10_000
     o, trajs = _solar_trajectories(frames)
     budget = o["key_budget"]
@@ -370,8 +370,8 @@ def bench_keys_solar(rep, quick, plot):
 def _keys_true_scale(rep, quick):
     """Planning cost in true scale, focus Earth, default frames: where LINEAR keys made builds slow."""
     from gluniverse_addon.core import bodies, keyframes
-    from gluniverse_addon.scene import paths
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core import paths
+    from gluniverse_addon.core.options import validate
     o = validate("solar_system", dict(scale="true", focus="Earth", textures=False))
     budgets = paths.budgets(o)
     f0, f1, anchor = float(o["frame_start"]), float(o["frame_end"]), float(o["epoch_frame"])

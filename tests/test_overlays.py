@@ -440,7 +440,7 @@ def test_supersampled_frame_matches_the_ray_traced_reference_at_the_same_offsets
 def test_orbit_curves_pass_through_the_bodies(scale_mode, focus):
     from gluniverse_addon.scene import body_objects, build_scene
     from gluniverse_addon.scene.builder import Builder
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core.options import validate
     from gluniverse_addon.scene.orbit_curves import add_orbit_curves
     from gluniverse_addon.scene.ownership import owned_objects
     opts = {"scale": scale_mode, "focus": focus, "textures": False, "frame_end": 10}

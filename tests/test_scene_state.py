@@ -101,8 +101,8 @@ def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date,
     for finer keys (a step between the tables did: Saturn and Uranus from 1780), so the keys of frame f do
     not depend on the range."""
     from gluniverse_addon.core import bodies
-    from gluniverse_addon.scene import paths
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core import paths
+    from gluniverse_addon.core.options import validate
     short, long = (validate("solar_system", dict(date=date, days_per_frame=2.0, frame_end=end, textures=False,
                                                  **options)) for end in (250, 20_000))
     budgets = paths.budgets(short)

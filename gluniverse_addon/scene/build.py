@@ -14,7 +14,7 @@ import bpy
 
 from . import classic_scene, lights, solar_scene, state
 from .builder import Builder
-from .options import PRESETS, validate  # noqa: F401  (PRESETS is part of the package's API)
+from ..core.options import PRESETS, validate  # noqa: F401  (PRESETS is part of the package's API)
 from .ownership import collection_name, find_scene, remove_ids
 
 _SUFFIX = re.compile(r"\.\d{3}$")

@@ -3,9 +3,9 @@ import math
 
 from mathutils import Matrix
 
-from ..core import bodies, earth, rotation, scale
+from ..core import bodies, earth, paths, rotation, scale
 from ..core.frames import rz
-from . import orbit_curves, paths
+from . import orbit_curves
 from . import rings as saturn_rings
 from .builder import camera, stars
 

@@ -2,7 +2,7 @@
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 
-from ..scene.options import DEFAULT_DATE
+from ..core.options import DEFAULT_DATE
 from ..core.bodies import BODY_NAMES
 
 PRESET_ITEMS = [("heliocentric", "Heliocentric (2016)", "The 2016 scene: Sun at the centre"),

@@ -8,7 +8,7 @@ the options and the orbits' geometry alone, never by the range either.
 """
 import numpy as np
 
-from ..core import bodies, keyframes, positions, scale
+from . import bodies, keyframes, positions, scale
 from .options import frame_jd
 
 YEAR_DAYS = 365.25

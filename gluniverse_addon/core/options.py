@@ -3,8 +3,8 @@ tessellation), with hard caps, all before any Blender data changes.  Every error
 and its allowed range.  No bpy here."""
 import math
 
-from ..core import bodies, classic, ephemeris, scale, sphere, timescale
-from ..core.constants import CLASSIC_PRESETS, MAX_FRAME, PRESETS
+from . import bodies, classic, ephemeris, scale, sphere, timescale
+from .constants import CLASSIC_PRESETS, MAX_FRAME, PRESETS
 
 DEFAULT_DATE = "2024-04-08T18:17:00Z"     # the total solar eclipse over North America
 TEXTURE_SIZES = (1024, 2048, 4096, 8192)   # map widths; 2048 ships, others from make_textures.py
