@@ -283,7 +283,7 @@ def bench_keys_per_orbit(rep, quick, plot):
 
 def _solar_trajectories(frames):
     """(options, [(name, trajectory, period_frames)]) of the solar_system preset's moving bodies, as the
-    builder keys them (scene.paths)."""
+    builder keys them (core.paths)."""
     from gluniverse_addon.core import bodies
     from gluniverse_addon.core import paths
     from gluniverse_addon.core.options import validate
@@ -301,7 +301,7 @@ def bench_keys_solar(rep, quick, plot):
     import bpy
     from gluniverse_addon.core import keyframes, positions
     from gluniverse_addon.scene import fcurves
-    from gluniverse_addon.core.options import frame_jd
+    from gluniverse_addon.core.paths import frame_jd
     frames = 2000 if quick else 10_000
     o, trajs = _solar_trajectories(frames)
     budget = o["key_budget"]
@@ -392,7 +392,7 @@ def _keys_true_scale(rep, quick):
     rows.append(("Hermite, anchored grid", f"{th:.2f}", f"{nh:,}", f"{eh:.2f}"))
     far = min(budgets[n] for n in ("Jupiter", "Saturn", "Uranus", "Neptune", "Pluto"))
     rep.table("Keyframes: true scale, focus Earth, default frames",
-              f"Frames {f0:g}-{f1:g}, each body with the builder's budget (scene/paths.py budgets): what 0.5 px "
+              f"Frames {f0:g}-{f1:g}, each body with the builder's budget (core/paths.py budgets): what 0.5 px "
               f"subtends at the least distance the body can come to the default camera, {far:.0f} units and more "
               f"for Jupiter to Pluto, {budgets['Venus']:.1f} for Venus; the Moon {budgets['Moon']:.3g} and the Sun "
               f"{budgets['Sun']:.3g} (their errors move the Moon's shadow on the Earth, held to the half pixel at "

@@ -35,12 +35,10 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from gluniverse_addon.core.constants import CLASSIC_PRESETS as CLASSIC, MAX_FRAME, PRESETS  # noqa: E402
+from gluniverse_addon.core.options import DEFAULT_DATE, MAX_DAYS_PER_FRAME, MIN_DAYS_PER_FRAME  # noqa: E402
 
 ENGINES = {"gl": "GL_UNIVERSE", "eevee": None, "cycles": "CYCLES", "workbench": "BLENDER_WORKBENCH"}
 MAX_RESOLUTION = 65536                         # Blender's resolution_x/_y limit
-DEFAULT_DATE = "2024-04-08T18:17:00Z"          # the builder's default (scene/options.py)
-MIN_DAYS_PER_FRAME = 1e-6                      # the builder's bounds (scene/options.py): 86 ms per frame
-MAX_DAYS_PER_FRAME = 3650.0
 STALE_AGE_S = 3600.0                           # a temp file this old belongs to no live write
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SKY_FLAGS = (("orbits", "show_orbits"), ("labels", "show_labels"), ("markers", "show_markers"),

@@ -37,7 +37,8 @@ def test_zip_installs_cycles_and_renders(extension_zip, tmp_path):
 def test_core_imports_without_bpy():
     code = ("import sys; sys.modules['bpy'] = None; sys.modules['gpu'] = None; sys.path.insert(0, %r);"
             "import gluniverse_addon.core.ephemeris, gluniverse_addon.core.keyframes, "
-            "gluniverse_addon.core.rotation, gluniverse_addon.core.lighting, glsl_reference.lighting;"
+            "gluniverse_addon.core.rotation, gluniverse_addon.core.lighting, gluniverse_addon.core.options, "
+            "gluniverse_addon.core.paths, glsl_reference.lighting;"
             "print('pure')" % str(ROOT))
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert run.stdout.strip() == "pure", run.stderr

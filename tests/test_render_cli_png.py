@@ -180,11 +180,3 @@ def test_dither_is_blenders_triangle_noise_of_under_one_level():
     assert np.array_equal(d, R.blender_dither(640, 360, 1.0)[..., 0])   # a fixed pattern per pixel
     assert np.allclose(R.blender_dither(640, 360, 0.5)[..., 0], d / 2)
     assert np.array_equal(R.blender_dither(640, 360, 1.0)[-1], R.blender_dither(640, 1, 1.0)[0])  # y from the bottom
-
-
-@pytest.mark.bpy
-def test_the_cli_bounds_are_the_builders():
-    """render.py checks without Blender what build_scene would refuse: the same numbers."""
-    from gluniverse_addon.scene import options
-    assert (R.MIN_DAYS_PER_FRAME, R.MAX_DAYS_PER_FRAME) == (options.MIN_DAYS_PER_FRAME, options.MAX_DAYS_PER_FRAME)
-    assert R.DEFAULT_DATE == options.DEFAULT_DATE and R.PRESETS == options.PRESETS

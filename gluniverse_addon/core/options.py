@@ -3,7 +3,7 @@ tessellation), with hard caps, all before any Blender data changes.  Every error
 and its allowed range.  No bpy here."""
 import math
 
-from . import bodies, classic, ephemeris, scale, sphere, timescale
+from . import bodies, classic, ephemeris, paths, scale, sphere, timescale
 from .constants import CLASSIC_PRESETS, MAX_FRAME, PRESETS
 
 DEFAULT_DATE = "2024-04-08T18:17:00Z"     # the total solar eclipse over North America
@@ -99,14 +99,8 @@ def validate(preset, options):
     out.update(_classic_framing(out, preset) if is_classic else _solar_framing(out))
     _check_caps(out, n_bodies=8 if is_classic else len(bodies.BODY_NAMES) + 1)
     if not is_classic:
-        from . import paths
         out["path_values"] = paths.estimate_values(out)     # refuses hostile budgets and ranges, no arrays
     return out
-
-
-def frame_jd(opts, frames):
-    """TDB Julian date of `frames` (float64) under validated options: one epoch, fixed rate."""
-    return opts["jd_tdb"] + (frames - opts["epoch_frame"]) * opts["days_per_frame"]
 
 
 def _tessellation(opts, max_radius_px):

@@ -9,9 +9,13 @@ the options and the orbits' geometry alone, never by the range either.
 import numpy as np
 
 from . import bodies, keyframes, positions, scale
-from .options import frame_jd
 
 YEAR_DAYS = 365.25
+
+
+def frame_jd(o, frames):
+    """TDB Julian date of `frames` (float64) under validated options: one epoch, fixed rate."""
+    return o["jd_tdb"] + (frames - o["epoch_frame"]) * o["days_per_frame"]
 
 
 def moving(o, name):

@@ -68,7 +68,7 @@ class Builder:
         self._own_action(ob)
 
     def path(self, ob, plan):
-        """Write a key plan (scene.paths) to the object's location."""
+        """Write a key plan (core.paths) to the object's location."""
         fcurves.write_plan(ob, "location", plan)
         self._own_action(ob)
         return plan
