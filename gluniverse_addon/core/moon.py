@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .constants import J2000
 from .frames import precession_to_j2000
 
 # D, M, M', F, sum-l coefficient (1e-6 deg), sum-r coefficient (1e-3 km)
@@ -122,7 +123,7 @@ def _series(args, E):
 
 def ecliptic_of_date(jd_tt):
     """(longitude rad, latitude rad, distance km) of the Moon, mean ecliptic and equinox of date."""
-    t = (np.atleast_1d(np.asarray(jd_tt, dtype=np.float64)) - 2451545.0) / 36525.0
+    t = (np.atleast_1d(np.asarray(jd_tt, dtype=np.float64)) - J2000) / 36525.0
     Lp = _poly(t, 218.3164477, 481267.88123421, -0.0015786, 1 / 538841, -1 / 65194000)
     D = _poly(t, 297.8501921, 445267.1114034, -0.0018819, 1 / 545868, -1 / 113065000)
     M = _poly(t, 357.5291092, 35999.0502909, -0.0001536, 1 / 24490000)

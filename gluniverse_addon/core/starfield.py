@@ -20,9 +20,10 @@ import zipfile
 
 import numpy as np
 
-EPS_J2000 = np.radians(84381.448 / 3600.0)     # IAU 1976 obliquity of J2000 (IERS Conventions)
+from .constants import J2000 as JD_J2000  # noqa: F401  (the sky's epoch, read as starfield.JD_J2000)
+from .constants import OBLIQUITY_J2000
+
 CATALOGUE_EPOCH_JD = 2457389.0                 # J2016.0 (Gaia DR3 reference epoch)
-JD_J2000 = 2451545.0
 MAX_POINT_MAG = 9.0                            # stars to this magnitude are stored as points
 DIFFUSE_SIZE = (256, 128)                      # (width, height) of the equirectangular ecliptic map
 DEFAULT_LIMITING_MAG = 8.0
@@ -84,7 +85,7 @@ def read_catalogue(raw: bytes) -> np.ndarray:
 def equatorial_to_ecliptic(xyz):
     """Rotate ICRF/J2000 equatorial vectors (..., 3) to the J2000 ecliptic (about x by -epsilon)."""
     x, y, z = np.moveaxis(np.asarray(xyz, dtype=np.float64), -1, 0)
-    c, s = np.cos(EPS_J2000), np.sin(EPS_J2000)
+    c, s = np.cos(OBLIQUITY_J2000), np.sin(OBLIQUITY_J2000)
     return np.stack([x, c * y + s * z, -s * y + c * z], axis=-1)
 
 
