@@ -1,6 +1,8 @@
 """Shared fixtures.
 
 - Tests marked `bpy` start from an empty Blender file (read_factory_settings).
+- Tests marked `shared_scene` read a scene that support.scenes.shared_scene() built once for them: no
+  reset before them, so they must not change what the next reader looks at (or set it themselves).
 - The session fixture `gpu_ready` makes a GPU context once (gpu_context.ensure()).
 Core tests import no bpy at all.
 """
@@ -16,7 +18,8 @@ if str(ROOT) not in sys.path:
 
 @pytest.fixture(autouse=True)
 def _blank_blend_file(request):
-    if request.node.get_closest_marker("bpy") is None and request.node.get_closest_marker("gpu") is None:
+    marked = request.node.get_closest_marker
+    if marked("shared_scene") or (marked("bpy") is None and marked("gpu") is None):
         yield
         return
     import bpy

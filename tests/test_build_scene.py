@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from support.scenes import shared_scene
 
 pytestmark = pytest.mark.bpy
 
@@ -24,6 +25,7 @@ def bpy_mod():
     return bpy
 
 
+@pytest.mark.quick
 def test_classic_heliocentric_rates_and_distances(bpy_mod):
     from gluniverse_addon.scene import build_scene
     from gluniverse_addon.scene import body_objects
@@ -166,6 +168,7 @@ def test_frame_to_jd_is_float64_and_linear(bpy_mod):
     assert frame_to_jd(scene, 11) == pytest.approx(jd0 + 5.0, abs=1e-9)
 
 
+@pytest.mark.quick
 def test_rebuild_replaces_only_what_it_made(bpy_mod):
     bpy = bpy_mod
     from gluniverse_addon.scene import build_scene
@@ -190,10 +193,11 @@ def test_rebuild_replaces_only_what_it_made(bpy_mod):
     (dict(textures="yes"), "textures"), (dict(colour="red"), "colour"),
     (dict(date="2999-06-01", days_per_frame=3650, frame_end=1000), "date"),
 ])
+@pytest.mark.shared_scene
 def test_bad_options_change_nothing(bpy_mod, options, field):
     bpy = bpy_mod
     from gluniverse_addon.scene import build_scene
-    build_scene("solar_system", textures=False)
+    shared_scene("solar_system", textures=False)               # refused builds change nothing: one for all
     before = (len(bpy.data.objects), len(bpy.data.scenes), len(bpy.data.meshes))
     with pytest.raises(ValueError, match=f"^{field}"):
         build_scene("solar_system", **options)
@@ -220,14 +224,15 @@ def test_uv_sphere_mesh(bpy_mod):
     assert uv.min() >= 0 and uv.max() <= 1
 
 
+@pytest.mark.shared_scene
 @pytest.mark.parametrize("body", ["Earth", "Mars", "Jupiter", "Uranus", "Moon"])
 def test_orientation_at_the_date_matches_iau(bpy_mod, body):
     """The mesh's x axis (texture longitude 0) and pole follow the IAU orientation (the Earth: from UT1
     with IAU 2006/2000A precession-nutation, core.earth, which the IAU's TDB formula misses by Delta-T)."""
-    from gluniverse_addon.scene import build_scene, frame_to_jd
+    from gluniverse_addon.scene import frame_to_jd
     from gluniverse_addon.scene import body_objects
     from gluniverse_addon.core import earth, rotation
-    scene = build_scene("solar_system", days_per_frame=0.05, frame_end=100, textures=False)
+    scene = shared_scene("solar_system", days_per_frame=0.05, frame_end=100, textures=False)
     ob = body_objects(scene)[body]
     for frame in (1, 37, 100):
         m = np.array(evaluated(scene, ob, frame).to_3x3())

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from support.frames import gl_frame, interior, levels, reference_frame
+from support.scenes import shared_scene
 
 pytestmark = pytest.mark.gpu
 W, H = 480, 270
@@ -21,13 +22,18 @@ def close_up(scene, body, offset, frame):
 
 @pytest.fixture
 def helio(gpu_ready):
-    from gluniverse_addon.scene import build_scene
-    return build_scene("heliocentric", textures=False, segments=128, rings=64)
+    """One heliocentric build shared by its readers: each sets the camera and frame it draws; the
+    shading model, which some change, starts at its default."""
+    scene = shared_scene("heliocentric", textures=False, segments=128, rings=64)
+    scene.gl_universe.shading_model = "blinn"
+    return scene
 
 
-@pytest.mark.parametrize("model", ["blinn", "phong"])
-@pytest.mark.parametrize("view", ["overview", "earth close-up", "jupiter close-up"])
-def test_gl_frame_matches_ray_traced_reference(helio, model, view):
+@pytest.mark.shared_scene
+@pytest.mark.parametrize("view, model", [pytest.param("overview", "blinn", marks=pytest.mark.quick)] + [
+    (view, model) for view in ("overview", "earth close-up", "jupiter close-up") for model in ("blinn", "phong")
+    if (view, model) != ("overview", "blinn")])
+def test_gl_frame_matches_ray_traced_reference(helio, view, model):
     helio.gl_universe.shading_model = model
     if view == "overview":
         helio.camera.location, helio.camera.rotation_euler = (0, -120, 90), (0.93, 0, 0)
@@ -45,6 +51,7 @@ def test_gl_frame_matches_ray_traced_reference(helio, model, view):
     assert within >= 0.999, f"{100 * within:.3f} % of interior pixels within 1 level"
 
 
+@pytest.mark.shared_scene
 def test_day_side_faces_the_sun_and_sun_is_brightest(helio):
     from gluniverse_addon.scene import body_objects
     close_up(helio, "Earth", (-6.0, -10.0, 3.0), 40)
@@ -75,6 +82,7 @@ def test_day_side_faces_the_sun_and_sun_is_brightest(helio):
     assert others and sun_mean > max(others)
 
 
+@pytest.mark.shared_scene
 def test_phong_and_blinn_differ_only_in_highlights(helio):
     close_up(helio, "Earth", (-6.0, -10.0, 3.0), 40)
     helio.gl_universe.shading_model = "blinn"

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from gluniverse_addon.core import ephemeris, orbits, scale
+from support.scenes import shared_scene
 
 JD = 2460409.5          # 2024-04-08
 
@@ -175,9 +176,8 @@ def near_mask(points, w, h, radius):
 
 @pytest.fixture()
 def system(gpu_ready):
-    from gluniverse_addon.scene import build_scene
-    scene = build_scene("solar_system", textures=False)
-    return scene
+    """The default solar_system build, shared by its readers (each sets the overlay switches it draws with)."""
+    return shared_scene("solar_system", textures=False)
 
 
 def _set(scene, **values):
@@ -186,6 +186,7 @@ def _set(scene, **values):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 def test_orbit_line_pixels_follow_the_projected_core_positions(system):
     from gluniverse_addon.draw import overlays
     from gluniverse_addon.scene import frame_to_jd
@@ -219,6 +220,7 @@ def test_orbit_line_pixels_follow_the_projected_core_positions(system):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 def test_every_planet_shows_as_a_marker_in_the_default_view(system):
     from gluniverse_addon.draw import overlays
     from gluniverse_addon.draw.scene_draw import draw_scene
@@ -291,6 +293,7 @@ def expected_markers(positions, radii, view, proj, w, h):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 @pytest.mark.parametrize("projection", ["perspective", "orthographic"])
 def test_marker_discs_match_their_float64_construction(system, projection):
     """Twenty dots on a grid (more than one marker block holds), bodies whose discs are just under and just
@@ -332,6 +335,7 @@ def test_marker_discs_match_their_float64_construction(system, projection):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 def test_labels_are_drawn_next_to_their_bodies(system):
     from gluniverse_addon.draw import overlays
     w, h = 1280, 720

@@ -18,6 +18,7 @@ def extension_zip(tmp_path_factory):
     return build_extension.build(out, tmp_path_factory.mktemp("stage") / "gl_universe")
 
 
+@pytest.mark.slow
 def test_zip_holds_the_addon_and_nothing_else(extension_zip):
     names = zipfile.ZipFile(extension_zip).namelist()
     assert "blender_manifest.toml" in names and "__init__.py" in names
@@ -27,6 +28,7 @@ def test_zip_holds_the_addon_and_nothing_else(extension_zip):
     assert not any("gpu_eval" in n or "eval_" in n.rsplit("/", 1)[-1] for n in names)
 
 
+@pytest.mark.slow
 def test_zip_installs_cycles_and_renders(extension_zip, tmp_path):
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(tmp_path / "user"))
     run = subprocess.run([sys.executable, str(ROOT / "tests" / "support" / "extension_smoke.py"), str(extension_zip)],

@@ -2,6 +2,7 @@
 import time
 
 import pytest
+from support.scenes import shared_scene
 
 pytestmark = pytest.mark.bpy
 
@@ -17,9 +18,10 @@ def counts():
     (dict(days_per_frame=1e-300), "days_per_frame"), (dict(frame_end=99_999_999_999), "frame_end"),
     (dict(segments=1024, rings=512), "segments"), (dict(epoch_frame=10**9), "epoch_frame"),
 ])
+@pytest.mark.shared_scene
 def test_hostile_options_are_refused_fast_and_change_nothing(options, field):
     from gluniverse_addon.scene import body_objects, build_scene
-    scene = build_scene("solar_system", textures=False)
+    scene = shared_scene("solar_system", textures=False)     # refused builds change nothing: one for all
     before, bodies_before = counts(), body_objects(scene)
     t0 = time.perf_counter()
     with pytest.raises(ValueError, match=f"^{field}"):
@@ -28,6 +30,7 @@ def test_hostile_options_are_refused_fast_and_change_nothing(options, field):
     assert counts() == before and body_objects(scene) == bodies_before
 
 
+@pytest.mark.quick
 def test_a_failed_build_leaves_the_previous_scene(monkeypatch):
     from gluniverse_addon.scene import body_objects, build_scene, lights
     scene = build_scene("heliocentric", textures=False)
@@ -82,14 +85,17 @@ def test_a_renamed_collection_is_still_found():
     assert all(ob.name in bpy.data.collections["My planets"].objects for ob in body_objects(scene).values())
 
 
-def test_fifty_rebuilds_leak_no_data_blocks():
+def test_rebuilds_leak_no_data_blocks():
+    """Data-block counts are exact, so a block a build leaves behind shows after one rebuild: two rounds
+    of both presets (each rebuilt over the other and over itself) see a leak of every build or of every
+    second one; more rounds would only repeat them."""
     from gluniverse_addon.scene import build_scene
     build_scene("solar_system", textures=True)
     build_scene("heliocentric", textures=True)
     first = counts()
-    for i in range(50):
+    for i in range(4):
         build_scene("solar_system" if i % 2 else "heliocentric", textures=True)
-    assert counts() == first
+        assert counts() == first, f"rebuild {i + 1}"
 
 
 def _rss_mb():
@@ -98,7 +104,10 @@ def _rss_mb():
 
 
 @pytest.mark.gpu
-def test_thirty_rebuild_and_render_cycles_stay_flat(gpu_ready):
+def test_rebuild_and_render_cycles_stay_flat(gpu_ready):
+    """Counts and the batch cache are exact after one cycle; the resident size is not, so enough cycles
+    that a leak of one 2048 x 1024 map (8 MB) a cycle passes the 20 MB margin twice over (6 cycles);
+    smaller leaks per cycle are the exact checks' business."""
     from gluniverse_addon.draw import batches, engine
     from gluniverse_addon.scene import build_scene
     sizes = []
@@ -110,7 +119,7 @@ def test_thirty_rebuild_and_render_cycles_stay_flat(gpu_ready):
     for _ in range(3):
         cycle()
     before, rss = counts(), _rss_mb()
-    for _ in range(30):
+    for _ in range(6):
         cycle()
     assert counts() == before
     assert max(sizes[3:]) == sizes[2]                  # one batch per live mesh and shader, no growth

@@ -35,6 +35,7 @@ def test_timeline_edits_change_nothing_a_frame_shows(edit):
     assert np.linalg.norm(pos_after - expect) < 0.1945                     # half a pixel (test_build_scene)
 
 
+@pytest.mark.quick
 def test_epoch_frame_and_round_trip():
     from gluniverse_addon.core import timescale
     from gluniverse_addon.scene import build_scene, frame_to_jd, jd_to_frame

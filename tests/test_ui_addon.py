@@ -23,6 +23,7 @@ def _view3d_override(bpy):
     return bpy.context.temp_override(window=window, area=area, region=region)
 
 
+@pytest.mark.quick
 def test_build_operator_builds_and_switches_the_window(addon):
     bpy = addon
     bpy.context.scene.gl_universe_build.preset = "solar_system"
