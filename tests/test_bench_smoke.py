@@ -1,5 +1,6 @@
-"""scripts/bench.py --quick runs end to end, writes its report where it is told and nowhere else
-(no timing assertions: the numbers are the benchmark's business)."""
+"""scripts/bench.py --smoke runs every section end to end (quick sizes, every timing once), writes its
+report where it is told and nowhere else (no timing assertions: the numbers are the benchmark's business);
+the dispatcher finds a new scripts/bench_*.py module's sections."""
 import hashlib
 import importlib.util
 import subprocess
@@ -42,10 +43,28 @@ def test_outputs_go_to_docs_and_readme_only_on_request():
     assert bench.output_plan(bench.parse_args(["--write-docs", "--only", "bench_kepler"]))[1] is False
 
 
+def test_sections_are_found_in_report_order_then_new_modules(tmp_path, monkeypatch):
+    bench = _bench_module()
+    (tmp_path / "bench_zz_probe.py").write_text("def bench_second(rep, quick, plot):\n    pass\n\n\n"
+                                                "def bench_first_written_last(rep, quick, plot):\n    pass\n\n\n"
+                                                "def helper():\n    pass\n")
+    for own in bench.REPORT_ORDER:
+        (tmp_path / f"{own}.py").symlink_to(ROOT / "scripts" / f"{own}.py")
+    monkeypatch.setattr(bench, "SCRIPTS", tmp_path)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    found = bench.sections()
+    names = list(found)
+    assert names[:5] == ["bench_lighting", "bench_kepler", "bench_positions", "bench_keys_per_orbit",
+                         "bench_keys_solar"]
+    assert names[-2:] == ["bench_second", "bench_first_written_last"]          # source order, after the own
+    assert found["bench_second"][1] is False and found["bench_kepler"][1] is True
+    assert "helper" not in found and len(names) == 14
+
+
 @pytest.mark.slow
-def test_bench_quick_writes_every_section_into_its_out_dir_only(tmp_path):
+def test_bench_smoke_writes_every_section_into_its_out_dir_only(tmp_path):
     before = _fingerprint()
-    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench.py"), "--quick", "--out", str(tmp_path)],
+    run = subprocess.run([sys.executable, str(ROOT / "scripts" / "bench.py"), "--smoke", "--out", str(tmp_path)],
                          capture_output=True, text=True, timeout=1200)
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-4000:]
     report = (tmp_path / "benchmarks.md").read_text()

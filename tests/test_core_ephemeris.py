@@ -8,7 +8,7 @@ The Moon: within 30 arcsec geocentric everywhere (Meeus ch. 47 series).
 import numpy as np
 import pytest
 
-from support import de421
+from glsl_reference import de421
 from gluniverse_addon.core import ephemeris
 
 ARCSEC = 206264.806

@@ -212,7 +212,7 @@ def test_wgccre_earth_rotation_is_kilometres_off():
 def test_ray_tracer_shadow_multiplies_diffuse_and_specular_only():
     """A sphere lit by a round light with a small sphere in between: the traced fraction equals core's,
     and colour = (light off) + fraction * (light on - light off) per pixel."""
-    from support.lighting_cases import GLOBAL_AMBIENT, light, material
+    from glsl_reference.lighting_cases import GLOBAL_AMBIENT, light, material
     world = np.eye(4)
     occ = np.eye(4)
     occ[:3, 3] = (0.0, 0.0, 3.0)

@@ -4,7 +4,7 @@ import pytest
 
 from glsl_reference import colour
 from glsl_reference import lighting as ref
-from support.lighting_cases import (GLOBAL_AMBIENT, border_allowance, light, material, random_samples,
+from glsl_reference.lighting_cases import (GLOBAL_AMBIENT, border_allowance, light, material, random_samples,
                             tolerance)
 
 pytestmark = pytest.mark.gpu

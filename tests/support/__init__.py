@@ -1,1 +1,2 @@
-"""Test helpers shared by the suite: frames (GL vs ray-traced), DE421, lighting cases, the extension smoke script."""
+"""Test helpers shared by the suite: frames (GL vs ray-traced), engine frames, shared scenes, the extension smoke script
+(DE421 and the lighting cases live in glsl_reference, which the benchmarks use too)."""

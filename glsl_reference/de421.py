@@ -1,4 +1,4 @@
-"""JPL DE421 (from the skyfield-data package) read with jplephem: the test-only reference."""
+"""JPL DE421 (from the skyfield-data package) read with jplephem: the positions reference of the tests and benchmarks."""
 from functools import cache
 from pathlib import Path
 
