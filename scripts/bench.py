@@ -39,13 +39,26 @@ REPORT_ORDER = ("bench_lighting", "bench_kepler", "bench_positions", "bench_keyf
                 "bench_render_cli")
 
 
+def _failed_import(exc):
+    def section(rep, quick, plot):
+        raise exc
+    return section
+
+
 def sections():
     """{section name: (function, one of the report's own)} in report order: the modules of REPORT_ORDER,
-    then every other scripts/bench_*.py by name, each module's bench_* functions in source order."""
+    then every other scripts/bench_*.py by name, each module's bench_* functions in source order (a
+    standalone module with only a main() adds none; one that fails to import is a failed section)."""
     names = list(REPORT_ORDER) + sorted(p.stem for p in SCRIPTS.glob("bench_*.py") if p.stem not in REPORT_ORDER)
     out = {}
     for name in names:
-        module = importlib.import_module(name)
+        try:
+            module = importlib.import_module(name)
+        except Exception as exc:          # noqa: BLE001  (another module's: reported in its section)
+            if name in REPORT_ORDER:
+                raise
+            out[name] = (_failed_import(exc), False)
+            continue
         found = [f for key, f in vars(module).items()
                  if key.startswith("bench_") and callable(f) and getattr(f, "__module__", None) == name]
         for f in sorted(found, key=lambda f: f.__code__.co_firstlineno):

@@ -48,6 +48,7 @@ def test_sections_are_found_in_report_order_then_new_modules(tmp_path, monkeypat
     (tmp_path / "bench_zz_probe.py").write_text("def bench_second(rep, quick, plot):\n    pass\n\n\n"
                                                 "def bench_first_written_last(rep, quick, plot):\n    pass\n\n\n"
                                                 "def helper():\n    pass\n")
+    (tmp_path / "bench_zy_broken.py").write_text("raise ImportError('probe')\n")
     for own in bench.REPORT_ORDER:
         (tmp_path / f"{own}.py").symlink_to(ROOT / "scripts" / f"{own}.py")
     monkeypatch.setattr(bench, "SCRIPTS", tmp_path)
@@ -56,9 +57,11 @@ def test_sections_are_found_in_report_order_then_new_modules(tmp_path, monkeypat
     names = list(found)
     assert names[:5] == ["bench_lighting", "bench_kepler", "bench_positions", "bench_keys_per_orbit",
                          "bench_keys_solar"]
-    assert names[-2:] == ["bench_second", "bench_first_written_last"]          # source order, after the own
+    assert names[-3:] == ["bench_zy_broken", "bench_second", "bench_first_written_last"]   # after the own
     assert found["bench_second"][1] is False and found["bench_kepler"][1] is True
-    assert "helper" not in found and len(names) == 14
+    assert "helper" not in found and len(names) == 15
+    with pytest.raises(ImportError, match="probe"):          # reported in its section by main()
+        found["bench_zy_broken"][0](None, True, False)
 
 
 @pytest.mark.slow
