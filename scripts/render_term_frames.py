@@ -18,6 +18,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from glsl_reference import colour  # noqa: E402
 from test_terms_gpu import _look_at as look_at, _perspective as perspective  # noqa: E402  (one camera helper)
