@@ -1,5 +1,7 @@
 """The single-scattering atmosphere: constants, the optical-depth table, the cheap march
 against a fine quadrature, and what it looks like (blue day limb, red terminator, dark night)."""
+from functools import cache
+
 import numpy as np
 import pytest
 
@@ -9,6 +11,14 @@ from gluniverse_addon.core import atmosphere
 ATM = atmosphere.EARTH
 R = ATM["radius"]
 SUN = np.array([1.0, 0.0, 0.0])
+
+
+@cache
+def earth_lut():
+    """The Earth's optical-depth table, made once for the tests that read it (read-only)."""
+    lut = atmosphere.transmittance_lut(ATM)
+    lut.flags.writeable = False
+    return lut
 
 
 def limb_rays(heights_km, angles_deg, distance=4.0):
@@ -50,7 +60,7 @@ def test_table_against_exact_columns(band, bound):
     """Transmittance toward the Sun, exp(-beta column), with the column read from the 256 x 64 table
     (bilinear) against the reference's own quadrature, for the blue Rayleigh (0.0331/km) and the Mie
     (0.00444/km) extinction, from 0-69 km.  Measured worst: 3.4e-5 (zenith 0-80), 9.0e-5 (80-90), 1.2e-4 (90-98)."""
-    lut = atmosphere.transmittance_lut(ATM)
+    lut = earth_lut()
     rng = np.random.default_rng(4)
     worst = 0.0
     for _ in range(300):
@@ -80,7 +90,7 @@ def test_march_against_fine_quadrature():
     table adds ~1e-4 in transmittance."""
     o, d = limb_rays([0.0, 3.0, 8.0, 15.0, 25.0, 40.0], [0.0, 45.0, 80.0, 88.0, 92.0])
     exact = ref.exact(o, d, SUN, ATM, steps=4000)
-    lut = atmosphere.transmittance_lut(ATM)
+    lut = earth_lut()
     cheap = ref.march(o, d, SUN, ATM, atmosphere.DEFAULT_SAMPLES, lut)
     assert np.max(np.abs(cheap - exact)) < 0.01 * np.max(exact)
     assert np.max(np.abs(ref.march(o, d, SUN, ATM, 64, lut) - exact)) < 0.0015 * np.max(exact)
@@ -92,7 +102,7 @@ def test_day_limb_is_blue_terminator_red_night_dark():
     dusk = ref.exact(*limb_rays([2.0, 10.0, 20.0], [95.0]), SUN, ATM, steps=4000)
     assert np.all(dusk[:, 0] > dusk[:, 2])                                          # red beyond the terminator
     assert np.all(dusk[:, 0] / dusk[:, 2] > 1.5 * day[:3, 0] / day[:3, 2])
-    lut = atmosphere.transmittance_lut(ATM)
+    lut = earth_lut()
     night = ref.march(*limb_rays([0.0, 10.0, 30.0, 60.0], [120.0, 180.0]), SUN, ATM, 16, lut)
     assert np.all(night == 0.0)
     assert np.all(ref.march(*limb_rays([75.0], [0.0]), SUN, ATM, 16, lut) == 0.0)    # above the shell
