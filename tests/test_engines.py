@@ -307,7 +307,8 @@ def test_eclipse_day_at_true_scale(gpu_ready, engine, request):
     _aim(scene, "Earth", 15.0)
     gl, ambient = gl_frames(scene, 160, 90)
     engine_id = eevee_engine() if engine == "EEVEE" else "CYCLES"
-    other = blender_frame(scene, engine_id, 160, 90, samples=16)
+    # EEVEE at 4 samples as in the frames above: measured IoU 0.966 and ratio 0.945 (0.977, 0.940 at 16)
+    other = blender_frame(scene, engine_id, 160, 90, samples=4 if engine == "EEVEE" else 16)
     iou, ratio, pixels = compare(gl, ambient, other, scene, ["Earth"])["Earth"]
     assert pixels >= 500 and iou >= IOU_MIN and 1 / BRIGHTNESS_FACTOR <= ratio <= BRIGHTNESS_FACTOR
     if engine == "CYCLES":
