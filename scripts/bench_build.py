@@ -5,7 +5,7 @@ import time
 
 import numpy as np
 
-from benchkit import median_time
+from benchkit import median_time, smoking
 
 
 def _insert_loop(plans):
@@ -52,7 +52,7 @@ def bench_build(rep, quick, plot):
     import bpy
     from gluniverse_addon.scene import build_scene, fcurves
     from gluniverse_addon.core import keyframes
-    frames = 1000 if quick else 10_000
+    frames = 100 if smoking() else 1000 if quick else 10_000
     t_build = median_time(lambda: build_scene("solar_system", frame_end=frames, textures=False), 3)
     scene = build_scene("solar_system", frame_end=frames, textures=False)
     plans, key_count = _read_back(scene)
