@@ -59,15 +59,17 @@ def test_ring_and_limb_block_bytes_round_as_numpy_does():
 
 def test_ring_and_limb_blocks_are_laid_out_as_their_glsl_structs():
     """GluRings (rings.glsl): centre | pole, Sun angular radius | a, c, r_in, r_out | texels.  GluLimb (limb.glsl):
-    a_k / disc mean per channel, k = 0..5 | Sun angular radius, glare strength, extent | centre.  The values are
-    written out here; the disc mean is the published one (Neckel & Labs 1994, the table's last column)."""
+    the colour coefficients C_k (rgb), k = 0..5 | Sun angular radius, glare strength, extent | centre, its radius
+    |centre| sin(angular radius).  The values are written out here; the coefficients sum to the centre's colour."""
     got = rings.pack((1.0, 2.0, -3.0), (0.0, 0.6, 0.8), 1.0, 0.9, 1.2, 2.3, 1e-3, texels=512)
     np.testing.assert_array_equal(got, np.float32([[1, 2, -3, 0], [0, 0.6, 0.8, 1e-3], [1, 0.9, 1.2, 2.3],
                                                    [512, 0, 0, 0]]))
     got = limb.pack(4.65e-3, 0.25, 6.0, centre=(0.5, -1.0, -200.0))
-    np.testing.assert_array_equal(got[6:], np.float32([[4.65e-3, 0.25, 6.0, 0], [0.5, -1.0, -200.0, 0]]))
+    radius = math.sqrt(0.25 + 1.0 + 200.0 ** 2) * math.sin(4.65e-3)
+    np.testing.assert_array_equal(got[6:], np.float32([[4.65e-3, 0.25, 6.0, 0], [0.5, -1.0, -200.0, radius]]))
     assert not got[:6, 3].any()
-    np.testing.assert_allclose(got[:6, :3] * np.array(limb.PUBLISHED_DISC_MEAN), limb.COEFFICIENTS.T, rtol=3e-4)
+    np.testing.assert_allclose(got[:6, :3].sum(axis=0), limb.colour(1.0)[0], rtol=1e-6)
+    np.testing.assert_allclose(got[:6, :3], limb.colour_coefficients(), rtol=1e-6)
 
 
 def test_project_bodies_with_the_eye_just_above_a_surface():

@@ -114,9 +114,9 @@ def test_rings_and_their_shadow_on_saturn(gpu_ready, date, shadowed):
 
 
 def test_the_sun_is_darker_at_its_limb_as_published(gpu_ready):
-    """Flat white Sun, seen from 6 radii: pixel brightness at mu (from the projected disc) against
-    the float64 reference glsl_reference.limb.factor with the Neckel & Labs (1994) rows, within 0.02
-    of the centre's value, per channel; off, the disc is flat."""
+    """The Sun seen from 6 radii: pixel colour at mu (from the projected disc) against the float64 reference
+    glsl_reference.limb.sun_colour (a 5772 K blackbody through Neckel & Labs' (1994) rows), within 0.02 of the
+    centre's value, per channel; off, the disc is flat."""
     from glsl_reference import limb as ref
     from gluniverse_addon.core import limb
     from gluniverse_addon.scene import build_scene
@@ -135,7 +135,7 @@ def test_the_sun_is_darker_at_its_limb_as_published(gpu_ready):
     rho = np.hypot(xx - centre_px[0], yy - centre_px[1]) / rad_px
     inside = rho < 0.9
     mu = np.sqrt(1 - np.clip(rho, 0, 1) ** 2)
-    want = ref.factor(mu[inside], limb.COEFFICIENTS)
+    want = ref.sun_colour(mu[inside], limb.NECKEL_LABS_1994, limb.SUN_TEMPERATURE_K)
     got = on[inside] / on[inside].max(axis=0) * want.max(axis=0)
     assert np.abs(got - want).max() < 0.02 * want.max()
     scene.gl_universe.limb_darkening = False

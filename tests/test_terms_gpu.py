@@ -21,16 +21,32 @@ def terms():
 
 # ---------------------------------------------------------------- limb darkening and glare
 
-def test_limb_factor_random_and_hard(gpu_ready):
-    mu = np.concatenate([np.random.default_rng(1).uniform(-0.2, 1.2, 50_000), [0.0, 1.0, -1e-30, 1 + 1e-7]])
-    block = limb.pack(4.65e-3)
-    g = terms().limb(mu, block)
-    r = ref_limb.factor(mu, limb.COEFFICIENTS)
-    tol = 16 * EPS * np.abs(limb.COEFFICIENTS / limb.disc_mean()[:, None]).sum(axis=1)   # Horner bound
-    assert np.all(np.isfinite(g))
-    ratio = np.max(np.abs(g - r) / tol)
-    print(f"limb: worst error / tolerance {ratio:.3f}, max abs {np.max(np.abs(g - r)):.1e}")
-    assert ratio <= 1.0, ratio
+SUN_COLOUR_MODEL = 1e-3    # the core's 5 nm sum against the reference's 1 nm integral (measured 4.1e-4)
+
+
+def _sun_colour_reference(mu):
+    return ref_limb.sun_colour(mu, limb.NECKEL_LABS_1994, limb.SUN_TEMPERATURE_K)
+
+
+def test_sun_colour_random_and_hard(gpu_ready):
+    """glu_limb_darkening (the disc's colour) against the spectral integral: random mu and the hard cases, the
+    centre (1), the limb (0, 1e-6, 1e-3), outside [0, 1] (clamped); also the flat disc (darkening off).
+    Tolerance per channel: the model's 1e-3 plus 16 eps sum |C_k| (the Horner bound)."""
+    mu = np.concatenate([np.random.default_rng(1).uniform(-0.2, 1.2, 4000),
+                         [1.0, 0.0, 1e-6, 1e-3, 0.5, -1e-30, 1 + 1e-7, -3.0, 7.0]])
+    r = _sun_colour_reference(mu)
+    for darkening in (True, False):
+        g = terms().limb(mu, limb.pack(4.65e-3, darkening=darkening))
+        want = r if darkening else np.broadcast_to(limb.colour(0.0, darkening=False), r.shape)
+        tol = SUN_COLOUR_MODEL + 16 * EPS * np.abs(limb.colour_coefficients()).sum(axis=0)
+        assert np.all(np.isfinite(g))
+        ratio = np.max(np.abs(g - want) / tol)
+        print(f"sun colour (darkening {darkening}): worst error / tolerance {ratio:.3f}, "
+              f"max abs {np.max(np.abs(g - want)):.1e}")
+        assert ratio <= 1.0, ratio
+        horner = np.max(np.abs(g - limb.colour(mu, darkening)) / (16 * EPS * np.abs(limb.colour_coefficients()).sum(axis=0)))
+        print(f"  against the core's float64 polynomial: worst / Horner bound {horner:.3f}")
+        assert horner <= 1.0, horner
 
 
 def test_glare_off_in_the_reference_checks_and_on(gpu_ready):
@@ -43,9 +59,9 @@ def test_glare_off_in_the_reference_checks_and_on(gpu_ready):
 
 
 def test_limb_profile_in_a_rendered_close_up(gpu_ready):
-    """A 401 x 401 px raster of the Sun's disc (telephoto, 200 solar radii away): per channel the
-    profile I(r)/I(centre) is within 0.02 of Neckel & Labs' polynomials and the disc's mean is the
-    flat disc's (within 0.3 %)."""
+    """A 401 x 401 px raster of the Sun's disc (telephoto, 200 solar radii away): the colour per channel is
+    the spectral integral's at each pixel's mu within 2e-3, redder toward the limb, and the disc's mean is the
+    blackbody's colour with luminance 1 (within 0.3 %)."""
     n = 401
     x = (np.arange(n) - n // 2) / (n // 2) * 1.02
     X, Y = np.meshgrid(x, x)
@@ -61,11 +77,16 @@ def test_limb_profile_in_a_rendered_close_up(gpu_ready):
     N = o + t[:, None] * d
     mu = -np.einsum("ij,ij->i", N, d)
     img = terms().limb(mu, limb.pack(4.65e-3))
-    centre = img[np.argmin(rho2[on])]
-    published = limb.ratio(np.sqrt(np.maximum(0, 1 - rho2[on])))     # the table at the disc radius
-    assert np.max(np.abs(img / centre - published)) < 0.02
+    grid = np.linspace(0, 1, 201)
+    want = _sun_colour_reference(grid)
+    expect = np.stack([np.interp(mu, grid, want[:, k]) for k in range(3)], axis=1)
+    assert np.max(np.abs(img - expect)) < 2e-3
+    centre, edge = img[np.argmin(rho2[on])], img[np.argmax(rho2[on])]
+    assert edge[2] / edge[0] < 0.6 * centre[2] / centre[0]                   # redder at the limb
     hit = np.isfinite(t) & (b * b - (o @ o - 1) >= 0)
-    assert np.allclose(img[hit].mean(axis=0), 1.0, atol=3e-3)
+    mean = img[hit].mean(axis=0)
+    assert np.allclose(mean, limb.colour(0.0, darkening=False)[0], rtol=3e-3)
+    assert mean @ np.array([0.2126, 0.7152, 0.0722]) == pytest.approx(1.0, rel=3e-3)
 
 
 # ---------------------------------------------------------------- rings

@@ -15,7 +15,7 @@ import numpy as np
 from ..core import floats
 from ..core import lighting as params
 from ..scene.ownership import body_objects
-from . import batches, frame_state, overlays, shadow_state, sky, terms
+from . import batches, frame_state, overlays, shadow_state, sky, supersample, terms
 from .matrices import ops as M
 from .matrices import target_block
 from .shaders import lit_shader, sun_shader, unlit_shader
@@ -225,9 +225,11 @@ def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode
             # entirely, so the core is not drawn under it.
             core = M.scaled(mv, ob.gl_universe.core_radius / ob.gl_universe.radius)
             plan = _body_plan(unlit, ob, core, common, name + " core", no_shadow, planes=planes)
-        elif name == "Sun" and with_terms and g.limb_darkening:
-            limb = ("u_limb", ubos.get(("u_limb", name), terms.limb_block(ob, mv)))
-            plan = _body_plan(sun_lit, ob, mv, common, name, no_shadow, limb, planes=planes)
+        elif name == "Sun" and with_terms:
+            # The mesh circumscribing the true sphere: sun_frag.glsl keeps the fragments inside its limb.
+            limb = ("u_limb", ubos.get(("u_limb", name), terms.limb_block(ob, mv, g.limb_darkening)))
+            inner = supersample._inner_radius(ob.data, tuple(ob.gl_universe.radii))[0]
+            plan = _body_plan(sun_lit, ob, M.scaled(mv, 1.0 / inner), common, name, no_shadow, limb, planes=planes)
         else:
             shadow = shadow_blocks.get(name)
             shadow_ubo = no_shadow if shadow is None else ubos.get(("shadows", name), shadow)

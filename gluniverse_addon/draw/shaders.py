@@ -73,7 +73,7 @@ def lit_shader():
 
 @cache
 def sun_shader():
-    """The Sun's lit surface with limb darkening (Neckel & Labs 1994)."""
+    """The Sun's surface: a 5772 K blackbody darkened toward the limb per wavelength (Neckel & Labs 1994)."""
     return _body_info("sun_frag.glsl", "limb.glsl")
 
 

@@ -113,9 +113,9 @@ def ring_block(scene, saturn_ob, saturn_mv, frame):
     return _remember("rings", (raw_bytes(saturn_mv), s, sx, sy, sz), make)
 
 
-def limb_block(sun_ob, sun_mv):
+def limb_block(sun_ob, sun_mv, darkening=True):
     """GluLimb of the Sun as the camera sees it, as bytes (limb.pack's float32 values; glare off: the reference
-    checks have none);
+    checks have none); darkening=False: the flat disc-mean colour.
     sun_mv: the Sun's model-view (draw.matrices backend)."""
     radius = sun_ob.gl_universe.radius
     centre = M.point(sun_mv)
@@ -124,9 +124,10 @@ def limb_block(sun_ob, sun_mv):
         x, y, z = centre
         dist = math.sqrt(x * x + y * y + z * z)
         angle = math.asin(min(radius / dist, 1.0)) if dist > 0 else 0.5
-        return _BLOCK32.pack(*limb.block_values(min(angle, 0.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0)))
+        return _BLOCK32.pack(*limb.block_values(min(angle, 1.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0),
+                                                darkening=darkening))
     # The centre depends on the Sun's translation only (its spin changes the matrix every frame).
-    return _remember("limb", (centre, radius), make)
+    return _remember("limb", (centre, radius, darkening), make)
 
 
 _IDENTITY = np.eye(4, dtype=np.float32).tobytes()      # column-major as well

@@ -1,18 +1,19 @@
-/* The Sun's limb darkening and glare (docs/phenomena.md; float64 reference glsl_reference/limb.py).
+/* The Sun's colour across the disc (a 5772 K blackbody darkened toward the limb per wavelength) and its
+ * glare (docs/phenomena.md; float64 reference glsl_reference/limb.py).
  * Filled by gluniverse_addon/core/limb.py: pack(). */
 struct GluLimb {
-  vec4 a0; /* rgb: Neckel & Labs (1994) a_k divided by the disc mean, k = 0..5 */
+  vec4 a0; /* rgb: C_k, the disc's linear sRGB colour is sum_k C_k mu^k (disc-mean luminance 1), k = 0..5 */
   vec4 a1;
   vec4 a2;
   vec4 a3;
   vec4 a4;
   vec4 a5;
   vec4 glare; /* x: Sun angular radius (rad), y: glare strength at the limb, z: glare extent (Sun radii) */
-  vec4 centre; /* xyz: the Sun's centre in view space (the glare draw only) */
+  vec4 centre; /* xyz: the Sun's centre in view space; w: its radius in the same units */
 };
 /* glu: functions */
 
-/* Multiplier of the Sun's flat colour at mu = N.V (the disc-mean of the factor is 1). */
+/* The Sun's linear sRGB colour at mu = N.V (the disc's mean has luminance 1). */
 vec3 glu_limb_darkening(float mu, GluLimb lb)
 {
   float m = clamp(mu, 0.0, 1.0);

@@ -1,12 +1,15 @@
-/* The Sun's surface: the report's model (emissive times the texture) darkened toward the limb by
- * the Neckel & Labs (1994) polynomial, normalised to its disc mean so the disc's light is unchanged. */
-#include "lighting.glsl"
+/* The Sun's surface: its emissive colour times the disc's colour at mu (limb.glsl).  mu comes from the
+ * pixel's ray and the true sphere (impact parameter over the radius), not from the mesh: the mesh is drawn
+ * circumscribing the sphere and the fragments outside the true limb are dropped, so the outline and the
+ * darkening at it are exact at any tessellation and meet the glare, which starts at the true limb. */
 #include "srgb.glsl"
 
 void main()
 {
-  vec3 T = texture(albedo, v_uv).rgb;
-  vec3 c = glu_shade(v_position, v_normal, T, vec3(0.0), light, material);
-  c *= glu_limb_darkening(dot(normalize(v_normal), normalize(-v_position)), u_limb);
+  float s = length(cross(u_limb.centre.xyz, normalize(v_position))) / u_limb.centre.w;
+  if (s > 1.0) {
+    discard;
+  }
+  vec3 c = material.emissive.rgb * glu_limb_darkening(sqrt(max(1.0 - s * s, 0.0)), u_limb);
   fragColor = vec4(glu_encode(c, xf.target.x), 1.0);
 }
