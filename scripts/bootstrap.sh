@@ -4,7 +4,19 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 stamp=.venv/.requirements.stamp
+# The real maps whose licence does not allow redistribution (textures/README.md) are made here, on this machine,
+# from Debian's stellarium-data when apt-get is there; without it the procedural maps stay. Never fails.
+real_maps() {
+  [ -f textures/local/jupiter.jpg ] && [ -f textures/local/saturn.jpg ] && return 0
+  command -v apt-get >/dev/null 2>&1 && command -v dpkg-deb >/dev/null 2>&1 || {
+    echo "bootstrap: no apt-get: Jupiter and Saturn keep their procedural maps" >&2; return 0; }
+  if [ "$(id -u)" = 0 ]; then apt-get update -qq >/dev/null 2>&1 || true; fi
+  .venv/bin/python scripts/make_textures.py --fetch-stellarium --only jupiter saturn >/dev/null ||
+    echo "bootstrap: could not make the real Jupiter and Saturn maps; the procedural ones stay" >&2
+  return 0
+}
 if [ -f "$stamp" ] && cmp -s requirements.txt "$stamp"; then
+  real_maps
   exit 0
 fi
 PY=${PYTHON:-python3.11}
@@ -36,3 +48,4 @@ if ! .venv/bin/python -c 'import bpy' >/dev/null 2>&1; then
   .venv/bin/python -c 'import bpy'
 fi
 cp requirements.txt "$stamp"
+real_maps

@@ -30,7 +30,9 @@ def stage(dest: Path) -> Path:
     shutil.copytree(ROOT / "gluniverse_addon", dest, ignore=ignore)
     shutil.copy2(ROOT / "blender_manifest.toml", dest / "blender_manifest.toml")
     if (ROOT / "textures").is_dir():
+        # textures/local/ holds the maps made on this machine whose licence does not allow redistribution.
         shutil.copytree(ROOT / "textures", dest / "textures", ignore=ignore)
+        shutil.rmtree(dest / "textures" / "local", ignore_errors=True)
     return dest
 
 

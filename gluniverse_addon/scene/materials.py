@@ -8,6 +8,7 @@ emissive and ambient terms; plus a Beckmann Glossy BSDF matched to the Blinn-Pho
 the sky are emission T*(Me + Ga*Ma) seen by camera rays only, so they light nothing (the lamps
 do that). sync_material() writes the values, drive_material() keeps them following edits.
 """
+import json
 import math
 import warnings
 from pathlib import Path
@@ -23,12 +24,18 @@ TEXTURE_DIRS = (_HERE / "textures", _HERE.parent / "textures")   # installed zip
 SHIPPED_SIZE = 2048
 
 
+LOCAL_TEXTURES = "local"   # real maps made on this machine that may not be redistributed (make_textures.py)
+
+
 def texture_path(file_name, size=SHIPPED_SIZE):
-    """The map file: textures/<size>/<file> for a non-shipped size, else textures/<file>."""
+    """The map file: textures/<size>/<file> for a non-shipped size, else textures/local/<file> (a real map made
+    by scripts/make_textures.py --fetch-stellarium) or textures/<file>."""
     for folder in TEXTURE_DIRS:
-        path = folder / file_name if size == SHIPPED_SIZE else folder / str(size) / file_name
-        if path.is_file():
-            return path
+        paths = (folder / LOCAL_TEXTURES / file_name, folder / file_name) if size == SHIPPED_SIZE else \
+            (folder / str(size) / file_name,)
+        for path in paths:
+            if path.is_file():
+                return path
     if size != SHIPPED_SIZE:
         shipped = texture_path(file_name)
         if shipped is not None:
@@ -38,12 +45,25 @@ def texture_path(file_name, size=SHIPPED_SIZE):
     return None
 
 
+def procedural_map(path):
+    """True when the manifest beside the map (textures/manifest.json) says it is procedural, not imagery."""
+    try:
+        entry = json.loads((path.parent / "manifest.json").read_text()).get(path.name, {})
+    except (OSError, ValueError):
+        return False
+    return entry.get("kind") == "procedural"
+
+
 def load_image(file_name, body, size=SHIPPED_SIZE):
-    """The body's texture image, or None (with a warning) if the file is missing or unreadable."""
+    """The body's texture image, or None (with a warning) if the file is missing or unreadable; a warning
+    says when the map is procedural."""
     path = texture_path(file_name, size)
     if path is None:
         warnings.warn(f"GL-Universe: texture {file_name!r} for {body} not found; using a flat colour")
         return None
+    if procedural_map(path):
+        warnings.warn(f"GL-Universe: {body} uses a procedural map ({path.name}), not imagery (the real one: "
+                      f"scripts/make_textures.py --fetch-stellarium)")
     try:
         image = bpy.data.images.load(str(path), check_existing=True)
         if image.colorspace_settings.name != "sRGB":     # setting it again re-uploads the texture
