@@ -46,12 +46,12 @@ def texture_path(file_name, size=SHIPPED_SIZE):
 
 
 def procedural_map(path):
-    """True when the manifest beside the map (textures/manifest.json) says it is procedural, not imagery."""
+    """The manifest entry (textures/manifest.json beside the map) when it says the map is procedural, else None."""
     try:
         entry = json.loads((path.parent / "manifest.json").read_text()).get(path.name, {})
     except (OSError, ValueError):
-        return False
-    return entry.get("kind") == "procedural"
+        return None
+    return entry if entry.get("kind") == "procedural" else None
 
 
 def load_image(file_name, body, size=SHIPPED_SIZE):
@@ -61,9 +61,10 @@ def load_image(file_name, body, size=SHIPPED_SIZE):
     if path is None:
         warnings.warn(f"GL-Universe: texture {file_name!r} for {body} not found; using a flat colour")
         return None
-    if procedural_map(path):
-        warnings.warn(f"GL-Universe: {body} uses a procedural map ({path.name}), not imagery (the real one: "
-                      f"scripts/make_textures.py --fetch-stellarium)")
+    procedural = procedural_map(path)
+    if procedural is not None:
+        real = " (make the real one with scripts/make_textures.py --fetch-stellarium)" if "local" in procedural else ""
+        warnings.warn(f"GL-Universe: {body} uses a procedural map ({path.name}), not imagery{real}")
     try:
         image = bpy.data.images.load(str(path), check_existing=True)
         if image.colorspace_settings.name != "sRGB":     # setting it again re-uploads the texture
