@@ -114,16 +114,17 @@ def _limb_dips(px, centre, radius_px, band=3.0):
 
 
 @pytest.mark.gpu
-@pytest.mark.parametrize("focus, scale", [("Earth", "true"), ("Sun", "compressed")])
-def test_no_dark_ring_at_the_limb(gpu_ready, focus, scale):
+@pytest.mark.parametrize("preset, focus, scale", [("solar_system", "Earth", "true"), ("solar_system", "Sun", "compressed"),
+                                                  ("heliocentric", None, None), ("geocentric", None, None)])
+def test_no_dark_ring_at_the_limb(gpu_ready, preset, focus, scale):
     """Across every limb crossing, no pixel is darker than both the disc and the glare beside it (within one
-    level): two views (focus on the Earth and on the Sun), near (6 radii) and far (40), two sizes, 1 and 8
-    samples.  Seen from the ecliptic's pole with the planets hidden (the Earth and the Moon stay for the eclipse
+    level): solar_system with focus on the Earth and on the Sun, and the two 2016 scenes (no glare there), near
+    (6 radii) and far (40), two sizes, 1 and 8 samples.  Seen from the ecliptic's pole with the planets hidden (the Earth and the Moon stay for the eclipse
     state) and the stars dimmed to nothing, so only the disc, the glare and the sky remain."""
     from mathutils import Vector
     from gluniverse_addon.draw import engine
     from gluniverse_addon.scene import body_objects, build_scene
-    scene = build_scene("solar_system", frame_end=3, focus=focus, scale=scale)
+    scene = build_scene(preset, frame_end=3, **({"focus": focus, "scale": scale} if focus else {}))
     scene.gl_universe.star_brightness = 1e-3
     scene.gl_universe.limiting_magnitude = -2.0
     objs = body_objects(scene)
@@ -133,6 +134,7 @@ def test_no_dark_ring_at_the_limb(gpu_ready, focus, scale):
     sun = objs["Sun"]
     p = sun.evaluated_get(dg).matrix_world.translation.copy()
     r = sun.gl_universe.radius
+    edge = sun.gl_universe.core_radius / r if sun.gl_universe.unlit_only else 1.0      # the 2016 unlit core
     cam = scene.camera
     cam.parent = None
     cam.constraints.clear()
@@ -144,9 +146,9 @@ def test_no_dark_ring_at_the_limb(gpu_ready, focus, scale):
         dg.update()
         for (w, h) in ((320, 180), (640, 360)):
             proj = np.array(cam.evaluated_get(dg).calc_matrix_camera(dg, x=w, y=h), dtype=np.float64)
-            radius_px = np.tan(np.arcsin(1.0 / eye)) * proj[1, 1] * h / 2
+            radius_px = np.tan(np.arcsin(edge / eye)) * proj[1, 1] * h / 2
             for samples in (1, 8):
                 px = engine.render_pixels(scene, dg, w, h, samples=samples)
                 dip, glare = _limb_dips(px, (w / 2, h / 2), radius_px)
-                assert glare > 40, (eye, w, samples, glare)                 # the glare is there beside the limb
+                assert glare > 40 or preset != "solar_system", (eye, w, samples, glare)   # the glare is there
                 assert dip <= 1.0, (focus, eye, w, samples, dip)
