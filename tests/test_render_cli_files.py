@@ -1,6 +1,5 @@
 """scripts/render.py never leaves a half frame: a full disk, Ctrl-C, SIGKILL and a second run
 into the same directory all end in complete PNGs that --skip-existing completes."""
-import importlib.util
 import os
 import re
 import signal
@@ -13,11 +12,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from gluniverse_addon.render.arguments import parse_frames
+from gluniverse_addon.render.frame_files import HOST
+
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = ROOT / "scripts" / "render.py"
-_spec = importlib.util.spec_from_file_location("render_cli", SCRIPT)
-R = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(R)
 pytestmark = pytest.mark.slow
 
 BASE = ["--preset", "geocentric", "--resolution", "160x90"]
@@ -89,8 +88,8 @@ def _start_and_wait_for(out, frames, marker, timeout=120, engine="gl"):
     raise AssertionError(f"{marker!r} never printed: {seen} {proc.stderr.read()[-2000:]}")
 
 
-@pytest.mark.parametrize("marker, engine", [("building", "gl"), ("frame    3:", "gl"), ("frame   20:", "gl"),
-                                            ("frame    2:", "workbench")])
+@pytest.mark.parametrize("marker, engine", [("building", "gl"), ("frame   3/150:", "gl"), ("frame  20/150:", "gl"),
+                                            ("frame  2/12:", "workbench")])
 def test_ctrl_c_stops_cleanly_and_a_resume_completes(tmp_path, marker, engine):
     out = tmp_path / "out"
     frames = "1-150" if engine == "gl" else "1-12"
@@ -108,17 +107,17 @@ def test_ctrl_c_stops_cleanly_and_a_resume_completes(tmp_path, marker, engine):
     r = run("--engine", engine, "--frames", frames, "--out", out, "--skip-existing")
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.count("skipped") == len(written)
-    assert_complete_set(out, R.parse_frames(frames))
+    assert_complete_set(out, parse_frames(frames))
 
 
-@pytest.mark.parametrize("marker", ["frame    2:", "frame   30:"])
+@pytest.mark.parametrize("marker", ["frame   2/150:", "frame  30/150:"])
 def test_sigkill_leaves_only_temp_files_that_the_resume_cleans(tmp_path, marker):
     out = tmp_path / "out"
     proc, _ = _start_and_wait_for(out, "1-150", marker)
     proc.kill()
     proc.communicate(timeout=60)
     # What a kill in mid-write leaves: a temp file of the dead run, and (from elsewhere) a cut frame.
-    stray = out / f".frame_0100.{R._HOST}-{proc.pid}-x1y2z3.tmp"
+    stray = out / f".frame_0100.{HOST}-{proc.pid}-x1y2z3.tmp"
     stray.write_bytes(b"\x89PNG half")
     good = sorted(out.glob("frame_*.png"))
     assert good
@@ -130,7 +129,7 @@ def test_sigkill_leaves_only_temp_files_that_the_resume_cleans(tmp_path, marker)
     assert r.returncode == 0, r.stderr[-2000:]
     removed = re.search(r"removed (\d+) stale temporary frame", r.stdout)
     assert removed and int(removed[1]) >= 1, r.stdout[:500]
-    assert f"frame {int(good[0].stem[6:]):4d}: existing file truncated" in r.stdout
+    assert f"{good[0].name}: existing file truncated, rendering again" in r.stdout
     foreign.unlink()
     assert_complete_set(out, range(1, 151))
 
