@@ -90,6 +90,11 @@ def _draw_composited(scene, depsgraph, view, window):
             shader.bind()
             shader.uniform_sampler("linear_frame", off.texture_color)
             batch.draw(shader)
+            if scene.gl_universe.show_hud:
+                from . import hud
+                lines = hud.hud_lines(scene, scene.frame_current, hud.parse_items(hud.DEFAULT_ITEMS))
+                gpu.state.blend_set("ALPHA")
+                hud.draw_text(lines, h, (w, h))
     finally:
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])

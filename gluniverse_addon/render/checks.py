@@ -1,6 +1,8 @@
 """Everything about the flags that can be checked before Blender builds anything: UsageError naming
 the flag (exit 2, one line)."""
+import os
 import re
+from pathlib import Path
 
 from ..core.constants import CLASSIC_PRESETS as CLASSIC
 from . import arguments, join, video
@@ -77,7 +79,7 @@ def check_output_args(args):
         args.video_crf = video.DEFAULT_CRF
     size = args.resolution
     if args.join is not None:
-        args.join_frames, size = join.frames_in(arguments.writable_dir("--join", args.join), args.format)
+        args.join_frames, size = join.frames_in(Path(os.path.abspath(os.path.expanduser(args.join))), args.format)
     video.check(args.video, args.video_codec, size)
     args.video_size = size
 

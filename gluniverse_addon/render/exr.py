@@ -186,14 +186,18 @@ def exr_problem(path, size=None):
     return None
 
 
-def decode_exr(path):
-    """Linear float32 RGBA (h, w, 4), row 0 at the bottom, of an RGBA EXR this module can read."""
+def decode_exr(path, layer=""):
+    """Linear float32 RGBA (h, w, 4), row 0 at the bottom, of an EXR this module can read: the channels
+    R, G, B, A, or of a multilayer file's `layer` (e.g. 'ViewLayer.Combined.')."""
+    names = [layer + c for c in "RGBA"]
     data, problem = read_regular(path)
     if problem:
         raise ValueError(f"{path}: {problem}")
     out = None
     for (w, h, channels), y, lines, raw in _chunks(data):
         if out is None:
+            if not set(names) <= set(channels):
+                raise ValueError(f"{path}: no channels {', '.join(names)}")
             out = np.empty((h, w, 4), np.float32)
         pos = 0
         for line in range(lines):
@@ -201,6 +205,6 @@ def decode_exr(path):
                 dt = channels[name]
                 row = raw[pos:pos + w * dt.itemsize].view(dt)
                 pos += w * dt.itemsize
-                if name in "RGBA":
-                    out[h - 1 - (y + line), :, "RGBA".index(name)] = row
+                if name in names:
+                    out[h - 1 - (y + line), :, names.index(name)] = row
     return out

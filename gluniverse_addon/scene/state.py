@@ -155,6 +155,8 @@ class GLU_PG_scene(bpy.types.PropertyGroup):
     star_brightness: FloatProperty(name="Star Brightness", default=1.0, min=1e-3, max=1e3, update=_redraw)
     limiting_magnitude: FloatProperty(name="Limiting Magnitude", description="Faintest stars drawn (V); the "
                                       "catalogue holds stars to V 9", default=8.0, min=-2.0, max=9.0, update=_redraw)
+    show_hud: BoolProperty(name="Date Overlay", default=False, update=_redraw,
+                           description="The frame's UTC date and time bottom left, as render.py --hud draws it")
 
     @property
     def built(self):

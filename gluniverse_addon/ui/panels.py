@@ -102,6 +102,7 @@ class GLU_PT_viewport(_Panel, bpy.types.Panel):
             col.prop(g, "show_atmosphere")
             col.prop(g, "limb_darkening")
             col.prop(g, "sun_glare")
+            col.prop(g, "show_hud")
             col = self.layout.column()
             col.prop(g, "star_brightness")
             col.prop(g, "limiting_magnitude")
