@@ -171,7 +171,8 @@ def _chunks(data):
 
 def exr_problem(path, size=None):
     """None if `path` is a regular file holding one complete RGBA EXR (of `size` = (w, h) if given),
-    else why not.  Checks the header, the offset table and every chunk's size and zlib stream."""
+    else why not.  Checks the header, the offset table and every chunk's size and zlib stream (EXR
+    has no checksum of its own: a flipped bit inside a chunk stored raw would go unseen)."""
     data, problem = read_regular(path)
     if problem:
         return problem
