@@ -216,3 +216,35 @@ def test_hud_shows_the_frames_utc_date_in_a_corner_from_320x180(tmp_path):
             "print('LINES', hud.hud_lines(s, 3, hud.ITEMS))\nimport os; sys.stdout.flush(); os._exit(0)\n" % str(ROOT))
     lines = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120).stdout
     assert "['2024-04-10 18:17:00 UTC', 'scale compressed', '1 day/frame', 'focus Sun']" in lines, lines
+
+
+def test_a_full_disk_leaves_no_half_movie(tmp_path):
+    small = tmp_path / "small"
+    small.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4k", "tmpfs", str(small)],
+                      capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a tmpfs here")
+    try:
+        r = run(*BASE, "--frames", "1-12", "--out", tmp_path / "frames", "--video", small / "year.mp4")
+        assert r.returncode == 1, r.stdout[-2000:]
+        lines = error_lines(r)
+        assert len(lines) == 1 and "video" in lines[0] and "No space left on device" in lines[0], lines
+        assert list(small.iterdir()) == []                                  # no movie, no temporary file
+    finally:
+        subprocess.run(["umount", str(small)], capture_output=True)
+
+
+def test_blenders_engines_give_exr_frames_and_the_overlay_too(tmp_path):
+    """Workbench stands in for EEVEE and Cycles (the same save_render read-back): its EXR through the
+    sRGB encoder is Blender's own PNG within 2 levels, and --hud changes only the corner (elsewhere the
+    read-back frame is Blender's PNG within 1 level)."""
+    common = [*BASE, "--engine", "workbench", "--frames", "2"]
+    for name, extra in (("png", []), ("exr", ["--format", "exr"]), ("hud", ["--hud"])):
+        r = run(*common, "--out", tmp_path / name, *extra)
+        assert r.returncode == 0, (name, r.stderr[-2000:])
+    png = np.asarray(Image.open(tmp_path / "png" / "frame_0002.png")).astype(int)
+    linear = exr.decode_exr(tmp_path / "exr" / "frame_0002.exr")
+    assert png.max() > 200 and np.abs(srgb.linear_to_srgb8(linear, srgb.blender_dither(160, 90, 1.0)) - png).max() <= 2
+    changed = np.abs(png8(tmp_path / "hud" / "frame_0002.png") - png[..., :3]) > 2     # beyond the read-back's 1
+    rows, cols = np.nonzero(np.any(changed, axis=2))
+    assert rows.size > 100 and rows.min() > 45 and cols.max() < 150             # 160 px wide: a long line

@@ -92,7 +92,8 @@ def _read_header(data):
     """(attributes as {name: (type, bytes)}, position after the header); ValueError if malformed."""
     if len(data) < 8 or struct.unpack("<i", data[:4])[0] != MAGIC:
         raise ValueError("not an EXR")
-    if struct.unpack("<i", data[4:8])[0] & 0xFF != 2 or struct.unpack("<i", data[4:8])[0] & 0x1E00:
+    (version,) = struct.unpack("<i", data[4:8])
+    if version & 0xFF != 2 or version & 0x1A00:          # tiled, deep or multipart (long names are fine)
         raise ValueError("not a single-part scanline EXR")
     attrs, pos = {}, 8
     while True:
