@@ -2,8 +2,11 @@
 
 - Tests marked `bpy` start from an empty Blender file (read_factory_settings).
 - The session fixture `gpu_ready` makes a GPU context once (gpu_context.ensure()).
+- `read_only_dir`: a directory nothing can be created in, even as root.
 Core tests import no bpy at all.
 """
+import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -29,3 +32,21 @@ def gpu_ready():
     from gluniverse_addon import gpu_context
     gpu_context.ensure()
     return True
+
+
+@pytest.fixture
+def read_only_dir(tmp_path):
+    """A read-only directory: a read-only bind mount as root (chmod does not stop root), else chmod."""
+    d = tmp_path / "ro"
+    d.mkdir()
+    if os.geteuid() != 0:
+        d.chmod(0o555)
+        yield d
+        d.chmod(0o755)
+        return
+    if subprocess.run(["mount", "--bind", "-o", "ro", str(d), str(d)], capture_output=True).returncode != 0:
+        pytest.skip("cannot make a read-only mount here")
+    try:
+        yield d
+    finally:
+        subprocess.run(["umount", str(d)], capture_output=True)

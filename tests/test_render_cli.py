@@ -1,5 +1,4 @@
 """scripts/render.py: frames on disk, resumable, clear errors before any rendering."""
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -53,24 +52,6 @@ def test_help_shows_the_defaults():
     for default in ("(default: heliocentric)", "(default: 1-4)", "(default: 1280x720)", "(default: gl)",
                     "(default: 1)", "(default: renders)", "default: 2024-04-08T18:17:00Z", "(default: blinn)"):
         assert default in text, default
-
-
-@pytest.fixture
-def read_only_dir(tmp_path):
-    """A read-only directory: a read-only bind mount as root (chmod does not stop root), else chmod."""
-    d = tmp_path / "ro"
-    d.mkdir()
-    if os.geteuid() != 0:
-        d.chmod(0o555)
-        yield d
-        d.chmod(0o755)
-        return
-    if subprocess.run(["mount", "--bind", "-o", "ro", str(d), str(d)], capture_output=True).returncode != 0:
-        pytest.skip("cannot make a read-only mount here")
-    try:
-        yield d
-    finally:
-        subprocess.run(["umount", str(d)], capture_output=True)
 
 
 HOSTILE = [

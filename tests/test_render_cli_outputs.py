@@ -3,7 +3,6 @@ ones), the date overlay and the progress lines; every bad output flag refused be
 
 References: Blender's own EXR reader (bpy.data.images.load) for the EXR writer, PyAV's decoder for the
 movies, the PNG frames of the same run for both, the builder's date plus whole days for the overlay."""
-import os
 import signal
 import subprocess
 import sys
@@ -154,23 +153,6 @@ def test_ctrl_c_leaves_no_movie_and_no_temporary_file(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]                  # no movie, no .cut.mp4.*.tmp
 
 
-@pytest.fixture
-def read_only_dir(tmp_path):
-    d = tmp_path / "ro"
-    d.mkdir()
-    if os.geteuid() != 0:
-        d.chmod(0o555)
-        yield d
-        d.chmod(0o755)
-        return
-    if subprocess.run(["mount", "--bind", "-o", "ro", str(d), str(d)], capture_output=True).returncode != 0:
-        pytest.skip("cannot make a read-only mount here")
-    try:
-        yield d
-    finally:
-        subprocess.run(["umount", str(d)], capture_output=True)
-
-
 HOSTILE = [
     (["--video", "{tmp}/movie.avi"], "--video"), (["--video", "{tmp}/movie"], "--video"),
     (["--video", "{tmp}"], "--video"), (["--video", "{ro}/movie.mp4"], "--video"),
@@ -248,3 +230,14 @@ def test_blenders_engines_give_exr_frames_and_the_overlay_too(tmp_path):
     changed = np.abs(png8(tmp_path / "hud" / "frame_0002.png") - png[..., :3]) > 2     # beyond the read-back's 1
     rows, cols = np.nonzero(np.any(changed, axis=2))
     assert rows.size > 100 and rows.min() > 45 and cols.max() < 150             # 160 px wide: a long line
+
+
+def test_skip_existing_feeds_the_frames_it_keeps_to_the_movie(tmp_path):
+    args = (*BASE, "--frames", "1-3", "--out", tmp_path / "f")
+    assert run(*args).returncode == 0
+    (tmp_path / "f" / "frame_0002.png").unlink()
+    r = run(*args, "--skip-existing", "--video", tmp_path / "m.mp4")
+    assert r.returncode == 0 and r.stdout.count("skipped") == 2, r.stderr[-2000:]
+    movie, _ = decode_movie(tmp_path / "m.mp4")
+    assert len(movie) == 3
+    assert min(psnr(png8(tmp_path / "f" / f"frame_000{f}.png"), movie[f - 1]) for f in (1, 2, 3)) >= 32.0
