@@ -57,7 +57,8 @@ def check_args(args):
         except ValueError:
             raise UsageError(f"--camera: {camera!r} is not 'default', 'top' or a body of the {args.preset} "
                              f"preset ({', '.join(names)})") from None
-    args.out = arguments.writable_dir("--out", args.out)
+    if args.join is None:                          # --join writes only the movie
+        args.out = arguments.writable_dir("--out", args.out)
     check_output_args(args)
 
 

@@ -4,6 +4,7 @@ Every frame_NNNN.<ext> in DIR from the lowest number to the highest goes in, in 
 damaged frame or frames of different sizes are refused before the movie is started.
 """
 import re
+import time
 
 from . import exr, png, srgb
 from .errors import UsageError
@@ -62,6 +63,7 @@ def join(found, size, movie, progress, stop, dither=1.0):
     pattern = srgb.blender_dither(w, h, dither)
     for n in sorted(found):
         stop.check(n)
+        t0 = time.perf_counter()
         index = progress.next_frame()
         path = found[n]
         if path.suffix == ".png":
@@ -69,4 +71,4 @@ def join(found, size, movie, progress, stop, dither=1.0):
         else:
             pixels = srgb.linear_to_srgb8(exr.decode_exr(path), pattern)
         movie.add(pixels, n)
-        progress.rendered_frame(index, path, 0.0)
+        progress.rendered_frame(index, path, time.perf_counter() - t0)
