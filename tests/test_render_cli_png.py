@@ -157,6 +157,8 @@ def test_stale_temporary_frames_of_dead_runs_are_removed_and_nothing_else(tmp_pa
         f".frame_0004.{frame_files.HOST}-{live}-abc_12.tmp": True,            # a live process's write: kept
         f".frame_0005.otherhost-{dead.pid}-abc_12.tmp": True,        # another host: kept (young)
         f".frame_0006.otherhost-{dead.pid}-old.tmp": False,          # another host, over an hour old
+        f".year.mp4.{frame_files.HOST}-{dead.pid}-k9_x.tmp": False,  # a killed run's movie: removed
+        f".year.mp4.{frame_files.HOST}-{live}-k9_x.tmp": True,       # a movie being written: kept
         ".frame_0007.tmp.png": True, "notes.tmp": True, "frame_0008.png": True,
     }
     for name in names:
@@ -166,7 +168,7 @@ def test_stale_temporary_frames_of_dead_runs_are_removed_and_nothing_else(tmp_pa
     link = tmp_path / f".frame_0009.{frame_files.HOST}-{dead.pid}-lnk.tmp"
     link.symlink_to(tmp_path / "frame_0008.png")
     names[link.name] = True                                          # links are never touched
-    assert frame_files.remove_stale_temps(tmp_path) == 2
+    assert frame_files.remove_stale_temps(tmp_path) == 3
     assert {p.name for p in tmp_path.iterdir()} == {n for n, keep in names.items() if keep}
 
 
