@@ -87,7 +87,7 @@ def test_the_movie_is_h264_yuv420p_at_the_scene_fps_and_matches_the_pngs(png_and
     assert facts == ("h264", "yuv420p", 24.0, 160, 90)
     assert len(frames) == 3
     worst = min(psnr(png8(d / "png" / f"frame_000{f}.png"), frames[f - 1]) for f in (1, 2, 3))
-    assert worst >= 32.0, worst                                                 # 40 dB seen
+    assert worst >= 32.0, worst                                                 # 37.4 dB seen
     assert "video: " in runs["png"].stdout and not list(d.glob(".*tmp"))
 
 
