@@ -71,6 +71,8 @@ def test_the_viewport_shows_the_overlay_when_asked(gpu_ready):
         rows, cols = np.nonzero(np.any(np.abs(with_hud - plain) > 1e-3, axis=2))   # rows from the bottom
         assert rows.size > 100 and rows.max() < 0.3 * h and cols.max() < 0.5 * w
         assert np.count_nonzero(with_hud[rows, cols].min(axis=1) > 0.8) > 50     # white text
+        dimmed = with_hud[rows, cols].max(axis=1) < plain[rows, cols].max(axis=1)
+        assert np.count_nonzero(dimmed) > 50                                       # and the dimmed box
     finally:
         bpy.ops.wm.read_factory_settings(use_empty=True)
         registration.unregister()

@@ -4,10 +4,13 @@ Text and spacing scale with the frame's height (font_px), so one layout reads at
 Rendered frames get it composited onto their pixels (render.hud); the viewport draws it with blf on top
 of GL-Universe's drawing when scene.gl_universe.show_hud is on.
 """
+import contextlib
+
 import numpy as np
 
 ITEMS = ("date", "time", "scale", "days", "focus")
 DEFAULT_ITEMS = "date,time"
+BACKDROP = 0.45                    # what the box behind the text keeps of the picture
 _FONT = 0
 
 
@@ -88,23 +91,44 @@ def box(lines, height):
     return (margin - pad, margin - pad, margin + round(width) + pad, margin + step * len(lines) + pad)
 
 
+@contextlib.contextmanager
+def _pixel_space(target, origin):
+    """Matrices that put frame pixel (x, y) at (x, y) - origin of the bound `target` = (w, h) px."""
+    import gpu
+    from mathutils import Matrix
+    tw, th = target
+    with gpu.matrix.push_pop(), gpu.matrix.push_pop_projection():
+        gpu.matrix.load_identity()
+        gpu.matrix.load_projection_matrix(Matrix(((2 / tw, 0, 0, -1 - 2 * origin[0] / tw),
+                                                  (0, 2 / th, 0, -1 - 2 * origin[1] / th),
+                                                  (0, 0, -1, 0), (0, 0, 0, 1))))
+        yield
+
+
 def draw_text(lines, height, target, origin=(0, 0), colour=(1.0, 1.0, 1.0, 1.0)):
     """Draw the lines with blf as they fall in a frame `height` px high, into the bound `target` =
     (w, h) px whose bottom-left pixel is the frame's `origin` (the whole frame: (0, 0))."""
     import blf
-    import gpu
-    from mathutils import Matrix
     px, _, _, places = layout(lines, height)
-    tw, th = target
-    with gpu.matrix.push_pop(), gpu.matrix.push_pop_projection():
-        gpu.matrix.load_identity()
-        gpu.matrix.load_projection_matrix(Matrix(((2 / tw, 0, 0, -1), (0, 2 / th, 0, -1), (0, 0, -1, 0),
-                                                  (0, 0, 0, 1))))
+    with _pixel_space(target, origin):
         blf.size(_FONT, px)
         blf.color(_FONT, *colour)
         for text, (x, y) in zip(lines, places):
-            blf.position(_FONT, x - origin[0], y - origin[1], 0)
+            blf.position(_FONT, x, y, 0)
             blf.draw(_FONT, text)
+
+
+def draw_backdrop(lines, height, target):
+    """Dim the box behind the lines (alpha blending must be on): the viewport's twin of the composite."""
+    import gpu
+    from gpu_extras.batch import batch_for_shader
+    x0, y0, x1, y1 = box(lines, height)
+    shader = gpu.shader.from_builtin("UNIFORM_COLOR")
+    batch = batch_for_shader(shader, "TRI_FAN", {"pos": [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]})
+    with _pixel_space(target, (0, 0)):
+        shader.bind()
+        shader.uniform_float("color", (0.0, 0.0, 0.0, 1.0 - BACKDROP))
+        batch.draw(shader)
 
 
 def coverage(lines, width, height):

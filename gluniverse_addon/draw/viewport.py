@@ -94,6 +94,7 @@ def _draw_composited(scene, depsgraph, view, window):
                 from . import hud
                 lines = hud.hud_lines(scene, scene.frame_current, hud.parse_items(hud.DEFAULT_ITEMS))
                 gpu.state.blend_set("ALPHA")
+                hud.draw_backdrop(lines, h, (w, h))
                 hud.draw_text(lines, h, (w, h))
     finally:
         gpu.state.depth_test_set(saved[0])

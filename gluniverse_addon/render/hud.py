@@ -1,7 +1,9 @@
 """The date overlay on rendered pixels: a dimmed box and white text over linear RGBA, any engine."""
 import numpy as np
 
-BACKDROP = np.float32(0.45)        # what the box keeps of the picture behind the text
+from ..draw.hud import BACKDROP as _BACKDROP
+
+BACKDROP = np.float32(_BACKDROP)   # what the box keeps of the picture behind the text
 TEXT = np.float32(0.9)             # the text's linear value (about 243 of 255 in sRGB)
 
 
