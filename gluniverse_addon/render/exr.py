@@ -50,7 +50,7 @@ def _zip(raw):
     d[0] = t[0]
     np.subtract(t[1:], t[:-1], out=d[1:])
     d[1:] += np.uint8(128)
-    return zlib.compress(memoryview(d), 4)
+    return zlib.compress(memoryview(d), 1)
 
 
 def _unzip(data, size):
