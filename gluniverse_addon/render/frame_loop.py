@@ -17,11 +17,10 @@ from .frame_files import FrameFile, frame_name
 
 
 class Outputs:
-    """Where a frame's linear pixels go: frame_NNNN.png or .exr in `out`, and the movie if any."""
+    """Where a frame's linear pixels go: frame_NNNN.png or .exr in `out` (the movie is fed beside it)."""
 
-    def __init__(self, args, scene, movie):
-        self.out, self.size, self.ext = args.out, args.resolution, args.format
-        self.exr_depth, self.movie = args.exr_depth, movie
+    def __init__(self, args, scene):
+        self.out, self.size, self.ext, self.exr_depth = args.out, args.resolution, args.format, args.exr_depth
         w, h = self.size
         self.dither = srgb.blender_dither(w, h, scene.render.dither_intensity)
         self._scratch = (np.empty((h, w, 4), np.float32), np.empty((h, w, 4), np.float32))
@@ -96,7 +95,7 @@ def render_frames(bpy, scene, args, stop, progress, movie=None, hud_items=None):
     removed = frame_files.remove_stale_temps(out)
     if removed:
         progress.say(f"removed {removed} stale temporary frame(s) from {out}")
-    outputs = Outputs(args, scene, movie)
+    outputs = Outputs(args, scene)
     w, h = args.resolution
     fast = args.engine == "gl"
     if fast:
