@@ -229,7 +229,7 @@ def test_bodies_load_the_real_maps():
         local = entry.get("local")
         if local and (ROOT / "textures" / local["path"]).is_file():
             assert path == ROOT / "textures" / local["path"]
-        elif entry["kind"] == "procedural":
+        elif entry["kind"] == "procedural" and b.name != "Sun":     # the Sun's map is no imagery's stand-in
             with pytest.warns(UserWarning, match="procedural"):
                 assert materials.load_image(b.texture, b.name) is not None
         else:
