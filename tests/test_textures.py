@@ -2,6 +2,7 @@
 maps are normalised, turned to longitude 0 and licensed as the table says, the non-redistributable ones kept out
 of git and the zip; regeneration is deterministic."""
 import json
+import warnings
 import math
 import subprocess
 import sys
@@ -229,7 +230,12 @@ def test_bodies_load_the_real_maps():
         local = entry.get("local")
         if local and (ROOT / "textures" / local["path"]).is_file():
             assert path == ROOT / "textures" / local["path"]
-        elif entry["kind"] == "procedural" and b.name != "Sun":     # the Sun's map is no imagery's stand-in
+        elif b.name == "Sun":           # granulation detail no imagery stands for: procedural, no warning
+            assert entry["kind"] == "procedural"
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                assert materials.load_image(b.texture, b.name) is not None
+        elif entry["kind"] == "procedural":
             with pytest.warns(UserWarning, match="procedural"):
                 assert materials.load_image(b.texture, b.name) is not None
         else:
