@@ -36,7 +36,8 @@ def main():
     ap.add_argument("--memory", type=int, default=0, help="also render an N x N dome master once for its memory")
     args = ap.parse_args()
     import bpy  # noqa: F401  (gpu needs it)
-    from gluniverse_addon import gpu_context, registration
+    from gluniverse_addon import registration
+    from gluniverse_addon.draw import gpu_context
     from gluniverse_addon.core import panorama as core
     from gluniverse_addon.draw import engine, panorama
     from gluniverse_addon.scene import build_scene, camera

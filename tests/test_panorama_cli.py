@@ -43,9 +43,11 @@ def test_the_default_resolution_follows_the_projection():
     for projection, size in (("perspective", (1280, 720)), ("fisheye", (1024, 1024)), ("equisolid", (1024, 1024)),
                              ("equirect", (2048, 1024))):
         args = render.parser().parse_args(["--projection", projection, "--out", "/tmp"])
+        render.check_projection(args)
         render.check_args(args)
         assert args.resolution == size, projection
     args = render.parser().parse_args(["--projection", "fisheye", "--resolution", "300x200", "--out", "/tmp"])
+    render.check_projection(args)
     render.check_args(args)
     assert args.resolution == (300, 200)
 

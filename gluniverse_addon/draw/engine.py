@@ -16,8 +16,7 @@ def render_pixels(scene, depsgraph, width, height, *, frame=None, samples=None):
     as cube faces resampled on the GPU (draw.panorama), each face antialiased as a perspective frame.
     """
     import gpu
-    from .. import gpu_context
-    from . import antialias, frame_state, panorama, supersample
+    from . import antialias, frame_state, gpu_context, panorama, supersample
     gpu_context.ensure()
     cam = scene.camera
     if cam is None:
