@@ -8,10 +8,14 @@ the options and the orbits' geometry alone, never by the range either.
 """
 import numpy as np
 
-from ..core import bodies, keyframes, positions, scale
-from .options import frame_jd
+from . import bodies, keyframes, positions, scale
 
 YEAR_DAYS = 365.25
+
+
+def frame_jd(o, frames):
+    """TDB Julian date of `frames` (float64) under validated options: one epoch, fixed rate."""
+    return o["jd_tdb"] + (frames - o["epoch_frame"]) * o["days_per_frame"]
 
 
 def moving(o, name):
