@@ -8,11 +8,11 @@ coordinates shade as accurately as coordinates near the origin.
 """
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from gluniverse_addon.core import lighting as params
+from gluniverse_addon.draw.cache import gpu_cached
 from gluniverse_addon.draw.shader_source import source
 
 from .harness import evaluator, run_per_sample
@@ -24,7 +24,7 @@ def _lighting_blocks(info):
     info.uniform_buf(1, "GluMaterial", "material")
 
 
-@cache
+@gpu_cached
 def eval_shader():
     """Evaluates glu_shade() on per-sample inputs read from three RGBA32F textures."""
     return evaluator("eval_frag.glsl", ("position_tex", "normal_tex", "albedo_tex"), _lighting_blocks)

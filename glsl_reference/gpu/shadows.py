@@ -7,11 +7,11 @@ buffer, inputs from RGBA32F textures (harness.run_per_sample), as lighting.py do
 """
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
 from gluniverse_addon.draw.shadow_shaders import declare_shadow_block
+from gluniverse_addon.draw.cache import gpu_cached
 
 from .harness import evaluator, run_per_sample
 
@@ -37,7 +37,7 @@ def _block(block):
     return b
 
 
-@cache
+@gpu_cached
 def eval_shader():
     """Evaluates the shadow functions (push constant `mode`) on per-sample inputs from three RGBA32F textures."""
     def declare(info):

@@ -7,10 +7,10 @@ Positions must already be relative (to the eye or the body's centre), subtracted
 """
 from __future__ import annotations
 
-from functools import cache
 
 import numpy as np
 
+from gluniverse_addon.draw.cache import gpu_cached
 from gluniverse_addon.draw.term_shaders import TERMS, functions, table_texture, types
 
 from .harness import evaluator, run_per_sample
@@ -31,7 +31,7 @@ def _rows(name, a, n=None, cols=3):
     return a
 
 
-@cache
+@gpu_cached
 def eval_shader(term):
     """Evaluates one term on per-sample inputs from three RGBA32F textures (in0..in2)."""
     if term not in TERMS:

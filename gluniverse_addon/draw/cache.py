@@ -74,6 +74,7 @@ class DrawCache:
         self.inner_radii = {}         # (mesh session_uid, counts, radii) -> (inner radius, outer radius)
         # viewport.py
         self.viewport_frame = {}      # "offscreen" -> GPUOffScreen, "batch" -> the blit triangle
+        self.viewport_notices = {}    # area pointer -> the header text set on it
 
 
 CACHE = DrawCache()

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import struct
-from functools import cache
+from .cache import gpu_cached
 
 import numpy as np
 
@@ -73,19 +73,19 @@ def _block(lens, faces, offsets, width, height, origin):
     return _BLOCK.pack(*values)
 
 
-@cache
+@gpu_cached
 def resample_shader():
     from .supersample import screen_shader
     return screen_shader("panorama_frag.glsl", ("atlas",), block=("panorama_types.glsl", "GluPanorama", "u_pano"))
 
 
-@cache
+@gpu_cached
 def place_shader():
     from .supersample import screen_shader
     return screen_shader("panorama_place_frag.glsl", ("face",), push=(("VEC2", "offset"),))
 
 
-@cache
+@gpu_cached
 def _triangle(shader):
     from gpu_extras.batch import batch_for_shader
     return batch_for_shader(shader, "TRIS", {"pos": [(-1, -1), (3, -1), (-1, 3)]})
