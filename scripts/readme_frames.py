@@ -47,7 +47,7 @@ def main(argv=None):
     from mathutils import Vector
     from gluniverse_addon import gpu_context
     from gluniverse_addon.core import shadows
-    from gluniverse_addon.scene import build_scene, eclipse_view
+    from gluniverse_addon.scene import aims, build_scene
     gpu_context.ensure()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -55,10 +55,10 @@ def main(argv=None):
     scene.gl_universe.show_orbits = scene.gl_universe.show_labels = True
     _save(scene, out / "system.jpg")
     eclipse = shadows.nearest_eclipse("2024-04-08", "solar")
-    _, when = eclipse_view.eclipse_date("2024-04-08", "solar")
+    _, when = aims.eclipse_date("2024-04-08", "solar")
     scene = build_scene("solar_system", date=when, scale="true", focus="Earth", frame_end=3)
     scene.gl_universe.show_orbits = scene.gl_universe.show_labels = False
-    eclipse_view.aim(scene, eclipse, distance_radii=0.6)
+    aims.eclipse(scene, eclipse, distance_radii=0.6)
     _save(scene, out / "eclipse_2024.jpg")
     scene = build_scene("solar_system", date="2017-10-16T00:00:00Z", frame_end=3)
     _shot(scene, "Saturn", (-2.5, -4.5, 1.6))

@@ -260,9 +260,9 @@ def check_args(args):
             raise UsageError("--eclipse: sets the date itself; leave out --date")
         if args.camera != "default":
             raise UsageError("--eclipse: aims the camera at the shadow; leave out --camera")
-        from gluniverse_addon.scene import eclipse_view
+        from gluniverse_addon.scene import aims
         try:
-            args.eclipse_found, args.date = eclipse_view.eclipse_date(args.eclipse, args.eclipse_kind)
+            args.eclipse_found, args.date = aims.eclipse_date(args.eclipse, args.eclipse_kind)
         except ValueError as exc:
             raise UsageError(f"--eclipse: {re.sub(r'^(date|date_or_jd): ', '', str(exc))}") from None
     if args.date is not None:
@@ -635,50 +635,6 @@ def _engine_id(bpy, name):
     return "BLENDER_EEVEE_NEXT" if "BLENDER_EEVEE_NEXT" in items else "BLENDER_EEVEE"
 
 
-def _top_extent(scene, preset, date_frame):
-    """Scene units from the origin that hold every body: at the date frame for solar_system (the
-    core's float64 positions, not keys, so part of a range frames like the whole), any frame for
-    the 2016 scenes (circular orbits: the chain of orbit radii)."""
-    from gluniverse_addon.scene import body_objects
-    objs = {n: o for n, o in body_objects(scene).items() if n != "Stars"}
-    if preset in CLASSIC:
-        from gluniverse_addon.core import classic
-        table = classic.scene(preset)
-
-        def reach(name):
-            b = table[name]
-            return b.orbit_radius + (reach(b.parent) if b.parent else 0.0)
-        dist = {n: reach(n) for n in objs if n in table}
-    else:
-        from gluniverse_addon.core import positions
-        from gluniverse_addon.scene import frame_to_jd
-        g = scene.gl_universe
-        at = positions.world_positions(frame_to_jd(scene, date_frame), g.scale, g.focus or "Sun")
-        dist = {n: float(np.linalg.norm(p)) for n, p in at.items()}
-    return max((dist.get(n, 0.0) + max(o.dimensions) / 2 for n, o in objs.items()), default=1.0)
-
-
-def _top_view(scene, preset, date_frame):
-    """Look straight down on the ecliptic from above, framing every body (see _top_extent)."""
-    extent = _top_extent(scene, preset, date_frame)
-    cam = scene.camera
-    half_height = cam.data.angle_y / 2 if cam.data.sensor_fit == "VERTICAL" else cam.data.angle / 2
-    cam.parent = None
-    cam.location = (0.0, 0.0, 1.1 * extent / math.tan(half_height))
-    cam.rotation_euler = (0.0, 0.0, 0.0)
-    cam.data.clip_end = max(cam.data.clip_end, 4 * cam.location.z)
-
-
-def _aim_camera(scene, body_name):
-    from gluniverse_addon.scene import body_objects
-    import bpy
-    if body_name not in body_objects(scene):
-        raise UsageError(f"--camera: no body {body_name!r} in this scene")
-    result = bpy.ops.glu.focus_body(body=body_name)       # aims and follows, as in the add-on
-    if result != {"FINISHED"}:
-        raise UsageError(f"--camera: could not focus {body_name}")
-
-
 def _apply_sky_flags(scene, args):
     """--orbits ... --limiting-magnitude onto scene.gl_universe where the add-on has the field."""
     glu = scene.gl_universe
@@ -740,14 +696,20 @@ def setup_scene(bpy, args):
     window = bpy.context.window
     if window is not None:
         window.scene = scene
+    from gluniverse_addon.scene import aims
+    replanned = []
     if getattr(args, "eclipse_found", None) is not None:
-        from gluniverse_addon.scene import eclipse_view
-        eclipse_view.aim(scene, args.eclipse_found)
+        _, replanned = aims.eclipse(scene, args.eclipse_found)
         print(f"greatest {args.eclipse_kind} eclipse: {args.date} (frame {args.date_frame})")
     elif args.camera == "top":
-        _top_view(scene, args.preset, args.date_frame)
+        replanned = aims.top(scene, args.date_frame)
     elif args.camera != "default":
-        _aim_camera(scene, args.camera)
+        try:
+            replanned = aims.focus(scene, args.camera)        # aims and follows, as in the add-on
+        except ValueError as exc:
+            raise UsageError(f"--camera: {exc}") from None
+    if replanned:
+        print(f"replanned the keys of {', '.join(replanned)} for camera {args.camera}")
     return scene
 
 

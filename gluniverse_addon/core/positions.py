@@ -73,6 +73,33 @@ def period_days(name):
 
 
 
+# The Moon's orbit keeps within 5.3 degrees of the ecliptic (5.145 +- 0.15; Meeus ch. 47).
+MOON_INCLINATION_DEG = 5.3
+
+
+def _inclination_bound(name):
+    """Greatest inclination (rad) of both JPL tables' elements with their rates over the model's range."""
+    orbit = bodies.get(name).orbit
+    lo, hi = ((r - J2000) / 36525.0 for r in ephemeris.TABLE2_RANGE)
+    t = np.linspace(lo, hi, 601)
+    return max(math.radians(float(np.max(np.abs(np.asarray(orbit[k])[2] + np.asarray(orbit[f"{k}_rates"])[2] * t))))
+               for k in ("t1", "t2"))
+
+
+@cache
+def height_bound(name):
+    """Greatest |z| in km (height above the J2000 ecliptic) that ephemeris.position(name, ..., model="auto")
+    can give over its range: a (1 + e) sin(i) of the ellipses, widened as distance_bounds widens them
+    (the Sun's barycentric offset, the Earth's offset from the barycentre, the fade); the Moon: the Earth's
+    plus its apogee x sin(MOON_INCLINATION_DEG); the Sun: 0."""
+    if name == "Sun":
+        return 0.0
+    if name == "Moon":
+        return height_bound("Earth") + MOON_DISTANCE_KM[1] * math.sin(math.radians(MOON_INCLINATION_DEG))
+    big_q = _ellipse_bounds(name)[1]
+    return big_q * math.sin(_inclination_bound(name)) + (distance_bounds(name)[1] - big_q)
+
+
 def _ellipse_bounds(name):
     """(least a (1 - e), greatest a (1 + e), greatest a) in km of both JPL tables' elements with their
     rates over the model's range, at every tenth of a century (each is a quadratic in time)."""

@@ -132,12 +132,17 @@ def _classic_framing(o, preset):
     return {"segments": seg, "rings": rings, "key_budget": o["tolerance_px"] / px_per_unit}
 
 
+def solar_camera(scale_mode, focus):
+    """(extent, cam_dist) of the solar_system default camera in scene units."""
+    if scale_mode != "true":
+        extent = scale.heliocentric([49.0 * scale.AU_KM, 0.0, 0.0], scale_mode)[0]
+        return extent, extent / math.tan(math.radians(SOLAR_FOV_DEG) / 2)
+    extent = 8.0 * bodies.get(focus).radius_equatorial_km / scale.TRUE_KM_PER_UNIT
+    return extent, extent
+
+
 def _solar_framing(o):
-    if o["scale"] != "true":
-        extent = scale.heliocentric([49.0 * scale.AU_KM, 0.0, 0.0], o["scale"])[0]
-        cam_dist = extent / math.tan(math.radians(SOLAR_FOV_DEG) / 2)
-    else:
-        extent = cam_dist = 8.0 * bodies.get(o["focus"]).radius_equatorial_km / scale.TRUE_KM_PER_UNIT
+    extent, cam_dist = solar_camera(o["scale"], o["focus"])
     units_per_px = 2 * cam_dist * math.tan(math.radians(SOLAR_FOV_DEG) / 2) / REFERENCE_HEIGHT_PX
     radii = {n: scale.radius(bodies.get(n).radius_equatorial_km, o["scale"]) for n in bodies.BODY_NAMES}
     # The largest body on screen at the default camera: the Sun (compressed) or the focus (true).

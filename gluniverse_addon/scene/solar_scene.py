@@ -5,7 +5,7 @@ from mathutils import Matrix
 
 from ..core import bodies, earth, rotation, scale
 from ..core.frames import rz
-from . import orbit_curves, paths
+from . import orbit_curves, paths, view_keys
 from . import rings as saturn_rings
 from .builder import camera, stars
 
@@ -15,13 +15,15 @@ def build(b):
     seg, rings = o["segments"], o["rings"]
     radii = {n: scale.radius(bodies.get(n).radius_equatorial_km, o["scale"]) for n in bodies.BODY_NAMES}
     systems = {}
+    budgets = paths.budgets(o)
     for name in bodies.BODY_NAMES:
         body = bodies.get(name)
         parent = systems.get("Earth") if name == "Moon" else None
         system = b.obj(f"{name} System", parent=parent, role="SYSTEM", body=name)
         systems[name] = system
         if paths.moving(o, name):
-            b.path(system, paths.plan(o, name))
+            b.path(system, paths.plan(o, name, budgets[name]))
+            system[view_keys.BUDGET_KEY] = budgets[name]
         axis = b.obj(f"{name} Axis", parent=system, role="AXIS", body=name)
         # Axis empty: the pole and node at the epoch; the body spins W about its z from there.
         w = rotation.elements(name, o["jd_tdb"])[2][0]
@@ -49,7 +51,7 @@ def build(b):
     extent, cam_dist = o["extent"], o["cam_dist"]
     stars_radius = 50.0 * extent
     stars(b, stars_radius, seg)
-    elev = math.radians(25.0)
+    elev = math.radians(paths.DEFAULT_ELEVATION_DEG)
     camera(b, (0.0, -cam_dist * math.cos(elev), cam_dist * math.sin(elev)), (math.pi / 2 - elev, 0, 0),
            o["fov_deg"], (max(1e-3, extent * 1e-4), stars_radius * 3))
 

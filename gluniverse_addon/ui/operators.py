@@ -5,12 +5,18 @@ import bpy
 from bpy.props import EnumProperty, StringProperty
 
 from .. import scene as scene_build
-from ..scene.ownership import anchor, find_scene, reset_material
+from ..scene import aims
+from ..scene.ownership import find_scene, reset_material
 from ..scene.state import BODY_ROLES
 from ..core import timescale
 from ..core.bodies import BODY_NAMES
 from ..draw import viewport
 from . import ids, preferences
+
+
+def _keys_note(replanned):
+    """What a view's report adds when it replanned keys (scene.view_keys; one undo step restores them)."""
+    return f"; replanned the keys of {', '.join(replanned)} for this view" if replanned else ""
 
 
 def _switch_window(context, scene):
@@ -88,26 +94,12 @@ class GLU_OT_focus_body(bpy.types.Operator):
     body: EnumProperty(name="Body", items=[(n, n, "") for n in BODY_NAMES])
 
     def execute(self, context):
-        from mathutils import Vector
-        scene = context.scene
-        objs = scene_build.body_objects(scene)
-        if self.body not in objs or scene.camera is None:
-            self.report({"ERROR"}, f"body: {self.body} is not in this GL-Universe scene")
+        try:
+            replanned = aims.focus(context.scene, self.body)
+        except ValueError as exc:
+            self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        ob = objs[self.body]
-        radius = ob.gl_universe.radius
-        cam = scene.camera
-        offset = Vector((0.0, -1.0, 0.35)).normalized() * radius * 6.0
-        system = anchor(scene, self.body)
-        if system is not None and system.name in scene.objects:
-            cam.parent = system                      # follows the body's orbit, not its spin
-            cam.matrix_parent_inverse.identity()
-            cam.location = offset
-        else:
-            cam.parent = None
-            cam.location = ob.matrix_world.translation + offset
-        cam.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
-        cam.data.clip_start = max(1e-4, radius * 0.01)
+        self.report({"INFO"}, f"Focus {self.body}{_keys_note(replanned)}")
         return {"FINISHED"}
 
 
@@ -146,19 +138,19 @@ class GLU_OT_find_eclipse(bpy.types.Operator):
                                            ("lunar", "Lunar", "The Earth's shadow on the Moon")])
 
     def execute(self, context):
-        from ..scene import eclipse_view
         settings = context.scene.gl_universe_build
         try:
-            eclipse, when = eclipse_view.eclipse_date(self.date or settings.date, self.kind)
+            eclipse, when = aims.eclipse_date(self.date or settings.date, self.kind)
             options = {k: v for k, v in settings.options().items() if k in ("textures", "tolerance_px")}
             built = scene_build.build_scene("solar_system", date=when, days_per_frame=1 / 1440, frame_start=1,
                                             frame_end=240, epoch_frame=120, **options)
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        eclipse_view.aim(built, eclipse)
+        _, replanned = aims.eclipse(built, eclipse)
         _switch_window(context, built)
-        self.report({"INFO"}, f"Greatest {self.kind} eclipse: {when} (frame 120, one minute per frame)")
+        self.report({"INFO"}, f"Greatest {self.kind} eclipse: {when} (frame 120, one minute per frame)"
+                              f"{_keys_note(replanned)}")
         return {"FINISHED"}
 
 

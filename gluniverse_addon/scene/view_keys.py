@@ -1,0 +1,44 @@
+"""Keys that hold a view: replan the System offsets whose build budget is wider than a view needs
+(scene.paths.view_budgets), only those, over the frames their keys already cover.  bpy data only."""
+from . import fcurves, paths
+from .options import SOLAR_FOV_DEG, solar_camera
+from .ownership import owned_objects
+
+BUDGET_KEY = "gl_universe_key_budget"      # on each keyed System empty: the budget its keys were planned to
+
+
+def options(scene):
+    """The planning options of a built solar_system scene (what scene.paths reads), from its state."""
+    g = scene.gl_universe
+    extent, cam_dist = solar_camera(g.scale, g.focus)
+    return {"scale": g.scale, "focus": g.focus, "jd_tdb": g.epoch_jd, "epoch_frame": g.epoch_frame,
+            "days_per_frame": g.days_per_frame, "tolerance_px": g.tolerance_px, "fov_deg": SOLAR_FOV_DEG,
+            "extent": extent, "cam_dist": cam_dist}
+
+
+def _span(ob):
+    """(first, last) key frame of a System empty's location keys."""
+    frames = [kp.co.x for i in range(3) for kp in (fcurves.fcurve(ob, "location", i).keyframe_points[0],
+                                                   fcurves.fcurve(ob, "location", i).keyframe_points[-1])]
+    return min(frames), max(frames)
+
+
+def ensure(scene, view):
+    """Replan the System offsets `view` needs tighter than they are keyed; returns their bodies' names
+    (empty for the 2016 scenes and where the keys already hold).  An operator's undo step restores them."""
+    g = scene.gl_universe
+    if g.preset != "solar_system":
+        return []
+    o = options(scene)
+    need = paths.view_budgets(o, view)
+    replanned = []
+    for ob in owned_objects(scene, ("SYSTEM",)):
+        name = ob.gl_universe.body
+        have = ob.get(BUDGET_KEY)
+        if name not in need or have is None or need[name] >= have:
+            continue
+        plan = paths.plan(o, name, need[name], _span(ob))
+        fcurves.write_plan(ob, "location", plan)
+        ob[BUDGET_KEY] = need[name]
+        replanned.append(name)
+    return replanned

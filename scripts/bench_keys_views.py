@@ -1,0 +1,159 @@
+"""Keys in every view the add-on offers: the worst on-screen error of the keyed positions and the keys
+each view writes, and what the 10,000-frame build costs against the previous budget.
+
+    .venv/bin/python scripts/bench_keys_views.py [--frames 400] [--write-docs]
+
+Per scene (solar_system from 2024-04-08: compressed at a day a frame, true scale about the Earth at a
+day and at a minute a frame; the eclipse views on the Find Eclipse scene, a minute a frame) and view
+(the default camera, the top view, Focus Body on each body, the solar and the lunar eclipse), on a
+fresh build: the view is aimed with scene.aims (which replans what it needs), then Blender's own
+evaluation of the keys (fcurve.evaluate) is held against core.positions.world_positions at every
+other frame and every 8th half frame (tests/support/key_views.py), in pixels of a 1920 x 1080 frame:
+bodies relative to the camera, the Moon's offset from the Earth, the terminator's shift at the limb.
+--write-docs replaces this benchmark's section of docs/benchmarks.md.
+"""
+import argparse
+import re
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+TITLE = "## Keys in every view: worst on-screen error and key values"
+DATE = "2024-04-08T18:17:00Z"
+SCENES = (("compressed, 1 day a frame", dict(date=DATE, days_per_frame=1.0)),
+          ("true scale about the Earth, 1 day a frame", dict(date=DATE, days_per_frame=1.0, scale="true",
+                                                             focus="Earth")),
+          ("true scale about the Earth, 1 minute a frame", dict(date=DATE, days_per_frame=1 / 1440, scale="true",
+                                                                focus="Earth")))
+
+
+def views():
+    from gluniverse_addon.core import bodies
+    return [("default", None), ("top", None)] + [("focus", n) for n in bodies.BODY_NAMES]
+
+
+def measure(options, view, frames, eclipse=None):
+    """(worst {bodies, moon, terminator} px, key values, replanned bodies, replan seconds) on a fresh build."""
+    from gluniverse_addon.scene import aims, build_scene
+    from support import key_views as kv
+    scene = build_scene("solar_system", textures=False, **options)
+    t = time.perf_counter()
+    kind, arg = view
+    viewed = None
+    if kind == "focus":
+        replanned, viewed = aims.focus(scene, arg), [arg]
+    elif kind == "top":
+        replanned = aims.top(scene, scene.gl_universe.epoch_frame)
+    elif kind == "eclipse":
+        _, replanned = aims.eclipse(scene, eclipse)
+        viewed = ["Earth" if eclipse.kind == "solar" else "Moon"]
+    else:
+        replanned = []
+    seconds = time.perf_counter() - t
+    return kv.view_errors(scene, frames, viewed=viewed), kv.key_values(scene), replanned, seconds
+
+
+def view_rows(n_frames):
+    from gluniverse_addon.scene import aims
+    frames = np.concatenate([np.arange(1, n_frames + 1, 2.0), np.arange(1.5, n_frames, 8.0)])
+    rows, worst = [], 0.0
+    cases = [(label, dict(opts, frame_start=1, frame_end=n_frames), views(), frames, None) for label, opts in SCENES]
+    for kind in ("solar", "lunar"):
+        found, when = aims.eclipse_date(DATE, kind)
+        for label, extra in (("compressed", {}), ("true scale about the Earth", dict(scale="true", focus="Earth"))):
+            opts = dict(date=when, days_per_frame=1 / 1440, frame_start=1, frame_end=240, epoch_frame=120, **extra)
+            cases.append((f"Find Eclipse ({kind}), {label}", opts, [("eclipse", None)],
+                          np.concatenate([np.arange(1, 241, 2.0), np.arange(1.5, 240, 8.0)]), found))
+    for label, opts, vs, fr, found in cases:
+        for view in vs:
+            err, values, replanned, seconds = measure(opts, view, fr, found)
+            name = view[0] if view[1] is None else f"{view[0]} {view[1]}"
+            if view[0] == "eclipse":
+                name = f"eclipse {found.kind}"
+            worst = max(worst, err["bodies"][0], err["moon"], err["terminator"][0])
+            rows.append((label, name, f"{err['bodies'][0]:.3f}" + (f" ({err['bodies'][1]})" if err["bodies"][1] else ""),
+                         f"{err['moon']:.3f}", f"{err['terminator'][0]:.4f}", f"{values:,}",
+                         str(len(replanned)), f"{seconds:.2f}"))
+            print(" | ".join(rows[-1]), flush=True)
+    return rows, worst
+
+
+def build_cost(frames=10_000, repeats=3):
+    """(values, seconds) of the build with the per-view budgets and with the previous one (every body
+    the default camera's half pixel at 720 px, key_budget), best of `repeats`, in the same run."""
+    from gluniverse_addon.scene import build_scene, paths
+    from support import key_views as kv
+    current = paths.budgets
+    out = {}
+    for label, budgets in (("previous", lambda o: {n: o["key_budget"] for n in current(o)}), ("per view", current)):
+        paths.budgets = budgets
+        try:
+            best = np.inf
+            for _ in range(repeats):
+                t = time.perf_counter()
+                scene = build_scene("solar_system", frame_end=frames, textures=False)
+                best = min(best, time.perf_counter() - t)
+            out[label] = (kv.key_values(scene), best)
+        finally:
+            paths.budgets = current
+    return out
+
+
+def replan_cost(frames, body="Earth"):
+    from gluniverse_addon.scene import aims, build_scene
+    scene = build_scene("solar_system", frame_end=frames, textures=False)
+    t = time.perf_counter()
+    replanned = aims.focus(scene, body)
+    return time.perf_counter() - t, replanned
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--frames", type=int, default=400)
+    ap.add_argument("--write-docs", action="store_true")
+    args = ap.parse_args()
+    import bpy  # noqa: F401
+    rows, worst = view_rows(args.frames)
+    cost = build_cost()
+    (v0, t0), (v1, t1) = cost["previous"], cost["per view"]
+    replans = [(n, *replan_cost(n)) for n in (250, 10_000)]
+    header = ["scene", "view", "bodies px (worst)", "Moon from Earth px", "terminator px", "key values",
+              "bodies replanned", "aim + replan s"]
+    lines = [TITLE, "",
+             f"Frames 1-{args.frames} ({DATE}); the eclipse views on the Find Eclipse scene (240 frames, a minute a "
+             "frame, the greatest eclipse at frame 120). Each view on a fresh build, aimed with scene.aims (which "
+             "replans the System offsets the view needs, scene.view_keys), then the keys as Blender evaluates them "
+             "(fcurve.evaluate) against core.positions.world_positions at every other frame and every 8th half "
+             "frame, in pixels of a 1920 x 1080 frame: each body on the frame relative to the camera, the Moon's "
+             "offset from the Earth, and the terminator's shift at the limb of the viewed body (every body for the "
+             "default and top views). Budgets: tolerance_px (0.5) at the corner of a 3840 x 2160 frame at the "
+             "least distance any date can bring the body to the view's camera (scene/paths.py view_budgets).", "",
+             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    lines += ["", f"10,000-frame compressed build (best of 3, same run): previous budget {v0:,} key values in "
+              f"{t0:.2f} s; per-view budgets {v1:,} key values ({v1 / 7371:.2f}x the 7,371 of the table above, "
+              f"{v1 / v0:.2f}x the previous build in this run) in {t1:.2f} s ({t1 / t0:.2f}x).",
+              "Focus Body Earth on a compressed build replans "
+              + "; ".join(f"{len(r)} bodies in {s:.2f} s at {n:,} frames" for n, s, r in replans) + ".", "",
+              f"**Default and why:** the keys hold every offered view within {worst:.3f} px at 1920 x 1080 on these "
+              "frames; the build keys the default and top views and the Sun's direction at every body, and a view "
+              "that needs more (Focus Body, eclipses) replans only the offsets it needs, in the operator's undo step.",
+              ""]
+    text = "\n".join(lines)
+    print(text)
+    if args.write_docs:
+        doc = ROOT / "docs" / "benchmarks.md"
+        old = doc.read_text()
+        pattern = re.compile(re.escape(TITLE) + r".*?(?=\n## |\Z)", re.S)
+        new = pattern.sub(lambda _: text.rstrip() + "\n", old) if pattern.search(old) else old.rstrip() + "\n\n" + text
+        doc.write_text(new)
+
+
+if __name__ == "__main__":
+    main()
