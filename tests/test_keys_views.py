@@ -92,14 +92,14 @@ def test_focus_replans_only_the_offsets_the_view_needs_and_says_so():
     for name in before:
         same = np.array_equal(before[name], keys(name))
         assert same == (name not in replanned), name
-        assert anchor(scene, name)[view_keys.BUDGET_KEY] == min(need[name], built[name])
+        assert view_keys.budget(anchor(scene, name)) == min(need[name], built[name])
     assert aims.focus(scene, "Jupiter") == []
     o = view_keys.options(scene)
     for name in replanned:                  # the replanned keys hold their budget as Blender evaluates them
         ob = anchor(scene, name)
         shown = np.array([[fcurves.fcurve(ob, "location", i).evaluate(float(f)) for i in range(3)] for f in FRAMES])
         exact = paths.trajectory(o, name)(np.float32(FRAMES).astype(np.float64))
-        assert np.linalg.norm(shown - exact, axis=1).max() <= ob[view_keys.BUDGET_KEY], name
+        assert np.linalg.norm(shown - exact, axis=1).max() <= view_keys.budget(ob), name
 
 
 def test_focus_operator_reports_the_replanned_bodies(capfd):

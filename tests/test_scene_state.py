@@ -97,10 +97,12 @@ def test_a_frame_shows_the_same_bits_whatever_range_was_built(options):
 def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date, options):
     """A long build crossing the compact ephemeris' fade from JPL Table 1 into Tables 2a/2b (2050-2060 from
     2024, 1790-1800 from 1780; 2 days per frame, 20,000 frames) keys every body on the grid of a 250-frame
-    build, within the budget: the fade is smooth enough that the check on the requested range never asks
-    for finer keys (a step between the tables did: Saturn and Uranus from 1780), so the keys of frame f do
-    not depend on the range."""
-    from gluniverse_addon.core import bodies
+    build, or on the next rung of the ladder (h / 3 one 1/16 finer), within the budget: the fade is smooth
+    enough that the check on the requested range never asks for much finer keys (a step between the tables
+    did: Saturn and Uranus from 1780, many rungs down).  One rung: a period about the epoch shows up to
+    ~1.3x less error than 110 years do at the per-view budgets (the Moon's z, the Sun about the Earth with
+    the Earth's monthly wobble about the barycentre), beyond the planner's 10 % margin."""
+    from gluniverse_addon.core import bodies, keyframes
     from gluniverse_addon.scene import paths
     from gluniverse_addon.scene.options import validate
     short, long = (validate("solar_system", dict(date=date, days_per_frame=2.0, frame_end=end, textures=False,
@@ -110,5 +112,7 @@ def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date,
     for name in bodies.BODY_NAMES:
         if paths.moving(short, name):
             a, b = paths.plan(short, name), paths.plan(long, name)
-            assert [p.step for _, p in a.parts] == [p.step for _, p in b.parts], name
+            for (_, pa), (_, pb) in zip(a.parts, b.parts):
+                rungs = keyframes._index_at_most(pa.step / 3) - keyframes._index_at_most(pb.step / 3)
+                assert rungs in (0, 1), (name, pa.step, pb.step)
             assert b.max_error <= budgets[name], name

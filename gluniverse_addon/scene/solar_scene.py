@@ -23,7 +23,7 @@ def build(b):
         systems[name] = system
         if paths.moving(o, name):
             b.path(system, paths.plan(o, name, budgets[name]))
-            system[view_keys.BUDGET_KEY] = budgets[name]
+            view_keys.set_budget(system, budgets[name])
         axis = b.obj(f"{name} Axis", parent=system, role="AXIS", body=name)
         # Axis empty: the pole and node at the epoch; the body spins W about its z from there.
         w = rotation.elements(name, o["jd_tdb"])[2][0]

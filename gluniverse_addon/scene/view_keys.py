@@ -4,7 +4,17 @@ from . import fcurves, paths
 from .options import SOLAR_FOV_DEG, solar_camera
 from .ownership import owned_objects
 
-BUDGET_KEY = "gl_universe_key_budget"      # on each keyed System empty: the budget its keys were planned to
+BUDGET_KEY = "gl_universe_key_budget"      # on each System empty's action: the budget its keys were planned to
+
+
+def budget(ob):
+    """The budget a System empty's location keys were planned to, or None when it has no keys."""
+    action = ob.animation_data.action if ob.animation_data else None
+    return None if action is None else action.get(BUDGET_KEY)
+
+
+def set_budget(ob, value):
+    ob.animation_data.action[BUDGET_KEY] = float(value)
 
 
 def options(scene):
@@ -34,11 +44,11 @@ def ensure(scene, view):
     replanned = []
     for ob in owned_objects(scene, ("SYSTEM",)):
         name = ob.gl_universe.body
-        have = ob.get(BUDGET_KEY)
+        have = budget(ob)
         if name not in need or have is None or need[name] >= have:
             continue
         plan = paths.plan(o, name, need[name], _span(ob))
         fcurves.write_plan(ob, "location", plan)
-        ob[BUDGET_KEY] = need[name]
+        set_budget(ob, need[name])
         replanned.append(name)
     return replanned
