@@ -24,18 +24,13 @@ def frames(scene, body, aim_km, distance_radii):
     """(with shadows, without, pixel of aim_km on the body): a camera looking at that point."""
     from mathutils import Matrix, Vector
     from gluniverse_addon.draw import engine, shadow_state
-    from gluniverse_addon.scene import body_objects
+    from gluniverse_addon.scene import aims, body_objects
     dg = scene.view_layers[0].depsgraph
     ob = body_objects(scene)[body]
     g = ob.gl_universe
     world = Matrix(ob.evaluated_get(dg).matrix_world)
     target = world @ Vector(aim_km / np.array(g.true_radii_km) * np.array(g.radii))
-    outward = (target - world.translation).normalized()
-    cam = scene.camera
-    cam.parent = None
-    cam.location = target + outward * g.radius * distance_radii
-    cam.rotation_euler = (-outward).to_track_quat("-Z", "Y").to_euler()
-    cam.data.clip_start = g.radius * 0.01
+    aims.look_down_at(scene, target, (target - world.translation).normalized(), g.radius, distance_radii)
     dg.update()
     lit = engine.render_pixels(scene, dg, W, H)
     saved = shadow_state.blocks

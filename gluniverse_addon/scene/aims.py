@@ -102,10 +102,16 @@ def eclipse(scene, found, *, distance_radii=1.5):
         earth = objs["Earth"].evaluated_get(dg).matrix_world.translation
         outward = (earth - world.translation).normalized()
         target = world.translation + outward * g.radius
-    cam = scene.camera
-    cam.parent = None
-    cam.location = target + outward * g.radius * distance_radii
-    cam.rotation_euler = (-outward).to_track_quat("-Z", "Y").to_euler()
-    cam.data.clip_start = g.radius * 0.01
+    look_down_at(scene, target, outward, g.radius, distance_radii)
     dg.update()
     return frame, replanned
+
+
+def look_down_at(scene, target, outward, radius, distance_radii):
+    """Put the scene camera `distance_radii` x `radius` out from the surface point `target` along the
+    unit `outward`, looking back at it, unparented."""
+    cam = scene.camera
+    cam.parent = None
+    cam.location = target + outward * radius * distance_radii
+    cam.rotation_euler = (-outward).to_track_quat("-Z", "Y").to_euler()
+    cam.data.clip_start = radius * 0.01
