@@ -13,6 +13,7 @@ bodies relative to the camera, the Moon's offset from the Earth, the terminator'
 --write-docs replaces this benchmark's section of docs/benchmarks.md.
 """
 import argparse
+import contextlib
 import re
 import sys
 import time
@@ -59,6 +60,27 @@ def measure(options, view, frames, eclipse=None):
     return kv.view_errors(scene, frames, viewed=viewed), kv.key_values(scene), replanned, seconds
 
 
+class PreviousBudgets:
+    """Within: the previous keys (every body the default camera's half pixel at 720 px, key_budget, the
+    compressed rule before the per-view budgets) and no replanning on aims."""
+
+    def __enter__(self):
+        from gluniverse_addon.scene import paths, view_keys
+        self.saved = paths.budgets, view_keys.ensure
+        current = paths.budgets
+        paths.budgets = lambda o: {n: o["key_budget"] for n in current(o)}
+        view_keys.ensure = lambda scene, view: []
+
+    def __exit__(self, *exc):
+        from gluniverse_addon.scene import paths, view_keys
+        paths.budgets, view_keys.ensure = self.saved
+
+
+def _px(err):
+    return (f"{err['bodies'][0]:.3f}" + (f" ({err['bodies'][1]})" if err["bodies"][1] else ""),
+            f"{err['moon']:.3f}", f"{err['terminator'][0]:.4f}")
+
+
 def view_rows(n_frames):
     from gluniverse_addon.scene import aims
     frames = np.concatenate([np.arange(1, n_frames + 1, 2.0), np.arange(1.5, n_frames, 8.0)])
@@ -77,9 +99,12 @@ def view_rows(n_frames):
             if view[0] == "eclipse":
                 name = f"eclipse {found.kind}"
             worst = max(worst, err["bodies"][0], err["moon"], err["terminator"][0])
-            rows.append((label, name, f"{err['bodies'][0]:.3f}" + (f" ({err['bodies'][1]})" if err["bodies"][1] else ""),
-                         f"{err['moon']:.3f}", f"{err['terminator'][0]:.4f}", f"{values:,}",
-                         str(len(replanned)), f"{seconds:.2f}"))
+            before = "-"
+            if opts.get("scale", "compressed") == "compressed":
+                with PreviousBudgets():
+                    old, old_values, _, _ = measure(opts, view, fr, found)
+                before = " / ".join(_px(old)) + f"; {old_values:,}"
+            rows.append((label, name, before, *_px(err), f"{values:,}", str(len(replanned)), f"{seconds:.2f}"))
             print(" | ".join(rows[-1]), flush=True)
     return rows, worst
 
@@ -87,30 +112,29 @@ def view_rows(n_frames):
 def build_cost(frames=10_000, repeats=3):
     """(values, seconds) of the build with the per-view budgets and with the previous one (every body
     the default camera's half pixel at 720 px, key_budget), best of `repeats`, in the same run."""
-    from gluniverse_addon.scene import build_scene, paths
+    from gluniverse_addon.scene import build_scene
     from support import key_views as kv
-    current = paths.budgets
     out = {}
-    for label, budgets in (("previous", lambda o: {n: o["key_budget"] for n in current(o)}), ("per view", current)):
-        paths.budgets = budgets
-        try:
-            best = np.inf
-            for _ in range(repeats):
+    for label in ("previous", "per view"):
+        best = np.inf
+        for _ in range(repeats):
+            with PreviousBudgets() if label == "previous" else contextlib.nullcontext():
                 t = time.perf_counter()
                 scene = build_scene("solar_system", frame_end=frames, textures=False)
                 best = min(best, time.perf_counter() - t)
-            out[label] = (kv.key_values(scene), best)
-        finally:
-            paths.budgets = current
+        out[label] = (kv.key_values(scene), best)
     return out
 
 
 def replan_cost(frames, body="Earth"):
+    """(build seconds, Focus Body seconds, replanned bodies) on a compressed build of `frames` frames."""
     from gluniverse_addon.scene import aims, build_scene
+    t = time.perf_counter()
     scene = build_scene("solar_system", frame_end=frames, textures=False)
+    t_build = time.perf_counter() - t
     t = time.perf_counter()
     replanned = aims.focus(scene, body)
-    return time.perf_counter() - t, replanned
+    return t_build, time.perf_counter() - t, replanned
 
 
 def main():
@@ -123,7 +147,7 @@ def main():
     cost = build_cost()
     (v0, t0), (v1, t1) = cost["previous"], cost["per view"]
     replans = [(n, *replan_cost(n)) for n in (250, 10_000)]
-    header = ["scene", "view", "bodies px (worst)", "Moon from Earth px", "terminator px", "key values",
+    header = ["scene", "view", "previous budget: bodies / Moon / terminator px; key values", "bodies px (worst)", "Moon from Earth px", "terminator px", "key values",
               "bodies replanned", "aim + replan s"]
     lines = [TITLE, "",
              f"Frames 1-{args.frames} ({DATE}); the eclipse views on the Find Eclipse scene (240 frames, a minute a "
@@ -133,14 +157,17 @@ def main():
              "frame, in pixels of a 1920 x 1080 frame: each body on the frame relative to the camera, the Moon's "
              "offset from the Earth, and the terminator's shift at the limb of the viewed body (every body for the "
              "default and top views). Budgets: tolerance_px (0.5) at the corner of a 3840 x 2160 frame at the "
-             "least distance any date can bring the body to the view's camera (scene/paths.py view_budgets).", "",
+             "least distance any date can bring the body to the view's camera (scene/paths.py view_budgets). "
+             "The previous budget (every body key_budget, the default camera's half pixel at 720 px, no "
+             "replanning) in the same harness for the compressed scenes (its true-scale rule is gone).", "",
              "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
     lines += ["", f"10,000-frame compressed build (best of 3, same run): previous budget {v0:,} key values in "
               f"{t0:.2f} s; per-view budgets {v1:,} key values ({v1 / 7371:.2f}x the 7,371 of the table above, "
               f"{v1 / v0:.2f}x the previous build in this run) in {t1:.2f} s ({t1 / t0:.2f}x).",
               "Focus Body Earth on a compressed build replans "
-              + "; ".join(f"{len(r)} bodies in {s:.2f} s at {n:,} frames" for n, s, r in replans) + ".", "",
+              + "; ".join(f"{len(r)} bodies in {s:.2f} s at {n:,} frames (the build: {b:.2f} s)"
+                          for n, b, s, r in replans) + ".", "",
               f"**Default and why:** the keys hold every offered view within {worst:.3f} px at 1920 x 1080 on these "
               "frames; the build keys the default and top views and the Sun's direction at every body, and a view "
               "that needs more (Focus Body, eclipses) replans only the offsets it needs, in the operator's undo step.",

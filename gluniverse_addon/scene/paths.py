@@ -121,11 +121,6 @@ def _height(o, name):
                                                                                    1.0))
 
 
-def least_distance(o, name):
-    """Least distance in scene units `name` can come to the true-scale focus (at the origin)."""
-    return gap(o, name, o["focus"])
-
-
 def _radius(o, name):
     return scale.radius(bodies.get(name).radius_equatorial_km, o["scale"])
 
@@ -169,9 +164,11 @@ def camera_distances(o, view):
 
 
 def _world_channels(o, name):
-    """The moving System offsets whose errors add up in `name`'s world position."""
+    """The System offsets whose errors add up in `name`'s world position (the Moon's System is the
+    Earth's child); the Sun at rest and a true-scale focus other than the Moon (keyed 0) add none."""
     chain = (name, "Earth") if name == "Moon" else (name,)
-    return {n for n in chain if moving(o, n)}
+    exact = o["focus"] if o["scale"] == "true" and o["focus"] != "Moon" else None
+    return {n for n in chain if moving(o, n) and n != exact}
 
 
 def view_budgets(o, view):
@@ -197,19 +194,17 @@ def view_budgets(o, view):
     for name in bodies.BODY_NAMES:
         r = _radius(o, name)
         near = max(dist[name] - r, r)            # inside a body nothing is shown: at least a radius off
-        if name != rides:
-            if rides is not None and {name, rides} == {"Earth", "Moon"}:
-                channels = _world_channels(o, "Moon") - {"Earth"}
-            else:
-                channels = _world_channels(o, name) ^ (_world_channels(o, rides) if rides else set())
-            if channels:
-                share(channels, tol * near)
+        # Relative to a camera riding a System, an offset in both chains cancels (riding the Earth, the Moon's own).
+        channels = _world_channels(o, name) ^ (_world_channels(o, rides) if rides else set())
+        if channels:
+            share(channels, tol * near)
         if name != "Sun":
             centre = max(dist[name], 2.0 * r)
             channels = _world_channels(o, name) | _world_channels(o, "Sun")
             if channels:
                 share(channels, tol * gap(o, name, "Sun") * math.sqrt(centre ** 2 - r * r) / r)
-    return {n: max(b, float32_floor(o, n)) for n, b in out.items()}
+    # An offset no error shows in (a true-scale focus, keyed 0) keeps the default camera's angle at cam_dist.
+    return {n: max(b if b < math.inf else tol * o["cam_dist"], float32_floor(o, n)) for n, b in out.items()}
 
 
 def float32_floor(o, name):
