@@ -28,9 +28,8 @@ def options(scene):
 
 def _span(ob):
     """(first, last) key frame of a System empty's location keys."""
-    frames = [kp.co.x for i in range(3) for kp in (fcurves.fcurve(ob, "location", i).keyframe_points[0],
-                                                   fcurves.fcurve(ob, "location", i).keyframe_points[-1])]
-    return min(frames), max(frames)
+    keys = [fcurves.fcurve(ob, "location", i).keyframe_points for i in range(3)]
+    return min(k[0].co.x for k in keys), max(k[-1].co.x for k in keys)
 
 
 def ensure(scene, view):
