@@ -709,7 +709,7 @@ def setup_scene(bpy, args):
         except ValueError as exc:
             raise UsageError(f"--camera: {exc}") from None
     if replanned:
-        print(f"replanned the keys of {', '.join(replanned)} for camera {args.camera}")
+        print(f"replanned the keys of {', '.join(replanned)} for this view")
     return scene
 
 
