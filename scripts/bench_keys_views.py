@@ -22,8 +22,6 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
 
 TITLE = "## Keys in every view: worst on-screen error and key values"
 DATE = "2024-04-08T18:17:00Z"
@@ -65,14 +63,16 @@ class PreviousBudgets:
     compressed rule before the per-view budgets) and no replanning on aims."""
 
     def __enter__(self):
-        from gluniverse_addon.scene import paths, view_keys
+        from gluniverse_addon.core import paths
+        from gluniverse_addon.scene import view_keys
         self.saved = paths.budgets, view_keys.ensure
         current = paths.budgets
         paths.budgets = lambda o: {n: o["key_budget"] for n in current(o)}
         view_keys.ensure = lambda scene, view: []
 
     def __exit__(self, *exc):
-        from gluniverse_addon.scene import paths, view_keys
+        from gluniverse_addon.core import paths
+        from gluniverse_addon.scene import view_keys
         paths.budgets, view_keys.ensure = self.saved
 
 
@@ -142,6 +142,7 @@ def main():
     ap.add_argument("--frames", type=int, default=400)
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
+    sys.path[:0] = [str(ROOT), str(ROOT / "tests")]       # the add-on, and the measure in tests/support
     import bpy  # noqa: F401
     rows, worst = view_rows(args.frames)
     cost = build_cost()
@@ -157,7 +158,7 @@ def main():
              "frame, in pixels of a 1920 x 1080 frame: each body on the frame relative to the camera, the Moon's "
              "offset from the Earth, and the terminator's shift at the limb of the viewed body (every body for the "
              "default and top views). Budgets: tolerance_px (0.5) at the corner of a 3840 x 2160 frame at the "
-             "least distance any date can bring the body to the view's camera (scene/paths.py view_budgets). "
+             "least distance any date can bring the body to the view's camera (core/paths.py view_budgets). "
              "The previous budget (every body key_budget, the default camera's half pixel at 720 px, no "
              "replanning) in the same harness for the compressed scenes (its true-scale rule is gone).", "",
              "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]

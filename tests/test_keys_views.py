@@ -70,7 +70,8 @@ def test_eclipse_views_hold_half_a_pixel(kind):
 def test_focus_replans_only_the_offsets_the_view_needs_and_says_so():
     """Focus Body Jupiter on a true-scale build about the Earth: the bodies whose budget was wide enough
     keep their keys bit for bit; a second Focus on the same body replans nothing."""
-    from gluniverse_addon.scene import aims, build_scene, fcurves, paths, view_keys
+    from gluniverse_addon.core import paths
+    from gluniverse_addon.scene import aims, build_scene, fcurves, view_keys
     from gluniverse_addon.scene.ownership import anchor
     scene = build_scene("solar_system", date=DATE, frame_start=1, frame_end=120, textures=False, **SCENES["true"])
 
@@ -127,9 +128,8 @@ def test_camera_distance_bounds_hold_on_the_ephemeris(scale_mode):
     """The least camera distances view_budgets rests on (paths.camera_distances, from the orbits'
     bounds) are never beaten at 4,000 dates over the model's whole range (3000 BC - 3000 AD), for the
     default, top, Focus Body and eclipse cameras placed as scene.aims places them."""
-    from gluniverse_addon.core import ephemeris, positions, scale
-    from gluniverse_addon.scene import paths
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core import ephemeris, paths, positions, scale
+    from gluniverse_addon.core.options import validate
     o = validate("solar_system", dict(frame_end=10, textures=False, scale=scale_mode,
                                       **({"focus": "Earth"} if scale_mode == "true" else {})))
     lo, hi = ephemeris.TABLE2_RANGE
@@ -157,6 +157,6 @@ def test_camera_distance_bounds_hold_on_the_ephemeris(scale_mode):
 
 def test_the_10000_frame_build_writes_at_most_three_times_the_previous_key_values():
     """7,371 key values before the per-view budgets (docs/benchmarks.md, 10,000 frames, compressed)."""
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core.options import validate
     o = validate("solar_system", dict(frame_end=10_000, textures=False))
     assert o["path_values"] <= 3 * 7371, o["path_values"]

@@ -35,6 +35,7 @@ def test_timeline_edits_change_nothing_a_frame_shows(edit):
     assert np.linalg.norm(pos_after - expect) < 0.1945                     # half a pixel (test_build_scene)
 
 
+@pytest.mark.quick
 def test_epoch_frame_and_round_trip():
     from gluniverse_addon.core import timescale
     from gluniverse_addon.scene import build_scene, frame_to_jd, jd_to_frame
@@ -102,9 +103,8 @@ def test_keys_through_the_ephemeris_fade_have_the_spacing_of_a_short_build(date,
     did: Saturn and Uranus from 1780, many rungs down).  One rung: a period about the epoch shows up to
     ~1.3x less error than 110 years do at the per-view budgets (the Moon's z, the Sun about the Earth with
     the Earth's monthly wobble about the barycentre), beyond the planner's 10 % margin."""
-    from gluniverse_addon.core import bodies, keyframes
-    from gluniverse_addon.scene import paths
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core import bodies, keyframes, paths
+    from gluniverse_addon.core.options import validate
     short, long = (validate("solar_system", dict(date=date, days_per_frame=2.0, frame_end=end, textures=False,
                                                  **options)) for end in (250, 20_000))
     budgets = paths.budgets(short)

@@ -10,10 +10,10 @@ from mathutils import Matrix, Vector
 
 from ..core import classic, positions, shadows, timescale
 from ..core.constants import CLASSIC_PRESETS
+from ..core.paths import FOCUS_DIRECTION, FOCUS_RADII, TOP_MARGIN
 from . import view_keys
 from .build import frame_to_jd, jd_to_frame
 from .ownership import anchor, body_objects
-from .paths import FOCUS_DIRECTION, FOCUS_RADII, TOP_MARGIN
 
 
 def focus_offset(radius):

@@ -3,9 +3,9 @@ import math
 
 from mathutils import Matrix
 
-from ..core import bodies, earth, rotation, scale
+from ..core import bodies, earth, paths, rotation, scale
 from ..core.frames import rz
-from . import orbit_curves, paths, view_keys
+from . import orbit_curves, view_keys
 from . import rings as saturn_rings
 from .builder import camera, stars
 

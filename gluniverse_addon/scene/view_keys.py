@@ -1,7 +1,8 @@
 """Keys that hold a view: replan the System offsets whose build budget is wider than a view needs
-(scene.paths.view_budgets), only those, over the frames their keys already cover.  bpy data only."""
-from . import fcurves, paths
-from .options import SOLAR_FOV_DEG, solar_camera
+(core.paths.view_budgets), only those, over the frames their keys already cover.  bpy data only."""
+from ..core import paths
+from ..core.options import SOLAR_FOV_DEG, solar_camera
+from . import fcurves
 from .ownership import owned_objects
 
 BUDGET_KEY = "gl_universe_key_budget"      # on each System empty's action: the budget its keys were planned to
@@ -18,7 +19,7 @@ def set_budget(ob, value):
 
 
 def options(scene):
-    """The planning options of a built solar_system scene (what scene.paths reads), from its state."""
+    """The planning options of a built solar_system scene (what core.paths reads), from its state."""
     g = scene.gl_universe
     extent, cam_dist = solar_camera(g.scale, g.focus)
     return {"scale": g.scale, "focus": g.focus, "jd_tdb": g.epoch_jd, "epoch_frame": g.epoch_frame,
