@@ -13,6 +13,7 @@ SOLAR_FOV_DEG = 40.0
 MAX_SEGMENTS, MAX_RINGS = 1024, 512
 MAX_BUILD_VERTICES = 4_000_000             # about 1.4 GB of mesh and batch data
 MIN_DAYS_PER_FRAME, MAX_DAYS_PER_FRAME = 1e-6, 3650.0
+DEFAULT_FPS = 24
 KNOWN = ("date", "epoch_frame", "days_per_frame", "frame_start", "frame_end", "scale", "focus", "segments",
          "rings", "tolerance_px", "textures", "texture_size", "fps", "orbit_curves")
 
@@ -51,7 +52,7 @@ def validate(preset, options):
     out["frame_start"] = _int("frame_start", o.get("frame_start", 1), 0, MAX_FRAME - 1)
     out["frame_end"] = _int("frame_end", o.get("frame_end", 250), out["frame_start"] + 1, MAX_FRAME)
     out["epoch_frame"] = _int("epoch_frame", o.get("epoch_frame", out["frame_start"]), -MAX_FRAME, MAX_FRAME)
-    out["fps"] = _int("fps", o.get("fps", 24), 1, 240)
+    out["fps"] = _int("fps", o.get("fps", DEFAULT_FPS), 1, 240)
     if is_classic and o.get("date") is not None:
         raise ValueError(f"date: the {preset} preset is the 2016 scene and has no date")
     if is_classic and o.get("days_per_frame") is not None:

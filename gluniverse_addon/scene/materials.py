@@ -62,7 +62,7 @@ def load_image(file_name, body, size=SHIPPED_SIZE):
         warnings.warn(f"GL-Universe: texture {file_name!r} for {body} not found; using a flat colour")
         return None
     procedural = procedural_map(path)
-    if procedural is not None:
+    if procedural is not None and body != "Sun":      # no imagery shows the Sun's granulation at a map's scale
         real = " (make the real one with scripts/make_textures.py --fetch-stellarium)" if "local" in procedural else ""
         warnings.warn(f"GL-Universe: {body} uses a procedural map ({path.name}), not imagery{real}")
     try:
