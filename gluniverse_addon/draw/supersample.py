@@ -26,31 +26,10 @@ from functools import cache
 
 import numpy as np
 
-from ..scene.mesh import mesh_arrays
+from . import mesh_bounds
 from .shader_source import source
 
 MARGIN_PX = 1.25          # samples lie within 0.71 px of the pixel centre; the rest is slack
-_inner_cache = {}
-
-
-def _inner_radius(me, radii):
-    """The smallest distance from the centre to a face plane of the mesh, in unit-sphere space of `radii`
-    (1 for the true ellipsoid; a UV sphere's facets lie inside it), and the largest vertex radius."""
-    key = (me.session_uid, len(me.vertices), len(me.loops), tuple(round(r, 9) for r in radii))
-    hit = _inner_cache.get(key)
-    if hit is None:
-        if len(_inner_cache) > 256:
-            _inner_cache.clear()
-        co = np.asarray(mesh_arrays(me)[0], dtype=np.float64).reshape(-1, 3, 3) / np.asarray(radii, np.float64)
-        n = np.cross(co[:, 1] - co[:, 0], co[:, 2] - co[:, 0])
-        norm = np.linalg.norm(n, axis=1)
-        ok = norm > 1e-12 * max(float(norm.max()), 1e-300)
-        dist = np.abs(np.einsum("ij,ij->i", n[ok], co[ok, 0])) / norm[ok]
-        hit = _inner_cache[key] = (float(dist.min()) if len(dist) else 0.0,
-                                   float(np.linalg.norm(co.reshape(-1, 3), axis=1).max()))
-    return hit
-
-
 def _pixel_footprint(proj, width, height):
     """(constant, per unit of depth) size of a pixel in view units: ortho and perspective cameras."""
     p = np.asarray(proj, dtype=np.float64)
@@ -111,7 +90,7 @@ def edge_quads(bodies, rings, proj, width, height):
     """Vertices of the mask's boxes, {attribute: (6 k, n) float32}, or None when none is on screen.
 
     bodies: [(A, inner)]: A (4, 4) view-space matrix taking the unit sphere to the body's ellipsoid (its
-    model-view times the radii), inner the mesh's inner radius there (_inner_radius); rings: [(A, inner)]:
+    model-view times the radii), inner the mesh's inner radius there (mesh_bounds.inner_radius); rings: [(A, inner)]:
     A taking the unit disc of the plane z = 0 to the rings' outer edge, inner the inner edge's radius
     there; proj: camera -> clip (rows), unjittered.  A body the near plane cuts inside the frame is marked
     whole (the whole frame); one that only reaches behind the plane beside the frame gets the box of its part
@@ -178,7 +157,7 @@ def frame_edges(objs, worlds, view, *, with_rings):
         mv = view @ np.asarray(worlds[name], dtype=np.float64).reshape(4, 4)
         if name == "Sun" and g.unlit_only:
             mv[:3, :3] *= g.core_radius / g.radius
-        inner, outer = _inner_radius(ob.data, tuple(g.radii))
+        inner, outer = mesh_bounds.inner_radius(ob.data, tuple(g.radii))
         a = mv.copy()
         a[:3, :3] = mv[:3, :3] * (np.asarray(g.radii, dtype=np.float64) * max(outer, 1.0))
         bodies.append((a, inner / max(outer, 1.0)))

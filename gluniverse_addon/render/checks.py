@@ -32,9 +32,9 @@ def check_args(args):
             raise UsageError("--eclipse: sets the date itself; leave out --date")
         if args.camera != "default":
             raise UsageError("--eclipse: aims the camera at the shadow; leave out --camera")
-        from ..scene import eclipse_view
+        from ..scene import aims
         try:
-            args.eclipse_found, args.date = eclipse_view.eclipse_date(args.eclipse, args.eclipse_kind)
+            args.eclipse_found, args.date = aims.eclipse_date(args.eclipse, args.eclipse_kind)
         except ValueError as exc:
             raise UsageError(f"--eclipse: {re.sub(r'^(date|date_or_jd): ', '', str(exc))}") from None
     if args.date is not None:
