@@ -70,7 +70,7 @@ class DrawCache:
         self.sky_rotations = {}       # Stars world matrix -> its rotation
         self.sky_views = {}           # view rotation, projection, size and settings -> (batch, ranges, block)
         self.sky_products = {}        # view bytes -> (sky rotation, view rotation @ sky rotation)
-        # supersample.py
+        # mesh_bounds.py
         self.inner_radii = {}         # (mesh session_uid, counts, radii) -> (inner radius, outer radius)
         # viewport.py
         self.viewport_frame = {}      # "offscreen" -> GPUOffScreen, "batch" -> the blit triangle

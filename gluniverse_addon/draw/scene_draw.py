@@ -15,7 +15,7 @@ import numpy as np
 from ..core import floats
 from ..core import lighting as params
 from ..scene.ownership import body_objects
-from . import batches, frame_state, overlays, shadow_state, sky, supersample, terms
+from . import batches, frame_state, mesh_bounds, overlays, shadow_state, sky, terms
 from .cache import CACHE
 from .matrices import ops as M
 from .matrices import target_block
@@ -220,7 +220,7 @@ def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode
         elif name == "Sun" and with_terms:
             # The mesh circumscribing the true sphere: sun_frag.glsl keeps the fragments inside its limb.
             limb = ("u_limb", ubos.get(("u_limb", name), terms.limb_block(ob, mv, g.limb_darkening)))
-            inner = supersample._inner_radius(ob.data, tuple(ob.gl_universe.radii))[0]
+            inner = mesh_bounds.inner_radius(ob.data, tuple(ob.gl_universe.radii))[0]
             plan = _body_plan(sun_lit, ob, M.scaled(mv, 1.0 / inner), common, name, no_shadow, limb, planes=planes)
         else:
             shadow = shadow_blocks.get(name)
