@@ -132,9 +132,20 @@ def parse(data: dict) -> dict[str, Body]:
 
 
 @cache
-def load() -> dict[str, Body]:
+def _table() -> dict:
     with DATA_FILE.open("rb") as f:
-        return parse(tomllib.load(f))
+        return tomllib.load(f)
+
+
+@cache
+def load() -> dict[str, Body]:
+    return parse(_table())
+
+
+def photometry_table(name: str) -> dict | None:
+    """The body's [photometry] table as written (core.photometry parses it), None where it has none."""
+    raw = _table().get(canonical(name))
+    return raw.get("photometry") if isinstance(raw, dict) else None
 
 
 def get(name: str) -> Body:

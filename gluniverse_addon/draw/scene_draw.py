@@ -14,8 +14,9 @@ import numpy as np
 
 from ..core import floats
 from ..core import lighting as params
+from ..core import photometry
 from ..scene.ownership import body_objects
-from . import batches, frame_state, overlays, shadow_state, sky, terms
+from . import batches, frame_state, overlays, photometry_state, shadow_state, sky, terms
 from .matrices import ops as M
 from .matrices import target_block
 from .shaders import lit_shader, sun_shader, unlit_shader
@@ -138,7 +139,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
         sun_view = M.point(mvs["Sun"]) if "Sun" in mvs else M.point(view)
         light_ubo = _ubos.get("light", _light_block(scene, sun_view))
         layers.append(_prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode_srgb, for_render,
-                                      frame))
+                                      frame, sun_view))
     if overlay_layer:
         positions = {n: M.point(w) for n, w in worlds.items() if n != "Stars"}
         layers.append(overlays.prepare_overlays(scene, positions, view_rows, proj_rows, size,
@@ -190,10 +191,27 @@ def outside(planes, bound, model_view):
     return False
 
 
-def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode_srgb, for_render, frame):
+def _light_scales(scene, objs, mvs, planes, frame, sun_view):
+    """{body: exposure * (1 AU / r)^2} of the bodies with a physical law (core.photometry), the exposure
+    metered on those in view when scene.gl_universe.auto_exposure is on."""
+    bodies = {}
+    for name, ob in objs.items():
+        body_law = photometry.law(ob.gl_universe.body) if name not in ("Sun", "Stars") else None
+        if body_law is None:
+            continue
+        mv = mvs[name]
+        seen = not outside(planes, max(ob.gl_universe.radii[:]), mv)
+        bodies[name] = (body_law, photometry_state.phase_angle(sun_view, M.point(mv)),
+                        photometry_state.irradiance(scene, frame, name), seen)
+    ev = photometry_state.exposure(scene, [(law, alpha, light) for law, alpha, light, seen in bodies.values() if seen])
+    k = photometry.exposure_scale(ev)
+    return {name: k * light for name, (_, _, light, _) in bodies.items()}
+
+
+def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode_srgb, for_render, frame, sun_view):
     """The bodies (depth-tested and written; those wholly outside the view are skipped), then the
     transparent terms over them: every block made now, returns the call that draws them.  mvs: {body:
-    model-view} (view @ world, draw.matrices backend)."""
+    model-view} (view @ world, draw.matrices backend); sun_view: the Sun's centre in view space."""
     g = scene.gl_universe
     ubos = _ubos
     proj_bytes = M.col_major(M.from_rows(proj_rows))
@@ -208,13 +226,15 @@ def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode
     no_shadow = ubos.get("no shadows", shadow_state.NO_SHADOW)
     no_rings = ("u_rings", ubos.get("no rings", terms.rings.NO_RINGS))
     common = (proj_bytes, light_ubo, target_block(encode_srgb))
+    report = ("photometry", ubos.get("report photometry", photometry.REPORT_BLOCK))
+    light_scales = _light_scales(scene, objs, mvs, planes, frame, sun_view) if photometry_state.physical(scene) else {}
     sky_sphere = None
     stars = objs.get("Stars")
     if stars is not None and not g.textures:
         # The sky at infinity: centred on the eye, rotation only, drawn first without depth.
         model = M.with_translation(worlds["Stars"], (0.0, 0.0, 0.0))
         sky_sphere = _body_plan(lit, stars, M.mul(M.rotation_only(view), model), common, "stars", no_shadow,
-                                no_rings, ring_table)
+                                no_rings, ring_table, photometry_term=report)
     plans = []
     for name, ob in objs.items():
         if name == "Stars":
@@ -232,12 +252,21 @@ def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode
             shadow = shadow_blocks.get(name)
             shadow_ubo = no_shadow if shadow is None else ubos.get(("shadows", name), shadow)
             rings_term = ("u_rings", ubos.get(("u_rings", name), ring_block)) if name == "Saturn" else no_rings
-            plan = _body_plan(lit, ob, mv, common, name, shadow_ubo, rings_term, ring_table, planes=planes)
+            scale = light_scales.get(name)
+            photometry_term = report if scale is None else \
+                ("photometry", ubos.get(("photometry", name), photometry_state.block(ob, scale)))
+            plan = _body_plan(lit, ob, mv, common, name, shadow_ubo, rings_term, ring_table, planes=planes,
+                              photometry_term=photometry_term)
         if plan is not None:
             plans.append(plan)
+    # The rings and the atmosphere are I/F: in physical photometry lit by their body's light scale.
+    term_lights = {name: ubos.get(("light", name), photometry_state.scaled_light(ubos.cache["light"][2],
+                                                                                light_scales[name]))
+                   for name in ("Saturn", "Earth") if name in light_scales}
     transparent = terms.prepare_transparent(
         scene, objs, mvs, proj_bytes, light_ubo, ubos, encode_srgb=encode_srgb, for_render=for_render, frame=frame,
-        ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None) if with_terms else None
+        ring_block_value=ring_block if g.show_rings and "Saturn" in objs else None,
+        term_lights=term_lights) if with_terms else None
 
     def submit():
         import gpu
@@ -257,10 +286,12 @@ def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode
     return submit
 
 
-def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_table=None, planes=None):
+def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_table=None, planes=None,
+               photometry_term=None):
     """(shader, batch, uniform blocks, samplers) that draw one body, its uniform buffers brought up to
     date; None when `planes` (frustum_planes) show it wholly outside the view.  common: (column-major
-    float32 projection, light buffer, target bytes); term: (block name, buffer) of the shader's term."""
+    float32 projection, light buffer, target bytes); term, photometry_term: (block name, buffer) of the
+    shader's term and of its photometry (the lit shader)."""
     me = ob.data
     batch = batches.body_batch(shader, me)
     if planes is not None and outside(planes, batches.last_bound(), model_view):
@@ -292,4 +323,6 @@ def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_
     blocks = [("light", light_ubo), ("material", made[1]), ("xf", held[0]), ("shadows", shadow_ubo)]
     if term is not None:
         blocks.append(term)
+    if photometry_term is not None:
+        blocks.append(photometry_term)
     return shader, batch, blocks, [("albedo", tex)] if ring_table is None else [("albedo", tex), ("ring_table", ring_table)]

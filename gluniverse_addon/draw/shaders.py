@@ -32,14 +32,15 @@ def eval_shader():
     return gpu.shader.create_from_info(info)
 
 
-def _body_info(fragment_file, term=None, block=None):
+def _body_info(fragment_file, term=None, photometric=False):
     """A body shader: the lighting blocks, the eclipse shadow block, and optionally one term's block
-    (rings.glsl's GluRings u_rings with the ring_table sampler, or limb.glsl's GluLimb u_limb)."""
+    (rings.glsl's GluRings u_rings with the ring_table sampler, or limb.glsl's GluLimb u_limb) and
+    photometry.glsl's GluPhotometry `photometry` (block 5)."""
     import gpu
     from .term_shaders import functions, types
     info = gpu.types.GPUShaderCreateInfo()
     typedefs = source("lighting_types.glsl") + source("transform_types.glsl") + source("shadows.glsl")
-    info.typedef_source(typedefs + (types(term) if term else ""))
+    info.typedef_source(typedefs + (types(term) if term else "") + (types("photometry.glsl") if photometric else ""))
     info.uniform_buf(0, "GluLight", "light")
     info.uniform_buf(1, "GluMaterial", "material")
     info.uniform_buf(2, "GluTransform", "xf")
@@ -50,6 +51,8 @@ def _body_info(fragment_file, term=None, block=None):
         info.sampler(1, "FLOAT_2D", "ring_table")
     elif term == "limb.glsl":
         info.uniform_buf(4, "GluLimb", "u_limb")
+    if photometric:
+        info.uniform_buf(5, "GluPhotometry", "photometry")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC3", "nor")
     info.vertex_in(2, "VEC2", "uv")
@@ -61,14 +64,16 @@ def _body_info(fragment_file, term=None, block=None):
     info.vertex_out(iface)
     info.fragment_out(0, "VEC4", "fragColor")
     info.vertex_source(source("lit_vert.glsl"))
-    info.fragment_source((functions(term) if term else "") + source(fragment_file))
+    info.fragment_source((functions(term) if term else "") + (functions("photometry.glsl") if photometric else "") +
+                         source(fragment_file))
     return gpu.shader.create_from_info(info)
 
 
 @cache
 def lit_shader():
-    """Textured bodies with the lighting model, eclipse shadows and the rings' shadow."""
-    return _body_info("lit_frag.glsl", "rings.glsl")
+    """Textured bodies with the lighting model or the physical photometry, eclipse shadows and the rings'
+    shadow."""
+    return _body_info("lit_frag.glsl", "rings.glsl", photometric=True)
 
 
 @cache

@@ -163,11 +163,13 @@ _atmosphere_heads = {}
 
 
 def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos, *, encode_srgb, for_render,
-                        frame, ring_block_value=None):
+                        frame, ring_block_value=None, term_lights=None):
     """The rings, the atmosphere shell and the Sun's glare, after the opaque bodies (depth test on, no depth
     writes): their blocks and batches made now, returns the call that draws them.  model_views: {body:
     model-view (draw.matrices backend)} as the bodies are drawn with; projection_bytes: their column-major
-    float32 projection."""
+    float32 projection; term_lights: {"Saturn" / "Earth": light buffer} for the rings / atmosphere instead
+    of light_ubo (the physical photometry's light scale)."""
+    term_lights = term_lights or {}
     g = scene.gl_universe
     saturn = objs.get("Saturn") if g.show_rings else None
     earth = objs.get("Earth") if g.show_atmosphere else None
@@ -183,7 +185,7 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
         block = ring_block_value if ring_block_value is not None else ring_block(scene, saturn, mv, frame)
         steps.append(("ALPHA_PREMULT", "NONE", shader, batch,
                       [("tv", ubos.get("ring tv", view_bytes(mv, projection_bytes, encode_srgb))),
-                       ("u_rings", ubos.get("rings", block)), ("lgt_block", light_ubo)],
+                       ("u_rings", ubos.get("rings", block)), ("lgt_block", term_lights.get("Saturn", light_ubo))],
                       [("ring_table", ring_table())]))
     if earth is not None:
         body = earth.gl_universe
@@ -200,7 +202,7 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
         steps.append(("ADDITIVE_PREMULT", "FRONT" if inside else "BACK", shader, batch,
                       [("tv", ubos.get("atm tv", view_bytes(mv, projection_bytes, encode_srgb))),
                        ("u_atmosphere", ubos.get("atmosphere", atmosphere_block(params, samples, s, centre))),
-                       ("lgt_block", light_ubo)],
+                       ("lgt_block", term_lights.get("Earth", light_ubo))],
                       [("atm_lut", atmosphere_lut(earth))]))
     sun = objs.get("Sun")
     if sun is not None and g.sun_glare > 0:

@@ -124,6 +124,7 @@ def _swap(scene, staging, b, new_scene):
     scene.render.fps, scene.render.fps_base = o["fps"], 1.0
     for key, value in b.lighting.items():
         setattr(g, key, value)
+    g.photometry = "physical" if o["preset"] == "solar_system" else "report"
     g.version = state.STATE_VERSION
     g.preset = o["preset"]
     g.build_id = uuid.uuid4().hex

@@ -13,9 +13,12 @@ import numpy as np
 from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatProperty,
                        FloatVectorProperty, IntProperty, PointerProperty, StringProperty)
 
-from ..core import constants
+from ..core import constants, photometry
 
 STATE_VERSION = 2
+PHOTOMETRY_MODES = [("report", "Report", "The 2016 report's model (the 2016 presets)"),
+                    ("physical", "Physical", "Measured albedos, phase laws and irradiance from the true distance "
+                                             "(solar_system)")]
 SHADING_MODELS = [("blinn", "Blinn-Phong", "Half-vector highlight (2016 default)"),
                   ("phong", "Phong", "Reflection-vector highlight")]
 ROLES = [("NONE", "None", "Not a GL-Universe object"), ("BODY", "Body", "A lit body"),
@@ -137,6 +140,16 @@ class GLU_PG_scene(bpy.types.PropertyGroup):
     kq: FloatProperty(name="Quadratic", description="kq, per scene unit squared", default=0.0, min=0.0,
                       max=1e6, precision=8, update=_redraw)
     shading_model: EnumProperty(name="Shading", items=SHADING_MODELS, default="blinn", update=_redraw)
+    # The physical photometry (solar_system; docs/lighting.md "Photometry").
+    photometry: EnumProperty(name="Photometry", items=PHOTOMETRY_MODES, default="report", update=_redraw,
+                             description="How the bodies are lit: the report's model or the physical photometry")
+    exposure: FloatProperty(name="Exposure", default=photometry.DEFAULT_EXPOSURE, min=photometry.EXPOSURE_RANGE[0],
+                            max=photometry.EXPOSURE_RANGE[1], soft_min=-12.0, soft_max=12.0, precision=2,
+                            update=_redraw, description="Stops (EV): a pixel is 2^EV x I/F x (1 AU / r)^2 "
+                            "(physical photometry; 0: a lit Earth fills the range)")
+    auto_exposure: BoolProperty(name="Auto Exposure", default=False, update=_redraw,
+                                description="Meter the brightest lit body in view instead of the fixed exposure "
+                                "(it then shifts the metered value)")
     # Drawing settings (sky, system view, antialiasing).
     show_orbits: BoolProperty(name="Orbits", default=False, update=_redraw)
     show_labels: BoolProperty(name="Labels", default=False, update=_redraw)

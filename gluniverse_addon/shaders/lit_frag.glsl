@@ -1,7 +1,9 @@
-/* Textured bodies lit by the report's model; view space, so the eye is the origin.
+/* Textured bodies lit by the report's model, or (photometry.law.x = 1, the solar_system preset) by the
+ * body's physical law: exposure * (1 AU / r)^2 * (T * I/F + the sea's glint); view space, so the eye is the
+ * origin.
  * Shadows (docs/lighting.md "Eclipses", docs/phenomena.md): the visible part of the Sun's disc at the
  * fragment's true position and the light the rings let through scale the light's colour, i.e. the
- * diffuse and specular terms. */
+ * diffuse and specular terms (the physical law: all of it). */
 #include "lighting.glsl"
 #include "srgb.glsl"
 
@@ -12,6 +14,18 @@ void main()
   vec3 L = (lgt.position.w > 0.5) ? normalize(lgt.position.xyz) : normalize(lgt.position.xyz - v_position);
   lgt.color.rgb *= glu_sunlight(v_object * xf.true_scale.xyz, shadows) *
                    glu_ring_shadow_on_planet(ring_table, v_position, L, u_rings);
-  vec3 c = glu_shade(v_position, v_normal, T, vec3(0.0), lgt, material);
+  vec3 c;
+  if (photometry.law.x > 0.5) {
+    vec3 N = normalize(v_normal);
+    vec3 V = normalize(-v_position);
+    /* A fragment on the mesh's silhouette whose smooth normal turns just away from the eye still faces it. */
+    float mu = max(dot(N, V), 1e-3);
+    float alpha = atan(length(cross(L, V)), dot(L, V));
+    float r = glu_reflectance(dot(N, L), mu, alpha, photometry);
+    c = lgt.color.rgb * photometry.extra.y * T * r;
+  }
+  else {
+    c = glu_shade(v_position, v_normal, T, vec3(0.0), lgt, material);
+  }
   fragColor = vec4(glu_encode(c, xf.target.x), 1.0);
 }

@@ -1,0 +1,200 @@
+"""Physical photometry of the solar_system preset: each body's law, its albedo scale, the exposure.
+
+A lit surface element's radiance factor (I/F) is its map's linear colour, normalised to a mean
+luminance of 1, times
+
+    A * f(alpha) * D(mu0, mu),   D = L * 2 mu0 / (mu0 + mu) + (1 - L) * mu0^k * mu^(k - 1)
+
+(L = 1: Lommel-Seeliger; L = 0, k = 1: Lambert; L = 0: Minnaert; between: McEwen's lunar-Lambert),
+f(alpha) = 10^(-0.4 sum_i c_i x^i), x = min(alpha, alpha_max) / pi, and A = p / J(0): p the measured
+geometric albedo, J(0) the disc integral of D at zero phase, so the disc at zero phase has the
+measured brightness.  A pixel is 2^exposure * (I/F) * (1 AU / r)^2: irradiance from the true
+heliocentric distance r in every display scale.  docs/lighting.md gives the sources.
+"""
+from __future__ import annotations
+
+import math
+import struct
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from . import bodies
+from .constants import AU_KM
+
+PHASE_TERMS = 8
+MODES = ("physical", "report")
+EXPOSURE_RANGE = (-24.0, 24.0)
+DEFAULT_EXPOSURE = 0.0
+_BLOCK = struct.Struct("=16f")
+REPORT_BLOCK = bytes(_BLOCK.size)          # law.x = 0: the report's model (the 2016 presets)
+LUMINANCE = (0.2126, 0.7152, 0.0722)       # linear sRGB (ITU-R BT.709) to luminance, ~ V
+
+
+@dataclass(frozen=True)
+class Law:
+    body: str
+    geometric_albedo: float
+    lommel_seeliger: float        # L
+    minnaert_k: float             # k
+    phase_mag: tuple              # c_1 .. c_8 of -2.5 log10 f, in powers of alpha / pi
+    alpha_max_deg: float
+    near_side: bool               # the map is normalised over the hemisphere facing the parent (Moon)
+    glint: float                  # weight of the sea's specular term (Earth), 0: none
+    wind_m_s: float               # Cox & Munk's wind speed for the sea's slopes
+
+    @property
+    def full_disc(self):
+        """J(0): the disc integral of D at zero phase (mu0 = mu), L + (1 - L) 2 / (2k + 1)."""
+        return self.lommel_seeliger + (1.0 - self.lommel_seeliger) * 2.0 / (2.0 * self.minnaert_k + 1.0)
+
+    @property
+    def slope_variance(self):
+        """Cox & Munk (1954): sigma^2 = 0.003 + 0.00512 W (clean sea, W the wind speed in m/s)."""
+        return 0.003 + 0.00512 * self.wind_m_s
+
+    def phase(self, alpha):
+        """f(alpha), alpha in radians (plain floats)."""
+        x = min(alpha, math.radians(self.alpha_max_deg)) / math.pi
+        m = 0.0
+        for c in reversed(self.phase_mag):
+            m = (m + c) * x
+        return 10.0 ** (-0.4 * m)
+
+    def disk(self, mu0, mu):
+        if mu0 <= 0.0 or mu <= 0.0:
+            return 0.0
+        k, L = self.minnaert_k, self.lommel_seeliger
+        return L * 2.0 * mu0 / (mu0 + mu) + (1.0 - L) * mu0 ** k * mu ** (k - 1.0)
+
+
+def _number(body, field, raw, lo, hi, default=None):
+    value = raw.get(field, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
+        raise bodies.BodyDataError(f"{body}.photometry.{field}: must be a number in [{lo}, {hi}], got {value!r}")
+    return float(value)
+
+
+def parse(body, raw):
+    """A Law from a bodies.toml [Body.photometry] table; BodyDataError names the field."""
+    if not isinstance(raw, dict):
+        raise bodies.BodyDataError(f"{body}.photometry: missing")
+    phase = raw.get("phase_mag")
+    if not isinstance(phase, list) or len(phase) != PHASE_TERMS:
+        raise bodies.BodyDataError(f"{body}.photometry.phase_mag: expected {PHASE_TERMS} numbers, got {phase!r}")
+    coefficients = tuple(_number(body, f"phase_mag[{i}]", {f"phase_mag[{i}]": c}, -1e5, 1e5)
+                         for i, c in enumerate(phase))
+    return Law(body=body, geometric_albedo=_number(body, "geometric_albedo", raw, 1e-3, 2.0),
+               lommel_seeliger=_number(body, "lommel_seeliger", raw, 0.0, 1.0),
+               minnaert_k=_number(body, "minnaert_k", raw, 1.0, 3.0), phase_mag=coefficients,
+               alpha_max_deg=_number(body, "alpha_max_deg", raw, 0.0, 180.0),
+               near_side=bool(raw.get("near_side", False)), glint=_number(body, "glint", raw, 0.0, 10.0, 0.0),
+               wind_m_s=_number(body, "wind_m_s", raw, 0.0, 30.0, 0.0))
+
+
+@cache
+def law(name):
+    """The body's Law (bodies.toml), or None for a body without one (the Sun)."""
+    raw = bodies.photometry_table(name)
+    return None if raw is None else parse(name, raw)
+
+
+def check_exposure(ev):
+    lo, hi = EXPOSURE_RANGE
+    try:
+        x = float(ev)
+    except (TypeError, ValueError):
+        raise ValueError(f"exposure: expected a number of stops in [{lo}, {hi}], got {ev!r}") from None
+    if not (math.isfinite(x) and lo <= x <= hi):
+        raise ValueError(f"exposure: must be a number of stops in [{lo}, {hi}], got {ev!r}")
+    return x
+
+
+def exposure_scale(ev):
+    """The linear factor of `ev` stops: 2^ev (ev = 0: a pixel is I/F at 1 AU)."""
+    return 2.0 ** check_exposure(ev)
+
+
+def irradiance(helio_km):
+    """Sunlight at a heliocentric position (km) relative to 1 AU: (1 AU / r)^2."""
+    x, y, z = (float(v) for v in helio_km)
+    r2 = x * x + y * y + z * z
+    if not (math.isfinite(r2) and r2 > 0.0):
+        raise ValueError(f"helio_km: expected a finite non-zero position, got {helio_km!r}")
+    return AU_KM * AU_KM / r2
+
+
+def map_mean(rgb, body_law):
+    """Mean linear luminance of an equirectangular map (rows: latitude, columns: longitude, u = 0 at
+    longitude 0, eastward) as the disc at zero phase shows it: each point weighted by its projected area
+    times D(mu, mu), seen from the equatorial plane, averaged over the sub-observer longitude (near_side:
+    seen from longitude 0 alone, the hemisphere facing the Earth)."""
+    a = np.asarray(rgb, dtype=np.float64)
+    if a.ndim != 3 or a.shape[2] < 3 or a.shape[0] < 1 or a.shape[1] < 1:
+        raise ValueError(f"map: expected an (h, w, 3 or 4) image, got shape {a.shape}")
+    h, w = a.shape[:2]
+    lum = a[..., :3] @ np.asarray(LUMINANCE)
+    lat = (np.arange(h) + 0.5) / h * np.pi - np.pi / 2
+    lon = (np.arange(w) + 0.5) / w * 2.0 * np.pi
+    L, k = body_law.lommel_seeliger, body_law.minnaert_k
+
+    def seen(mu):                           # projected area times D(mu, mu) = L + (1 - L) mu^(2k - 1)
+        m = np.maximum(mu, 0.0)
+        return m * L + (1.0 - L) * m ** (2.0 * k)
+
+    if body_law.near_side:
+        weight = np.cos(lat)[:, None] * seen(np.cos(lat)[:, None] * np.cos(lon)[None, :])
+    else:
+        t = (np.arange(256) + 0.5) / 256 * np.pi - np.pi / 2        # sub-observer longitude offsets
+        weight = np.cos(lat)[:, None] * seen(np.cos(lat)[:, None] * np.cos(t)[None, :]).mean(axis=1)[:, None]
+        weight = weight * np.ones((1, w))
+    mean = float((lum * weight).sum() / weight.sum())
+    if not mean > 0.0:
+        raise ValueError("map: its mean luminance is 0 (a black map cannot be normalised)")
+    return mean
+
+
+def albedo_scale(body_law, mean_luminance):
+    """A / (map mean): the factor of the map's linear colour, so the disc at zero phase averages p."""
+    if not (math.isfinite(mean_luminance) and mean_luminance > 0.0):
+        raise ValueError(f"mean_luminance: must be > 0, got {mean_luminance!r}")
+    return body_law.geometric_albedo / (body_law.full_disc * mean_luminance)
+
+
+def block_values(body_law, scale, light_scale):
+    """GluPhotometry's 16 floats: law (1, L, k, scale), c_1..c_8, (alpha_max, light_scale, glint, sigma^2).
+    scale: albedo_scale(); light_scale: exposure_scale() * irradiance()."""
+    return (1.0, body_law.lommel_seeliger, body_law.minnaert_k, scale, *body_law.phase_mag,
+            math.radians(body_law.alpha_max_deg), light_scale, body_law.glint, body_law.slope_variance)
+
+
+def pack(body_law, scale, light_scale):
+    return _BLOCK.pack(*block_values(body_law, scale, light_scale))
+
+
+def phase_angle(sun_from_body, eye_from_body):
+    """The angle at the body between the Sun and the eye, radians (atan2 of |s x e| and s.e)."""
+    s0, s1, s2 = sun_from_body
+    e0, e1, e2 = eye_from_body
+    c0, c1, c2 = s1 * e2 - s2 * e1, s2 * e0 - s0 * e2, s0 * e1 - s1 * e0
+    return math.atan2(math.sqrt(c0 * c0 + c1 * c1 + c2 * c2), s0 * e0 + s1 * e1 + s2 * e2)
+
+
+def metered(body_law, alpha, light):
+    """What auto exposure meters: the I/F at the point halfway between the sub-solar and sub-observer
+    points (mu0 = mu = cos(alpha / 2), the brightest point of these laws) of the map's mean colour,
+    times the irradiance `light` relative to 1 AU."""
+    c = math.cos(0.5 * alpha)
+    return body_law.geometric_albedo / body_law.full_disc * body_law.phase(alpha) * body_law.disk(c, c) * light
+
+
+def auto_exposure(readings, default=DEFAULT_EXPOSURE):
+    """The exposure (stops) that gives the brightest of `readings` (metered() values of the lit bodies in
+    view) the brightness a full Earth at 1 AU has at the default exposure; `default` without readings."""
+    peak = max((r for r in readings if r > 0.0), default=0.0)
+    if peak <= 0.0:
+        return default
+    reference = metered(law("Earth"), 0.0, 1.0)
+    lo, hi = EXPOSURE_RANGE
+    return min(hi, max(lo, default + math.log2(reference / peak)))

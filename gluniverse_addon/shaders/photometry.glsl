@@ -1,0 +1,48 @@
+/* Physical photometry of the solar_system bodies (docs/lighting.md "Photometry"; float64 reference
+ * glsl_reference/photometry.py).  Filled by gluniverse_addon/core/photometry.py: pack(). */
+struct GluPhotometry {
+  vec4 law;    /* x: 1 = physical photometry (0: the report's model); y: L; z: Minnaert k; w: A / map mean */
+  vec4 phase0; /* c_1 .. c_4 of -2.5 log10 f(alpha), powers of alpha / pi */
+  vec4 phase1; /* c_5 .. c_8 */
+  vec4 extra;  /* x: alpha_max (rad); y: exposure times (1 AU / r)^2; z: the sea's glint weight; w: slope variance */
+};
+/* glu: functions */
+
+/* I/F of the body's law per unit map colour: A f(alpha) D(mu0, mu),
+ * D = L 2 mu0 / (mu0 + mu) + (1 - L) mu0^k mu^(k - 1); 0 unless mu0 > 0 and mu > 0. */
+float glu_reflectance(float mu0, float mu, float alpha, GluPhotometry ph)
+{
+  if (mu0 <= 0.0 || mu <= 0.0) {
+    return 0.0;
+  }
+  float L = ph.law.y;
+  float k = ph.law.z;
+  float d = L * 2.0 * mu0 / (mu0 + mu) + (1.0 - L) * pow(mu0, k) * pow(mu, k - 1.0);
+  float x = min(alpha, ph.extra.x) * 0.31830988618379067;
+  vec4 c = ph.phase0;
+  vec4 e = ph.phase1;
+  float m = x * (c.x + x * (c.y + x * (c.z + x * (c.w + x * (e.x + x * (e.y + x * (e.z + x * e.w)))))));
+  return ph.law.w * d * exp2(-1.3287712379549449 * m);     /* 10^(-0.4 m) */
+}
+
+/* I/F of sunglint on a wind-roughened sea (Cox & Munk 1954): facets tilted by beta from N toward
+ * H = normalize(L + V) with the isotropic Gaussian slope law of variance s2,
+ * rho(cos(L, H)) exp(-tan^2 beta / s2) / (4 s2 mu cos^4 beta), rho Schlick's Fresnel of water (0.02 at normal
+ * incidence); 0 unless mu0 > 0, mu > 0 and |L + V| > 0. */
+float glu_glint(vec3 N, vec3 L, vec3 V, float s2)
+{
+  float mu0 = dot(N, L);
+  float mu = dot(N, V);
+  vec3 h = L + V;
+  float h2 = dot(h, h);
+  if (mu0 <= 0.0 || mu <= 0.0 || h2 <= 1e-12) {
+    return 0.0;
+  }
+  vec3 H = h * inversesqrt(h2);
+  float cb = dot(N, H);
+  float cb2 = cb * cb;
+  float tan2 = max(1.0 - cb2, 0.0) / cb2;
+  float ci = clamp(dot(L, H), 0.0, 1.0);
+  float rho = 0.02 + 0.98 * pow(1.0 - ci, 5.0);
+  return rho * exp(-tan2 / s2) / (4.0 * s2 * mu * cb2 * cb2);
+}

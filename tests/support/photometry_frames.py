@@ -1,0 +1,67 @@
+"""GL frames of one body alone at a chosen phase angle, and their disc-integrated brightness."""
+import math
+
+import numpy as np
+
+AU_KM = 149_597_870.7
+LUMINANCE = np.array([0.2126, 0.7152, 0.0722])      # linear sRGB to luminance (ITU-R BT.709)
+
+
+def build(textures=True):
+    """The solar_system preset in true scale (2024-06-01), its rings and atmosphere as set by the caller."""
+    from gluniverse_addon.scene.build import build_scene
+    return build_scene("solar_system", date="2024-06-01T00:00:00", scale="true", focus="Earth", segments=96,
+                       rings=48, textures=textures)
+
+
+
+def place_camera(scene, body, alpha_deg, *, distance_radii=400.0, fill=0.8, size=128):
+    """Show `body` alone (the Sun kept as the light) from `distance_radii` of its radii at phase angle alpha,
+    filling `fill` of the frame's height; returns (distance in km, vertical field of view in radians)."""
+    import mathutils
+    from gluniverse_addon.draw import frame_state
+    from gluniverse_addon.draw.matrices import ops as M
+    from gluniverse_addon.scene import body_objects
+    objs = body_objects(scene)
+    for name, ob in objs.items():
+        ob.hide_render = name not in (body, "Sun")
+    dg = scene.view_layers[0].depsgraph
+    worlds = frame_state.world_matrices(scene, dg, objs, scene.frame_current)
+    p = np.array(M.point(worlds[body]), dtype=np.float64)
+    s = np.array(M.point(worlds["Sun"]), dtype=np.float64) - p
+    s /= np.linalg.norm(s)
+    pole = np.array(M.column(worlds[body], 2), dtype=np.float64)
+    axis = pole - pole.dot(s) * s                 # turn about the pole: the eye stays over the equator
+    axis /= np.linalg.norm(axis)
+    a = math.radians(alpha_deg)
+    e = s * math.cos(a) + np.cross(axis, s) * math.sin(a)          # s turned by alpha about axis
+    g = objs[body].gl_universe
+    radius = float(g.radii[0])
+    dist = distance_radii * radius
+    cam = scene.camera
+    cam.parent = None
+    cam.animation_data_clear()
+    cam.location = tuple(p + dist * e)
+    cam.rotation_euler = mathutils.Vector(tuple(-e)).to_track_quat("-Z", "Z").to_euler()
+    half = math.asin(1.0 / distance_radii) / fill
+    cam.data.sensor_fit = "VERTICAL"
+    cam.data.angle_y = 2.0 * half
+    cam.data.clip_start, cam.data.clip_end = 0.5 * dist, 2.0 * dist
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.view_layers[0].update()
+    return dist * float(g.true_radii_km[0]) / radius, 2.0 * half
+
+
+def frame(scene, size=128):
+    from gluniverse_addon.draw import engine
+    dg = scene.view_layers[0].depsgraph
+    return engine.render_pixels(scene, dg, size, size, samples=4)[..., :3].astype(np.float64)
+
+
+def flux_magnitude(pixels, distance_km, fov, light_scale):
+    """-2.5 log10 of the body's flux at 1 AU from the observer, per unit of light_scale: the sum of
+    linear luminance times each pixel's solid angle, moved from distance_km to 1 AU."""
+    h = pixels.shape[0]
+    step = 2.0 * math.tan(0.5 * fov) / h
+    flux = float((pixels @ LUMINANCE).sum()) * step * step * (distance_km / AU_KM) ** 2 / light_scale
+    return -2.5 * math.log10(flux)
