@@ -1,0 +1,169 @@
+"""Physical photometry: each body's law against its reference curve (float64 quadrature), the law's
+pieces against the float64 reference, the map normalisation, irradiance and the exposure arithmetic."""
+import math
+
+import numpy as np
+import pytest
+
+from glsl_reference import photometry as ref
+from gluniverse_addon.core import bodies, photometry
+from support import magnitudes
+
+LAWS = {name: photometry.law(name) for name in magnitudes.RANGES_DEG}
+RADIUS_KM = {"Mercury": 2440.53, "Venus": 6051.8, "Earth": 6371.0, "Moon": 1737.4, "Mars": 3389.5, "Jupiter": 69911.0,
+             "Saturn": 58232.0, "Uranus": 25362.0, "Neptune": 24622.0}     # NSSDC volumetric mean radii
+
+
+def _model_magnitudes(name, alpha_deg):
+    """-2.5 log10 of the law's disc-integrated flux at 1 AU from the Sun and the observer (plus a constant:
+    the Sun's magnitude), from the reference's quadrature of the law with the core's coefficients."""
+    law = LAWS[name]
+    scale = law.geometric_albedo / law.full_disc
+
+    def surface(mu0, mu, a):
+        return ref.reflectance(mu0, mu, a, scale=scale, L=law.lommel_seeliger, k=law.minnaert_k,
+                               coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg))
+    out = []
+    for a in np.radians(alpha_deg):
+        q = ref.disc_integral(lambda mu0, mu: surface(mu0, mu, a), a)
+        out.append(-2.5 * math.log10(q * (RADIUS_KM[name] / photometry.AU_KM) ** 2))
+    return np.array(out)
+
+
+def _residuals():
+    res = {}
+    for name, (lo, hi) in magnitudes.RANGES_DEG.items():
+        a = np.linspace(lo, hi, 60)
+        res[name] = (a, _model_magnitudes(name, a) - magnitudes.absolute(name, a)
+                     - (magnitudes.h_magnitude(name) - magnitudes._H[name]))
+    return res
+
+
+def test_disc_integrated_laws_follow_the_reference_curves():
+    """Quadrature of each law (its geometric albedo, disk and phase functions from bodies.toml) against
+    Mallama & Hilton 2018 / Allen 1973 at 60 phase angles over each reference's range, one constant (the
+    Sun's magnitude) for all: RMS <= 0.1 mag overall and per body, no phase worse than 0.35 mag."""
+    res = _residuals()
+    constant = np.mean(np.concatenate([r for _, r in res.values()]))
+    allv = []
+    for name, (a, r) in res.items():
+        d = r - constant
+        allv.append(d)
+        assert np.sqrt(np.mean(d ** 2)) <= 0.1, name
+        assert np.abs(d).max() <= 0.35, (name, a[np.argmax(np.abs(d))])
+    assert np.sqrt(np.mean(np.concatenate(allv) ** 2)) <= 0.1
+    # the constant is minus the Sun's V magnitude the albedos imply: 26.74 (Willmer 2018: V = -26.76)
+    assert constant == pytest.approx(26.76, abs=0.1)
+
+
+def test_phase_fit_alone_follows_each_curve_within_0_02_mag_rms():
+    """(Venus: 0.03.) The fitted f times the disk function's own phase integral against each reference curve's shape."""
+    for name, (lo, hi) in magnitudes.RANGES_DEG.items():
+        a = np.linspace(lo, hi, 60)
+        m = _model_magnitudes(name, a)
+        m0 = _model_magnitudes(name, [0.0])[0]
+        shape = (m - m0) - magnitudes.phase_curve(name, a)
+        assert np.sqrt(np.mean(shape ** 2)) <= (0.03 if name == "Venus" else 0.02), name
+
+
+@pytest.mark.parametrize("L,k", [(1.0, 1.0), (0.0, 1.0), (0.5, 1.0), (0.3, 1.0), (0.0, 1.1), (0.0, 2.0), (0.2, 1.5)])
+def test_full_disc_closed_form(L, k):
+    law = photometry.Law("x", 0.5, L, k, (0.0,) * 8, 180.0, False, 0.0, 0.0)
+    assert law.full_disc == pytest.approx(ref.disc_integral(lambda mu0, mu: ref.disk(mu0, mu, L, k), 0.0), rel=1e-9)
+
+
+def test_lambert_and_lommel_seeliger_phase_integrals():
+    """Closed forms: Lambert (sin a + (pi - a) cos a) / pi * 2/3; Lommel-Seeliger 1/2 (1 - sin(a/2) tan(a/2)
+    ln cot(a/4)) (Hapke 2012, eq. 9.59 with w = 1 for the single-scattering part)."""
+    for a in np.radians([1.0, 30.0, 90.0, 150.0, 179.0]):
+        lam = ref.disc_integral(lambda mu0, mu: ref.disk(mu0, mu, 0.0, 1.0), a)
+        assert lam == pytest.approx((math.sin(a) + (math.pi - a) * math.cos(a)) / math.pi * 2 / 3, rel=1e-7, abs=1e-12)
+        ls = ref.disc_integral(lambda mu0, mu: ref.disk(mu0, mu, 1.0, 1.0), a)
+        closed = 1 - math.sin(a / 2) * math.tan(a / 2) * math.log(1 / math.tan(a / 4))
+        assert ls == pytest.approx(closed, rel=1e-6, abs=1e-10)
+    assert ref.disc_integral(lambda mu0, mu: ref.disk(mu0, mu, 0.0, 1.0), math.pi) == 0.0
+
+
+def test_core_law_matches_the_reference():
+    rng = np.random.default_rng(3)
+    for law in LAWS.values():
+        for mu0, mu, a in zip(rng.uniform(-0.2, 1, 200), rng.uniform(-0.2, 1, 200), rng.uniform(0, math.pi, 200)):
+            want = ref.reflectance(mu0, mu, a, scale=1.0, L=law.lommel_seeliger, k=law.minnaert_k,
+                                   coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg))
+            assert law.phase(a) * law.disk(mu0, mu) == pytest.approx(float(want), rel=1e-10, abs=1e-300)
+
+
+def test_geometric_albedos_are_the_fact_sheets():
+    want = {"Mercury": 0.142, "Venus": 0.689, "Earth": 0.434, "Moon": 0.12, "Mars": 0.170, "Jupiter": 0.538,
+            "Saturn": 0.499, "Uranus": 0.488, "Neptune": 0.442}
+    assert {n: LAWS[n].geometric_albedo for n in want} == want
+    assert photometry.law("Sun") is None
+
+
+def test_map_mean_weights_and_errors():
+    law = LAWS["Jupiter"]
+    grey = np.full((32, 64, 3), 0.25)
+    assert photometry.map_mean(grey, law) == pytest.approx(0.25, rel=1e-12)
+    # luminance weights of linear sRGB
+    assert photometry.map_mean(np.tile([1.0, 0.0, 0.0], (8, 16, 1)), law) == pytest.approx(0.2126)
+    # a bright cap above 80 deg hardly counts (the zero-phase disc from the equator sees it at the limb)
+    m = grey.copy()
+    m[:2] = 1.0
+    assert photometry.map_mean(m, law) < 0.2505
+    # near side: only longitudes within 90 deg of 0 (u = 0 and 1 at the edges of the map)
+    moon = LAWS["Moon"]
+    half = grey.copy()
+    half[:, 16:48] = 0.0
+    assert photometry.map_mean(half, moon) == pytest.approx(0.25, rel=1e-12)
+    with pytest.raises(ValueError, match="map"):
+        photometry.map_mean(np.zeros((4, 8, 3)), law)
+    with pytest.raises(ValueError, match="map"):
+        photometry.map_mean(np.zeros((4, 8)), law)
+    with pytest.raises(ValueError, match="mean_luminance"):
+        photometry.albedo_scale(law, 0.0)
+    assert photometry.albedo_scale(law, 0.5) == pytest.approx(0.538 / (law.full_disc * 0.5))
+
+
+def test_irradiance_and_exposure_arithmetic():
+    assert photometry.irradiance((photometry.AU_KM, 0.0, 0.0)) == pytest.approx(1.0, rel=1e-15)
+    assert photometry.irradiance((0.0, 3.0 * photometry.AU_KM, 4.0 * photometry.AU_KM)) == pytest.approx(1 / 25)
+    with pytest.raises(ValueError, match="helio_km"):
+        photometry.irradiance((0.0, 0.0, 0.0))
+    assert photometry.exposure_scale(0) == 1.0 and photometry.exposure_scale(1) == 2.0
+    assert photometry.exposure_scale(-3) == 0.125
+    for bad in (float("nan"), 25.0, -24.5, "x", None):
+        with pytest.raises(ValueError, match="exposure"):
+            photometry.exposure_scale(bad)
+    earth = LAWS["Earth"]
+    full = photometry.metered(earth, 0.0, 1.0)
+    assert full == pytest.approx(earth.geometric_albedo / earth.full_disc)       # Lambert: D(1, 1) = 1
+    assert photometry.auto_exposure([full]) == pytest.approx(photometry.DEFAULT_EXPOSURE)
+    assert photometry.auto_exposure([full / 4.0, full / 100.0]) == pytest.approx(photometry.DEFAULT_EXPOSURE + 2.0)
+    assert photometry.auto_exposure([full * 2.0], default=1.5) == pytest.approx(0.5)
+    assert photometry.auto_exposure([]) == photometry.DEFAULT_EXPOSURE
+    assert photometry.auto_exposure([1e-30]) == photometry.EXPOSURE_RANGE[1]
+    # Neptune at 30 AU needs about 10 stops more than a full Earth
+    nep = photometry.metered(LAWS["Neptune"], 0.0, 1 / 30.07 ** 2)
+    assert photometry.auto_exposure([nep]) == pytest.approx(photometry.DEFAULT_EXPOSURE + 9.9, abs=0.2)
+
+
+def test_phase_angle_and_block_layout():
+    assert photometry.phase_angle((1, 0, 0), (1, 0, 0)) == 0.0
+    assert photometry.phase_angle((1, 0, 0), (-2, 0, 0)) == pytest.approx(math.pi)
+    assert photometry.phase_angle((1, 0, 0), (0, 5, 0)) == pytest.approx(math.pi / 2)
+    law = LAWS["Moon"]
+    v = np.frombuffer(photometry.pack(law, 0.7, 0.25), dtype=np.float32)
+    assert v.shape == (16,) and v[0] == 1.0 and v[1] == 1.0 and v[2] == 1.0
+    assert v[3] == np.float32(0.7) and np.allclose(v[4:12], law.phase_mag, rtol=1e-7)
+    assert v[12] == np.float32(math.radians(150.0)) and v[13] == np.float32(0.25)
+    assert photometry.REPORT_BLOCK == bytes(64)
+
+
+def test_bad_photometry_tables_name_the_field():
+    good = dict(bodies.photometry_table("Mars"))
+    for field, value in (("geometric_albedo", 0.0), ("lommel_seeliger", 1.5), ("minnaert_k", 0.5),
+                         ("alpha_max_deg", 181.0), ("phase_mag", [0.0] * 7), ("wind_m_s", -1.0)):
+        with pytest.raises(bodies.BodyDataError, match=f"Mars.photometry.{field}"):
+            photometry.parse("Mars", dict(good, **{field: value}))
+    with pytest.raises(bodies.BodyDataError, match="Mars.photometry: missing"):
+        photometry.parse("Mars", None)
