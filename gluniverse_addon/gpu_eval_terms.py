@@ -96,3 +96,17 @@ def limb(mu, block):
 def glare(theta, block):
     """(n,) glare (glu_sun_glare)."""
     return _evaluate("glare", [_rows("theta", theta, cols=1)], block)[:, 0]
+
+
+def reflectance(mu0, mu, alpha, block):
+    """(n,) I/F per unit map colour of a body's law (glu_reflectance); block: core.photometry.pack() bytes."""
+    m = np.stack([_rows("mu0", mu0, cols=1)[:, 0], _rows("mu", mu, cols=1)[:, 0], _rows("alpha", alpha, cols=1)[:, 0]],
+                 axis=1)
+    return _evaluate("reflectance", [m], block)[:, 0]
+
+
+def glint(N, L, V, block):
+    """(n,) I/F of the sea's glint (glu_glint) with the block's slope variance."""
+    N = _rows("N", N)
+    n = N.shape[0]
+    return _evaluate("glint", [N, _rows("L", L, n), _rows("V", V, n)], block)[:, 0]

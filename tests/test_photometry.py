@@ -16,9 +16,10 @@ RADIUS_KM = {"Mercury": 2440.53, "Venus": 6051.8, "Earth": 6371.0, "Moon": 1737.
 
 def _model_magnitudes(name, alpha_deg):
     """-2.5 log10 of the law's disc-integrated flux at 1 AU from the Sun and the observer (plus a constant:
-    the Sun's magnitude), from the reference's quadrature of the law with the core's coefficients."""
+    the Sun's magnitude), from the reference's quadrature of the law with the core's coefficients, plus the
+    Earth's atmosphere shell (its measured disc-integrated I/F)."""
     law = LAWS[name]
-    scale = law.geometric_albedo / law.full_disc
+    scale = law.surface_albedo / law.full_disc
 
     def surface(mu0, mu, a):
         return ref.reflectance(mu0, mu, a, scale=scale, L=law.lommel_seeliger, k=law.minnaert_k,
@@ -26,6 +27,8 @@ def _model_magnitudes(name, alpha_deg):
     out = []
     for a in np.radians(alpha_deg):
         q = ref.disc_integral(lambda mu0, mu: surface(mu0, mu, a), a)
+        if law.atmosphere_disc:
+            q += np.interp(math.degrees(a), np.arange(0.0, 181.0, 10.0), law.atmosphere_disc)
         out.append(-2.5 * math.log10(q * (RADIUS_KM[name] / photometry.AU_KM) ** 2))
     return np.array(out)
 
@@ -122,6 +125,7 @@ def test_map_mean_weights_and_errors():
     with pytest.raises(ValueError, match="mean_luminance"):
         photometry.albedo_scale(law, 0.0)
     assert photometry.albedo_scale(law, 0.5) == pytest.approx(0.538 / (law.full_disc * 0.5))
+    assert LAWS["Earth"].atmosphere_disc and not law.atmosphere_disc
 
 
 def test_irradiance_and_exposure_arithmetic():
@@ -136,15 +140,16 @@ def test_irradiance_and_exposure_arithmetic():
             photometry.exposure_scale(bad)
     earth = LAWS["Earth"]
     full = photometry.metered(earth, 0.0, 1.0)
-    assert full == pytest.approx(earth.geometric_albedo / earth.full_disc)       # Lambert: D(1, 1) = 1
+    assert full == pytest.approx(earth.surface_albedo / earth.full_disc)        # Lambert: D(1, 1) = 1
+    assert earth.surface_albedo == pytest.approx(0.434 - earth.atmosphere_disc[0])
     assert photometry.auto_exposure([full]) == pytest.approx(photometry.DEFAULT_EXPOSURE)
     assert photometry.auto_exposure([full / 4.0, full / 100.0]) == pytest.approx(photometry.DEFAULT_EXPOSURE + 2.0)
     assert photometry.auto_exposure([full * 2.0], default=1.5) == pytest.approx(0.5)
     assert photometry.auto_exposure([]) == photometry.DEFAULT_EXPOSURE
     assert photometry.auto_exposure([1e-30]) == photometry.EXPOSURE_RANGE[1]
-    # Neptune at 30 AU needs about 10 stops more than a full Earth
+    # Neptune at 30.07 AU: 1/904 of the light on a disc 0.442/0.625 over 0.379/0.667 as bright: 9.5 stops more
     nep = photometry.metered(LAWS["Neptune"], 0.0, 1 / 30.07 ** 2)
-    assert photometry.auto_exposure([nep]) == pytest.approx(photometry.DEFAULT_EXPOSURE + 9.9, abs=0.2)
+    assert photometry.auto_exposure([nep]) == pytest.approx(photometry.DEFAULT_EXPOSURE + 9.5, abs=0.05)
 
 
 def test_phase_angle_and_block_layout():
@@ -162,7 +167,8 @@ def test_phase_angle_and_block_layout():
 def test_bad_photometry_tables_name_the_field():
     good = dict(bodies.photometry_table("Mars"))
     for field, value in (("geometric_albedo", 0.0), ("lommel_seeliger", 1.5), ("minnaert_k", 0.5),
-                         ("alpha_max_deg", 181.0), ("phase_mag", [0.0] * 7), ("wind_m_s", -1.0)):
+                         ("alpha_max_deg", 181.0), ("phase_mag", [0.0] * 7), ("wind_m_s", -1.0),
+                         ("atmosphere_disc", [0.1] * 18), ("atmosphere_disc", [0.5] + [0.0] * 18)):
         with pytest.raises(bodies.BodyDataError, match=f"Mars.photometry.{field}"):
             photometry.parse("Mars", dict(good, **{field: value}))
     with pytest.raises(bodies.BodyDataError, match="Mars.photometry: missing"):

@@ -21,6 +21,8 @@ TERMS = {
                                  "GLU_TERM_ATMOSPHERE_TRANSMITTANCE"),
     "limb": ("limb.glsl", "GluLimb", "u_limb", None, "GLU_TERM_LIMB"),
     "glare": ("limb.glsl", "GluLimb", "u_limb", None, "GLU_TERM_GLARE"),
+    "reflectance": ("photometry.glsl", "GluPhotometry", "photometry", None, "GLU_TERM_REFLECTANCE"),
+    "glint": ("photometry.glsl", "GluPhotometry", "photometry", None, "GLU_TERM_GLINT"),
 }
 
 

@@ -21,6 +21,10 @@ void main()
   result = vec4(glu_limb_darkening(a.x, u_limb), 0.0);
 #elif defined(GLU_TERM_GLARE)
   result = vec4(glu_sun_glare(a.x, u_limb), 0.0, 0.0, 0.0);
+#elif defined(GLU_TERM_REFLECTANCE)
+  result = vec4(glu_reflectance(a.x, a.y, a.z, photometry), 0.0, 0.0, 0.0);
+#elif defined(GLU_TERM_GLINT)
+  result = vec4(glu_glint(a.xyz, b.xyz, c.xyz, photometry.extra.w), 0.0, 0.0, 0.0);
 #endif
   fragColor = result;
 }

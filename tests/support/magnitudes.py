@@ -10,8 +10,10 @@ at sub-latitude 0 and Neptune in 2024 (eq. 16's clipped -7.00).
 import numpy as np
 
 # The phase angles each reference covers, degrees, as fitted and tested here; Venus's reaches 179 deg, but past
-# 175 the lit crescent is under 0.07 % of the disc and the fitted polynomial cannot follow it.
-RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 175.0), "Earth": (0.0, 170.0), "Moon": (0.0, 150.0),
+# 175 the lit crescent is under 0.07 % of the disc and the fitted polynomial cannot follow it; the Earth's
+# atmosphere shell alone outshines its curve beyond about 157 deg (its forward scattering), so the Earth
+# stops at 150.
+RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 175.0), "Earth": (0.0, 150.0), "Moon": (0.0, 150.0),
               "Mars": (0.0, 120.0), "Jupiter": (0.0, 130.0), "Saturn": (0.0, 150.0), "Uranus": (0.0, 154.0),
               "Neptune": (0.0, 133.0)}
 _H = {"Mercury": -0.613, "Venus": -4.384, "Earth": -3.99, "Mars": -1.601, "Jupiter": -9.395, "Saturn": -8.95,

@@ -5,17 +5,20 @@ import numpy as np
 
 AU_KM = 149_597_870.7
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])      # linear sRGB to luminance (ITU-R BT.709)
+FILL = 0.8                                          # of the frame's height the disc fills
 
 
 def build(textures=True):
-    """The solar_system preset in true scale (2024-06-01), its rings and atmosphere as set by the caller."""
+    """The solar_system preset in true scale at the March equinox of 2024 (the Sun over the Earth's equator, so the
+    views of the Earth from its equatorial plane at every phase angle see the latitudes its map is normalised
+    for)."""
     from gluniverse_addon.scene.build import build_scene
-    return build_scene("solar_system", date="2024-06-01T00:00:00", scale="true", focus="Earth", segments=96,
+    return build_scene("solar_system", date="2024-03-20T03:06:00", scale="true", focus="Earth", segments=96,
                        rings=48, textures=textures)
 
 
 
-def place_camera(scene, body, alpha_deg, *, distance_radii=400.0, fill=0.8, size=128):
+def place_camera(scene, body, alpha_deg, *, distance_radii=400.0, fill=FILL, size=128):
     """Show `body` alone (the Sun kept as the light) from `distance_radii` of its radii at phase angle alpha,
     filling `fill` of the frame's height; returns (distance in km, vertical field of view in radians)."""
     import mathutils
@@ -26,7 +29,7 @@ def place_camera(scene, body, alpha_deg, *, distance_radii=400.0, fill=0.8, size
     for name, ob in objs.items():
         ob.hide_render = name not in (body, "Sun")
     dg = scene.view_layers[0].depsgraph
-    worlds = frame_state.world_matrices(scene, dg, objs, scene.frame_current)
+    worlds = frame_state.world_matrices(scene, dg, objs, scene.frame_current + scene.frame_subframe)
     p = np.array(M.point(worlds[body]), dtype=np.float64)
     s = np.array(M.point(worlds["Sun"]), dtype=np.float64) - p
     s /= np.linalg.norm(s)

@@ -1,0 +1,124 @@
+"""GL frames under the physical photometry: every body's disc-integrated flux against its reference curve
+with one exposure constant, the Moon against the Earth per pixel, the exposure in the frame, and the 2016
+presets' frames bit for bit as before the photometry."""
+import hashlib
+import math
+
+import numpy as np
+import pytest
+
+from gluniverse_addon.core import bodies
+from support import magnitudes
+from support import photometry_frames as pf
+
+pytestmark = pytest.mark.gpu
+PHASES_DEG = (2.0, 30.0, 60.0, 90.0, 120.0, 150.0)
+SPINS = 4          # frames a quarter turn of the body apart, averaged (the maps are not uniform in longitude)
+
+
+def _true_distance_km(scene, name):
+    """|body - Sun| in km from the scene's own geometry (not from the code under test's irradiance)."""
+    from gluniverse_addon.draw import frame_state
+    from gluniverse_addon.draw.matrices import ops as M
+    from gluniverse_addon.scene import body_objects
+    objs = body_objects(scene)
+    frame = scene.frame_current + scene.frame_subframe
+    w = frame_state.world_matrices(scene, scene.view_layers[0].depsgraph, objs, frame)
+    g = objs[name].gl_universe
+    return float(np.linalg.norm(np.subtract(M.point(w[name]), M.point(w["Sun"])))) * g.true_radii_km[0] / g.radii[0]
+
+
+def _flux(scene, name, alpha):
+    """Mean over SPINS frames of the flux magnitude at 1 AU (per unit of 2^EV / r^2)."""
+    period_days = 360.0 / abs(bodies.get(name).rotation.w_rate)
+    spins = 1 if name == "Moon" else SPINS          # the Moon shows the Earth one face
+    fluxes = []
+    for j in range(spins):
+        offset = j * period_days / SPINS / scene.gl_universe.days_per_frame
+        scene.frame_set(1 + int(offset), subframe=offset - int(offset))
+        d, fov = pf.place_camera(scene, name, alpha)
+        scale = 2.0 ** scene.gl_universe.exposure * (pf.AU_KM / _true_distance_km(scene, name)) ** 2
+        fluxes.append(10 ** (-0.4 * pf.flux_magnitude(pf.frame(scene), d, fov, scale)))
+    scene.frame_set(1)
+    return -2.5 * math.log10(np.mean(fluxes))
+
+
+@pytest.fixture(scope="module")
+def residuals(gpu_ready):
+    scene = pf.build()
+    scene.gl_universe.show_rings = False            # Saturn's globe alone (M&H eq. 11-12)
+    out = {}
+    for name, (lo, hi) in magnitudes.RANGES_DEG.items():
+        for a in PHASES_DEG:
+            a = max(a, lo)
+            if a <= hi:
+                out[(name, a)] = _flux(scene, name, a) - magnitudes.absolute(name, a) \
+                    - (magnitudes.h_magnitude(name) - magnitudes._H[name])
+    return out
+
+
+def test_disc_integrated_flux_follows_the_reference_curves(residuals):
+    """Each body alone in true scale, 400 radii away, 128 x 128 px, 2 to 150 deg of phase, the disc's summed
+    linear luminance against Mallama & Hilton 2018 (Allen 1973 for the Moon) after one constant for all:
+    RMS <= 0.1 mag, every body's RMS <= 0.2, no view worse than 0.35."""
+    v = np.array(list(residuals.values()))
+    constant = v.mean()
+    lines = []
+    for name in magnitudes.RANGES_DEG:
+        d = np.array([r - constant for (n, _), r in residuals.items() if n == name])
+        lines.append(f"{name} rms {np.sqrt(np.mean(d ** 2)):.3f} worst {np.abs(d).max():.3f}")
+        assert np.sqrt(np.mean(d ** 2)) <= 0.2, name
+    print("\n".join(lines))
+    worst = max(residuals, key=lambda k: abs(residuals[k] - constant))
+    print(f"all: rms {np.sqrt(np.mean((v - constant) ** 2)):.3f}, worst {worst} {residuals[worst] - constant:+.3f}")
+    assert np.sqrt(np.mean((v - constant) ** 2)) <= 0.1
+    assert np.abs(v - constant).max() <= 0.35, worst
+
+
+def test_moon_fainter_per_pixel_than_the_earth(gpu_ready):
+    """A shared exposure, equal phase (30 deg), both about 1 AU from the Sun: the Earth's lit pixels average
+    more than twice the Moon's (geometric albedos 0.434 and 0.12)."""
+    scene = pf.build()
+    means = {}
+    for name in ("Earth", "Moon"):
+        pf.place_camera(scene, name, 30.0)
+        y = pf.frame(scene) @ pf.LUMINANCE
+        means[name] = y[y > 1e-4].mean()
+    print(means)
+    assert means["Earth"] > 2.0 * means["Moon"]
+
+
+def test_exposure_scales_the_frame_linearly(gpu_ready):
+    """One stop doubles every lit pixel (float frames: exactly, the factor is a power of two); the auto exposure
+    of a lone full Earth at about 1 AU is the fixed one shifted by the Earth's distance only."""
+    scene = pf.build()
+    scene.gl_universe.show_atmosphere = False
+    pf.place_camera(scene, "Mars", 20.0)
+    base = pf.frame(scene)
+    scene.gl_universe.exposure = 1.0
+    brighter = pf.frame(scene)
+    assert base.max() > 0.01
+    assert np.array_equal(brighter, 2.0 * base)
+    scene.gl_universe.exposure = 0.0
+    scene.gl_universe.auto_exposure = True
+    metered = pf.frame(scene)
+    ratio = metered.max() / base.max()
+    assert ratio > 1.0            # Mars at 1.5 AU is fainter than the full Earth the meter aims at
+    assert np.allclose(metered[base > 0.01] / base[base > 0.01], ratio, rtol=1e-5)
+
+
+# sha256 (first 16 hex digits) of render_pixels' float32 RGBA bytes, 320 x 180, before the photometry
+# (commit b8a1f9d): the 2016 presets keep the report's model bit for bit.
+CLASSIC = {("heliocentric", True, 1): "b704470380b58f4a", ("heliocentric", False, 40): "d8bcfae755d36fab",
+           ("geocentric", True, 40): "db8ac5fbb43c0ae2", ("geocentric", False, 1): "d7b2c761e154221e"}
+
+
+@pytest.mark.parametrize("preset,textures,frame", list(CLASSIC))
+def test_2016_presets_frames_unchanged(gpu_ready, preset, textures, frame):
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene.build import build_scene
+    scene = build_scene(preset, textures=textures)
+    assert scene.gl_universe.photometry == "report"
+    scene.frame_set(frame)
+    px = engine.render_pixels(scene, scene.view_layers[0].depsgraph, 320, 180)
+    assert hashlib.sha256(np.ascontiguousarray(px).tobytes()).hexdigest()[:16] == CLASSIC[(preset, textures, frame)]
