@@ -45,7 +45,7 @@ STALE_AGE_S = 3600.0                           # a temp file this old belongs to
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SKY_FLAGS = (("orbits", "show_orbits"), ("labels", "show_labels"), ("markers", "show_markers"),
              ("samples", "aa_samples"), ("star_brightness", "star_brightness"),
-             ("limiting_magnitude", "limiting_magnitude"))
+             ("limiting_magnitude", "limiting_magnitude"), ("exposure", "exposure"), ("auto_exposure", "auto_exposure"))
 
 
 class UsageError(Exception):
@@ -201,6 +201,11 @@ def parser():
                    help="star brightness factor, > 0 (default: the scene's)")
     p.add_argument("--limiting-magnitude", type=_number(float, -2.0, 12.0), default=None,
                    help="faintest star drawn, -2 to 12 (default: the scene's)")
+    p.add_argument("--exposure", type=_number(float, -24.0, 24.0), default=None, metavar="EV",
+                   help="exposure in stops, -24 to 24: a pixel is 2^EV x I/F x (1 AU / r)^2 (physical photometry, "
+                        "solar_system; default: the scene's, -2)")
+    p.add_argument("--auto-exposure", action="store_true",
+                   help="meter the brightest lit body in view (--exposure then shifts the metered value)")
     p.add_argument("--out", default="renders", help="output directory (created if missing)")
     p.add_argument("--skip-existing", action="store_true",
                    help="keep final frames that decode as complete PNGs of this resolution")

@@ -122,3 +122,15 @@ def test_2016_presets_frames_unchanged(gpu_ready, preset, textures, frame):
     scene.frame_set(frame)
     px = engine.render_pixels(scene, scene.view_layers[0].depsgraph, 320, 180)
     assert hashlib.sha256(np.ascontiguousarray(px).tobytes()).hexdigest()[:16] == CLASSIC[(preset, textures, frame)]
+
+
+@pytest.mark.bpy
+def test_presets_choose_their_photometry_and_exposure_is_clamped():
+    from gluniverse_addon.core import photometry
+    from gluniverse_addon.scene.build import build_scene
+    scene = build_scene("solar_system", textures=False)
+    g = scene.gl_universe
+    assert g.photometry == "physical" and g.exposure == photometry.DEFAULT_EXPOSURE and not g.auto_exposure
+    g.exposure = 100.0
+    assert g.exposure == photometry.EXPOSURE_RANGE[1]
+    assert build_scene("heliocentric", textures=False).gl_universe.photometry == "report"

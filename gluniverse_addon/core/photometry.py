@@ -26,7 +26,7 @@ from .constants import AU_KM
 PHASE_TERMS = 8
 MODES = ("physical", "report")
 EXPOSURE_RANGE = (-24.0, 24.0)
-DEFAULT_EXPOSURE = 0.0
+DEFAULT_EXPOSURE = -2.0                    # stops: a full Earth's brightest 0.5 % of pixels at about 1
 _BLOCK = struct.Struct("=16f")
 REPORT_BLOCK = bytes(_BLOCK.size)          # law.x = 0: the report's model (the 2016 presets)
 LUMINANCE = (0.2126, 0.7152, 0.0722)       # linear sRGB (ITU-R BT.709) to luminance, ~ V

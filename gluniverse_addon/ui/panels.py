@@ -65,6 +65,11 @@ class GLU_PT_lighting(_Panel, bpy.types.Panel):
     def draw(self, context):
         g = context.scene.gl_universe
         col = self.layout.column()
+        col.prop(g, "photometry", expand=True)
+        if g.photometry == "physical":
+            col.prop(g, "exposure")
+            col.prop(g, "auto_exposure")
+            col.label(text="Pixel = 2^EV \u00d7 I/F \u00d7 (1 AU / r)\u00b2", icon="INFO")
         col.prop(g, "shading_model", expand=True)
         col.prop(g, "global_ambient")
         col.prop(g, "light_ambient")
