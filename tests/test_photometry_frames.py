@@ -95,11 +95,11 @@ def test_exposure_scales_the_frame_linearly(gpu_ready):
     scene.gl_universe.show_atmosphere = False
     pf.place_camera(scene, "Mars", 20.0)
     base = pf.frame(scene)
-    scene.gl_universe.exposure = 1.0
+    scene.gl_universe.exposure += 1.0
     brighter = pf.frame(scene)
     assert base.max() > 0.01
     assert np.array_equal(brighter, 2.0 * base)
-    scene.gl_universe.exposure = 0.0
+    scene.gl_universe.exposure -= 1.0
     scene.gl_universe.auto_exposure = True
     metered = pf.frame(scene)
     ratio = metered.max() / base.max()
