@@ -10,34 +10,11 @@ from gluniverse_addon.core import bodies, photometry
 from support import magnitudes
 
 LAWS = {name: photometry.law(name) for name in magnitudes.RANGES_DEG}
-RADIUS_KM = {"Mercury": 2440.53, "Venus": 6051.8, "Earth": 6371.0, "Moon": 1737.4, "Mars": 3389.5, "Jupiter": 69911.0,
-             "Saturn": 58232.0, "Uranus": 25362.0, "Neptune": 24622.0}     # NSSDC volumetric mean radii
-
-
-def _model_magnitudes(name, alpha_deg):
-    """-2.5 log10 of the law's disc-integrated flux at 1 AU from the Sun and the observer (plus a constant:
-    the Sun's magnitude), from the reference's quadrature of the law with the core's coefficients, plus the
-    Earth's atmosphere shell (its measured disc-integrated I/F)."""
-    law = LAWS[name]
-    scale = law.surface_albedo / law.full_disc
-
-    def surface(mu0, mu, a):
-        return ref.reflectance(mu0, mu, a, scale=scale, L=law.lommel_seeliger, k=law.minnaert_k,
-                               coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg))
-    out = []
-    for a in np.radians(alpha_deg):
-        q = ref.disc_integral(lambda mu0, mu: surface(mu0, mu, a), a)
-        if law.atmosphere_disc:
-            q += np.interp(math.degrees(a), np.arange(0.0, 181.0, 10.0), law.atmosphere_disc)
-        out.append(-2.5 * math.log10(q * (RADIUS_KM[name] / photometry.AU_KM) ** 2))
-    return np.array(out)
-
-
 def _residuals():
     res = {}
     for name, (lo, hi) in magnitudes.RANGES_DEG.items():
         a = np.linspace(lo, hi, 60)
-        res[name] = (a, _model_magnitudes(name, a) - magnitudes.absolute(name, a)
+        res[name] = (a, magnitudes.model(name, a) - magnitudes.absolute(name, a)
                      - (magnitudes.h_magnitude(name) - magnitudes._H[name]))
     return res
 
@@ -63,8 +40,8 @@ def test_phase_fit_alone_follows_each_curve_within_0_02_mag_rms():
     """(Venus: 0.03.) The fitted f times the disk function's own phase integral against each reference curve's shape."""
     for name, (lo, hi) in magnitudes.RANGES_DEG.items():
         a = np.linspace(lo, hi, 60)
-        m = _model_magnitudes(name, a)
-        m0 = _model_magnitudes(name, [0.0])[0]
+        m = magnitudes.model(name, a)
+        m0 = magnitudes.model(name, [0.0])[0]
         shape = (m - m0) - magnitudes.phase_curve(name, a)
         assert np.sqrt(np.mean(shape ** 2)) <= (0.03 if name == "Venus" else 0.02), name
 

@@ -2,59 +2,20 @@
 with one exposure constant, the Moon against the Earth per pixel, the exposure in the frame, and the 2016
 presets' frames bit for bit as before the photometry."""
 import hashlib
-import math
 
 import numpy as np
 import pytest
 
-from gluniverse_addon.core import bodies
 from support import magnitudes
 from support import photometry_frames as pf
 
 pytestmark = pytest.mark.gpu
 PHASES_DEG = (2.0, 30.0, 60.0, 90.0, 120.0, 150.0)
-SPINS = 4          # frames a quarter turn of the body apart, averaged (the maps are not uniform in longitude)
-
-
-def _true_distance_km(scene, name):
-    """|body - Sun| in km from the scene's own geometry (not from the code under test's irradiance)."""
-    from gluniverse_addon.draw import frame_state
-    from gluniverse_addon.draw.matrices import ops as M
-    from gluniverse_addon.scene import body_objects
-    objs = body_objects(scene)
-    frame = scene.frame_current + scene.frame_subframe
-    w = frame_state.world_matrices(scene, scene.view_layers[0].depsgraph, objs, frame)
-    g = objs[name].gl_universe
-    return float(np.linalg.norm(np.subtract(M.point(w[name]), M.point(w["Sun"])))) * g.true_radii_km[0] / g.radii[0]
-
-
-def _flux(scene, name, alpha):
-    """Mean over SPINS frames of the flux magnitude at 1 AU (per unit of 2^EV / r^2)."""
-    period_days = 360.0 / abs(bodies.get(name).rotation.w_rate)
-    spins = 1 if name == "Moon" else SPINS          # the Moon shows the Earth one face
-    fluxes = []
-    for j in range(spins):
-        offset = j * period_days / SPINS / scene.gl_universe.days_per_frame
-        scene.frame_set(1 + int(offset), subframe=offset - int(offset))
-        d, fov = pf.place_camera(scene, name, alpha)
-        scale = 2.0 ** scene.gl_universe.exposure * (pf.AU_KM / _true_distance_km(scene, name)) ** 2
-        fluxes.append(10 ** (-0.4 * pf.flux_magnitude(pf.frame(scene), d, fov, scale)))
-    scene.frame_set(1)
-    return -2.5 * math.log10(np.mean(fluxes))
 
 
 @pytest.fixture(scope="module")
 def residuals(gpu_ready):
-    scene = pf.build()
-    scene.gl_universe.show_rings = False            # Saturn's globe alone (M&H eq. 11-12)
-    out = {}
-    for name, (lo, hi) in magnitudes.RANGES_DEG.items():
-        for a in PHASES_DEG:
-            a = max(a, lo)
-            if a <= hi:
-                out[(name, a)] = _flux(scene, name, a) - magnitudes.absolute(name, a) \
-                    - (magnitudes.h_magnitude(name) - magnitudes._H[name])
-    return out
+    return pf.residuals(pf.build(), PHASES_DEG)
 
 
 def test_disc_integrated_flux_follows_the_reference_curves(residuals):

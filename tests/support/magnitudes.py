@@ -7,7 +7,12 @@ p. 144): V = -12.73 + 0.026 |alpha| + 4e-9 alpha^4.  H is each formula's value a
 small-phase branch), so a curve starts at 0.  Saturn is its globe alone (M&H eqs. 11-12), Uranus
 at sub-latitude 0 and Neptune in 2024 (eq. 16's clipped -7.00).
 """
+import math
+
 import numpy as np
+
+from glsl_reference import photometry as ref
+from gluniverse_addon.core import photometry
 
 # The phase angles each reference covers, degrees, as fitted and tested here; Venus's reaches 179 deg, but past
 # 175 the lit crescent is under 0.07 % of the disc and the fitted polynomial cannot follow it; the Earth's
@@ -46,3 +51,26 @@ def h_magnitude(body):
     if body == "Moon":
         return -12.73 - 5.0 * np.log10(384_400.0 / 149_597_870.7)
     return _H[body]
+
+
+RADIUS_KM = {"Mercury": 2440.53, "Venus": 6051.8, "Earth": 6371.0, "Moon": 1737.4, "Mars": 3389.5, "Jupiter": 69911.0,
+             "Saturn": 58232.0, "Uranus": 25362.0, "Neptune": 24622.0}     # NSSDC volumetric mean radii
+
+
+def model(name, alpha_deg):
+    """-2.5 log10 of the law's disc-integrated flux at 1 AU from the Sun and the observer (plus a constant:
+    the Sun's magnitude), from the reference's quadrature of the law with the core's coefficients, plus the
+    Earth's atmosphere shell (its measured disc-integrated I/F)."""
+    law = photometry.law(name)
+    scale = law.surface_albedo / law.full_disc
+
+    def surface(mu0, mu, a):
+        return ref.reflectance(mu0, mu, a, scale=scale, L=law.lommel_seeliger, k=law.minnaert_k,
+                               coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg))
+    out = []
+    for a in np.radians(alpha_deg):
+        q = ref.disc_integral(lambda mu0, mu: surface(mu0, mu, a), a)
+        if law.atmosphere_disc:
+            q += np.interp(math.degrees(a), np.arange(0.0, 181.0, 10.0), law.atmosphere_disc)
+        out.append(-2.5 * math.log10(q * (RADIUS_KM[name] / photometry.AU_KM) ** 2))
+    return np.array(out)

@@ -6,6 +6,7 @@ import numpy as np
 AU_KM = 149_597_870.7
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])      # linear sRGB to luminance (ITU-R BT.709)
 FILL = 0.8                                          # of the frame's height the disc fills
+SPINS = 4          # frames a quarter turn of the body apart, averaged (the maps are not uniform in longitude)
 
 
 def build(textures=True):
@@ -68,3 +69,46 @@ def flux_magnitude(pixels, distance_km, fov, light_scale):
     step = 2.0 * math.tan(0.5 * fov) / h
     flux = float((pixels @ LUMINANCE).sum()) * step * step * (distance_km / AU_KM) ** 2 / light_scale
     return -2.5 * math.log10(flux)
+
+
+def true_distance_km(scene, name):
+    """|body - Sun| in km from the scene's own geometry (not from the code under test's irradiance)."""
+    from gluniverse_addon.draw import frame_state
+    from gluniverse_addon.draw.matrices import ops as M
+    from gluniverse_addon.scene import body_objects
+    objs = body_objects(scene)
+    frame = scene.frame_current + scene.frame_subframe
+    w = frame_state.world_matrices(scene, scene.view_layers[0].depsgraph, objs, frame)
+    g = objs[name].gl_universe
+    return float(np.linalg.norm(np.subtract(M.point(w[name]), M.point(w["Sun"])))) * g.true_radii_km[0] / g.radii[0]
+
+
+def flux(scene, name, alpha):
+    """Mean over SPINS frames of the flux magnitude at 1 AU (per unit of 2^EV / r^2)."""
+    from gluniverse_addon.core import bodies
+    period_days = 360.0 / abs(bodies.get(name).rotation.w_rate)
+    spins = 1 if name == "Moon" else SPINS          # the Moon shows the Earth one face
+    fluxes = []
+    for j in range(spins):
+        offset = j * period_days / SPINS / scene.gl_universe.days_per_frame
+        scene.frame_set(1 + int(offset), subframe=offset - int(offset))
+        d, fov = place_camera(scene, name, alpha)
+        scale = 2.0 ** scene.gl_universe.exposure * (AU_KM / true_distance_km(scene, name)) ** 2
+        fluxes.append(10 ** (-0.4 * flux_magnitude(frame(scene), d, fov, scale)))
+    scene.frame_set(1)
+    return -2.5 * math.log10(np.mean(fluxes))
+
+
+def residuals(scene, phases_deg):
+    """{(body, alpha): GL flux magnitude - reference V(1, 1, alpha)} over each reference's range (the rings off:
+    Saturn's globe alone, M&H eqs. 11-12)."""
+    from support import magnitudes
+    scene.gl_universe.show_rings = False
+    out = {}
+    for name, (lo, hi) in magnitudes.RANGES_DEG.items():
+        for a in phases_deg:
+            a = max(a, lo)
+            if a <= hi:
+                out[(name, a)] = flux(scene, name, a) - magnitudes.absolute(name, a) \
+                    - (magnitudes.h_magnitude(name) - magnitudes._H[name])
+    return out
