@@ -8,7 +8,9 @@ Radiance factor (I/F) of a surface element, without its map:
 
 L = 1 is Lommel-Seeliger, L = 0 and k = 1 Lambert, L = 0 Minnaert, 0 < L < 1 McEwen's lunar-Lambert.
 disc_integral() is the disc-integrated I/F of any such law over the lit, visible disc (the
-phase law's reference quadrature), in photometric latitude and longitude.
+phase law's reference quadrature), in photometric latitude and longitude.  glint() is the sea's
+specular I/F (Cox & Munk 1954's isotropic Gaussian slopes, Schlick's Fresnel of water), water() the
+Blue Marble colour test for open water.
 """
 from __future__ import annotations
 
@@ -57,3 +59,42 @@ def disc_integral(law, alpha, n=96):
     mu0 = np.cos(B) * np.cos(Lo - alpha)
     integrand = law(mu0, mu) * mu * np.cos(B)
     return float(wb @ integrand @ wl) / np.pi
+
+
+def water(rgb):
+    """1 where a linear map colour is open water (B > 2 R, B > 1.2 G, B < 0.5), else 0."""
+    c = np.asarray(rgb, dtype=np.float64)
+    r, g, b = c[..., 0], c[..., 1], c[..., 2]
+    return ((b > 2 * r) & (b > 1.2 * g) & (b < 0.5)).astype(np.float64)
+
+
+def smith_lambda(mu, slope_variance):
+    """Smith's Lambda for Beckmann slopes, exactly: (erf(a) - 1) / 2 + exp(-a^2) / (2 a sqrt(pi)),
+    a = 1 / (m tan(theta)), m^2 the mean square slope."""
+    from math import erf
+    mu = np.asarray(mu, dtype=np.float64)
+    t = np.sqrt(np.maximum(1.0 - mu * mu, 0.0)) / np.maximum(mu, 1e-300)
+    a = np.minimum(1.0 / np.maximum(np.sqrt(slope_variance) * t, 1e-300), 30.0)      # Lambda < 1e-390 beyond 30
+    erfa = np.vectorize(erf)(a)
+    return np.where(t > 0, (erfa - 1.0) / 2.0 + np.exp(-a * a) / (2.0 * a * np.sqrt(np.pi)), 0.0)
+
+
+def glint(N, L, V, slope_variance, shadowing=True):
+    """Sunglint I/F rho exp(-tan^2 b / s2) G / (4 s2 mu cos^4 b), b the tilt of the facet normal H = (L + V)/|L + V|
+    from N, rho = 0.02 + 0.98 (1 - L.H)^5, G = 1 / (1 + Lambda(N.L) + Lambda(N.V)) (1 without shadowing); 0 unless
+    N.L > 0, N.V > 0 and |L + V| > 0.  Unit vectors (n, 3)."""
+    N, L, V = (np.asarray(x, dtype=np.float64) for x in (N, L, V))
+    mu0 = np.sum(N * L, axis=-1)
+    mu = np.sum(N * V, axis=-1)
+    h = L + V
+    hn = np.linalg.norm(h, axis=-1)
+    ok = (mu0 > 0) & (mu > 0) & (hn * hn > 1e-12)
+    H = h / np.where(ok, hn, 1.0)[..., None]
+    cb = np.where(ok, np.sum(N * H, axis=-1), 1.0)
+    tan2 = np.maximum(1.0 - cb * cb, 0.0) / (cb * cb)
+    rho = 0.02 + 0.98 * (1.0 - np.clip(np.sum(L * H, axis=-1), 0.0, 1.0)) ** 5
+    value = rho * np.exp(-tan2 / slope_variance) / (4.0 * slope_variance * np.where(ok, mu, 1.0) * cb ** 4)
+    if shadowing:
+        value = value / (1.0 + smith_lambda(np.where(ok, mu0, 1.0), slope_variance)
+                         + smith_lambda(np.where(ok, mu, 1.0), slope_variance))
+    return np.where(ok, value, 0.0)

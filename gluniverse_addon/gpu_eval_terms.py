@@ -106,7 +106,8 @@ def reflectance(mu0, mu, alpha, block):
 
 
 def glint(N, L, V, block):
-    """(n,) I/F of the sea's glint (glu_glint) with the block's slope variance."""
+    """(n, 2): I/F of the sea's glint (glu_glint) with the block's slope variance, and glu_water(N) (N read
+    as a map colour)."""
     N = _rows("N", N)
     n = N.shape[0]
-    return _evaluate("glint", [N, _rows("L", L, n), _rows("V", V, n)], block)[:, 0]
+    return _evaluate("glint", [N, _rows("L", L, n), _rows("V", V, n)], block)[:, :2]

@@ -4,11 +4,12 @@ The law is glsl_reference.photometry's: I/F = A f(alpha) D(mu0, mu).  Its disc i
 A f(alpha) J(alpha), so f = Phi_ref(alpha) J(0) / J(alpha) with Phi_ref the reference's phase curve
 (Mallama & Hilton 2018 through Skyfield's magnitudelib, Allen 1973 for the Moon); -2.5 log10 f is
 fitted by least squares with a polynomial sum_{i=1..8} c_i x^i, x = alpha / pi (f(0) = 1), over the
-reference's range.  Where an atmosphere shell adds its own light (the Earth) the surface gets what the
-shell leaves: p_s f J / J(0) = p Phi_ref - a(alpha), p_s = p - a(0), with a the shell's disc-integrated
-I/F measured from GL frames (--measure-atmosphere: the Earth alone at 0, 10, .. 180 deg, with the shell and
-without).  Run: .venv/bin/python scripts/fit_photometry.py [--measure-atmosphere] [--write]  (--write puts
-atmosphere_disc, alpha_max_deg and phase_mag into gluniverse_addon/core/bodies.toml).
+reference's range.  Where an atmosphere shell and the sea's glint add their own light (the Earth) the
+diffuse surface gets what they leave: p_s f J / J(0) = p Phi_ref - a(alpha), p_s = p - a(0), with a their
+disc-integrated I/F measured from GL frames (--measure-added: the Earth alone at 0, 10, .. 180 deg, four
+spins averaged, with the shell and the glint and without).  Run: .venv/bin/python
+scripts/fit_photometry.py [--measure-added] [--write]  (--write puts added_disc, alpha_max_deg and
+phase_mag into gluniverse_addon/core/bodies.toml).
 """
 import re
 import sys
@@ -26,20 +27,28 @@ from support import magnitudes  # noqa: E402
 DEGREE = photometry.PHASE_TERMS
 
 
-def measure_atmosphere(body="Earth"):
-    """The shell's disc-integrated I/F (relative to the disc's area) at 0, 10, .. 180 deg, from GL frames."""
+def measure_added(body="Earth"):
+    """The disc-integrated I/F (relative to the disc's area) the shell and the glint add at 0, 10, .. 180 deg,
+    from GL frames."""
+    import dataclasses
+
     from support import photometry_frames as pf
     scene = pf.build()
-    scene.gl_universe.show_rings = False
+    law = photometry.law(body)
+    radius = photometry.bodies.get(body).radius_equatorial_km / photometry.AU_KM
+    plain = dataclasses.replace(law, glint=0.0)
+    original = photometry.law
     out = []
-    for a in range(0, 181, 10):
-        d, fov = pf.place_camera(scene, body, min(max(a, 0.5), 179.5))
-        sums = []
-        for on in (True, False):
-            scene.gl_universe.show_atmosphere = on
-            sums.append(float((pf.frame(scene) @ pf.LUMINANCE).sum()))
-        step = 2.0 * np.tan(0.5 * fov) / scene.render.resolution_y
-        out.append(max(0.0, (sums[0] - sums[1]) * step * step / (np.pi * np.sin(0.5 * fov * pf.FILL) ** 2)))
+    try:
+        for a in range(0, 181, 10):
+            fluxes = []
+            for on in (True, False):
+                scene.gl_universe.show_atmosphere = on
+                photometry.law = original if on else (lambda name: plain if name == body else original(name))
+                fluxes.append(10 ** (-0.4 * pf.flux(scene, body, min(max(a, 0.5), 179.5))))
+            out.append(max(0.0, (fluxes[0] - fluxes[1]) / (np.pi * radius * radius)))
+    finally:
+        photometry.law = original
     return out
 
 
@@ -49,7 +58,7 @@ def fit(body, atmosphere=None):
     a = np.linspace(lo, hi, 400)
     disk = lambda mu0, mu: ref.disk(mu0, mu, law.lommel_seeliger, law.minnaert_k)  # noqa: E731
     j = np.array([ref.disc_integral(disk, np.radians(x)) for x in a])
-    table = atmosphere if atmosphere is not None else law.atmosphere_disc
+    table = atmosphere if atmosphere is not None else law.added_disc
     shell = np.interp(a, np.arange(0.0, 181.0, 10.0), table) if table else np.zeros_like(a)
     surface = law.geometric_albedo * 10 ** (-0.4 * magnitudes.phase_curve(body, a)) - shell
     p_s = law.geometric_albedo - (table[0] if table else 0.0)
@@ -68,12 +77,12 @@ def main():
     toml = Path(photometry.bodies.DATA_FILE)
     text = toml.read_text()
     shells = {}
-    if "--measure-atmosphere" in sys.argv:
-        shells["Earth"] = measure_atmosphere()
-        line = "atmosphere_disc = [" + ", ".join(f"{v:.5f}" for v in shells["Earth"]) + "]\n"
-        print(f"# Earth's shell\n{line}", end="")
-        text = re.sub(r"(\[Earth\.photometry\]\n(?:(?!atmosphere_disc|alpha_max_deg)[^\n]*\n)*)"
-                      r"(atmosphere_disc = [^\n]*\n)?", lambda m: m.group(1) + line, text, count=1)
+    if "--measure-added" in sys.argv:
+        shells["Earth"] = measure_added()
+        line = "added_disc = [" + ", ".join(f"{v:.5f}" for v in shells["Earth"]) + "]\n"
+        print(f"# Earth's shell and glint\n{line}", end="")
+        text = re.sub(r"(\[Earth\.photometry\]\n(?:(?!added_disc|alpha_max_deg)[^\n]*\n)*)"
+                      r"(added_disc = [^\n]*\n)?", lambda m: m.group(1) + line, text, count=1)
     for body in magnitudes.RANGES_DEG:
         c, rms, worst = fit(body, shells.get(body))
         lines = (f"alpha_max_deg = {magnitudes.RANGES_DEG[body][1]}\n"

@@ -95,3 +95,32 @@ def test_presets_choose_their_photometry_and_exposure_is_clamped():
     g.exposure = 100.0
     assert g.exposure == photometry.EXPOSURE_RANGE[1]
     assert build_scene("heliocentric", textures=False).gl_universe.photometry == "report"
+
+
+def test_glint_only_on_water(gpu_ready, monkeypatch):
+    """The Earth 6 radii away at 10 and 40 deg of phase with the sea's glint and without: the glint adds light
+    (at its peak more than half the dark sea's median: measured 0.76 of it at 10 deg, 0.9 % of the frame's
+    brightest, the polar ice; its weight is the clear-sky fraction 0.33), never takes any, and where it adds more than a tenth of its peak the pixel's colour is the sea's (the water test on the
+    colour ratios of the frame without glint, 98 %; the rest are coast pixels blending both)."""
+    import dataclasses
+
+    from gluniverse_addon.core import photometry
+    scene = pf.build()
+    scene.gl_universe.show_atmosphere = False
+    earth = photometry.law("Earth")
+    for alpha in (10.0, 40.0):
+        pf.place_camera(scene, "Earth", alpha, size=192, distance_radii=6)
+        with_glint = pf.frame(scene, 192)
+        with monkeypatch.context() as m:
+            m.setattr(photometry, "law", lambda name, _law=photometry.law: dataclasses.replace(earth, glint=0.0)
+                      if name == "Earth" else _law(name))
+            without = pf.frame(scene, 192)
+        added = (with_glint - without) @ pf.LUMINANCE
+        lum = without @ pf.LUMINANCE
+        water = (without[..., 2] > 2 * without[..., 0]) & (without[..., 2] > 1.2 * without[..., 1]) & (lum > 0)
+        assert added.min() >= -1e-6 and added.max() > 0.5 * np.median(lum[water])
+        spot = added > 0.1 * added.max()
+        r, g, b = without[spot, 0], without[spot, 1], without[spot, 2]
+        sea = (b > 2 * r) & (b > 1.2 * g)
+        print(alpha, spot.sum(), sea.mean())
+        assert sea.mean() >= 0.98

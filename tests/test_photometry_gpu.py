@@ -55,3 +55,47 @@ def test_reflectance_matches_the_reference(gpu_ready, body):
     # phase 180 deg is held at alpha_max: the same value as there
     assert g[-1] == pytest.approx(float(ref.reflectance(1.0, 1.0, amax, scale=scale, L=law.lommel_seeliger,
                                                         k=law.minnaert_k, coefficients=c, alpha_max=amax)), rel=1e-3)
+
+
+def test_glint_and_water_match_the_reference(gpu_ready):
+    """glu_glint and glu_water against glsl_reference.photometry: random unit N, L, V (and the hard cases: the
+    specular point, L = -V, grazing N.L and N.V, the unlit side), |gpu - ref| <= 1e-7 + 64 eps (1 + tan^2 / s2)
+    ref + 0.0065 ref_without_G (the exponent's argument carries the cosine's float32 error; Walter's rational
+    Lambda is within 0.0031 of Smith's exact one in G = 1 / (1 + Lambda + Lambda), twice); water exactly
+    (colours off its thresholds by more than 1e-6 relative)."""
+    from gluniverse_addon import gpu_eval_terms
+    law = photometry.law("Earth")
+    s2 = float(np.float32(law.slope_variance))
+    rng = np.random.default_rng(5)
+
+    def unit(n):
+        v = rng.normal(size=(n, 3))
+        return v / np.linalg.norm(v, axis=1, keepdims=True)
+    n = 30_000
+    N, L = unit(n), unit(n)
+    V = N + 0.3 * unit(n)                   # eyes near the normals, so the lobe is sampled
+    V /= np.linalg.norm(V, axis=1, keepdims=True)
+    z = np.array([0.0, 0.0, 1.0])
+    hard_N = np.array([z, z, z, z, z])
+    hard_L = np.array([z, [0.0, 0.6, -0.8], [0.0, 1.0, -1e-7], [0.0, 0.6, 0.8], [0.0, -0.6, 0.8]])
+    hard_V = np.array([z, [0.0, -0.6, 0.8], [0.0, -0.6, 0.8], [0.0, -0.6, -0.8], [0.0, 0.6, 0.8]])
+    N = np.concatenate([N, hard_N]).astype(np.float32).astype(np.float64)
+    L = np.concatenate([L, hard_L]).astype(np.float32).astype(np.float64)
+    V = np.concatenate([V, hard_V]).astype(np.float32).astype(np.float64)
+    out = gpu_eval_terms.glint(N, L, V, photometry.pack(law, 1.0, 1.0))
+    r = ref.glint(N, L, V, s2)
+    h = L + V
+    cb = np.sum(N * h, axis=1) / np.maximum(np.linalg.norm(h, axis=1), 1e-30)
+    tan2 = np.maximum(1 - cb * cb, 0) / np.maximum(cb * cb, 1e-30)
+    tol = 1e-7 + 64 * EPS * (1 + tan2 / s2) * r + 0.0065 * ref.glint(N, L, V, s2, shadowing=False)
+    ratio = np.max(np.abs(out[:, 0] - r) / tol)
+    print(f"glint: worst error / tolerance {ratio:.3f}, peak {r.max():.3f}")
+    assert ratio <= 1.0
+    assert out[-5, 0] == pytest.approx(0.02 / (4 * s2), rel=1e-5)      # the specular point, normal incidence: G = 1
+    assert np.all(out[-4:-1, 0] == 0.0)                                # unlit, eye below the horizon
+    colours = rng.uniform(0, 0.6, size=(n, 3))
+    w = ref.water(colours)
+    b, rr, g = colours[:, 2], colours[:, 0], colours[:, 1]
+    clear = (np.abs(b - 2 * rr) > 1e-6 * b) & (np.abs(b - 1.2 * g) > 1e-6 * b) & (np.abs(b - 0.5) > 1e-6)
+    got = gpu_eval_terms.glint(colours, L[:n], V[:n], photometry.pack(law, 1.0, 1.0))[:, 1]
+    assert np.array_equal(got[clear], w[clear]) and 0.05 < w.mean() < 0.95

@@ -8,7 +8,7 @@ luminance of 1, times
 (L = 1: Lommel-Seeliger; L = 0, k = 1: Lambert; L = 0: Minnaert; between: McEwen's lunar-Lambert),
 f(alpha) = 10^(-0.4 sum_i c_i x^i), x = min(alpha, alpha_max) / pi, and A = p / J(0): p the measured
 geometric albedo, J(0) the disc integral of D at zero phase, so the disc at zero phase has the
-measured brightness (the Earth: p less its atmosphere shell's share).  A pixel is 2^exposure * (I/F) * (1 AU / r)^2: irradiance from the true
+measured brightness (the Earth: p less what its atmosphere shell and sea glint add).  A pixel is 2^exposure * (I/F) * (1 AU / r)^2: irradiance from the true
 heliocentric distance r in every display scale.  docs/lighting.md gives the sources.
 """
 from __future__ import annotations
@@ -43,12 +43,13 @@ class Law:
     near_side: bool               # the map is normalised over the hemisphere facing the parent (Moon)
     glint: float                  # weight of the sea's specular term (Earth), 0: none
     wind_m_s: float               # Cox & Munk's wind speed for the sea's slopes
-    atmosphere_disc: tuple = ()   # the atmosphere shell's disc-integrated I/F at 0, 10, .. deg (Earth)
+    added_disc: tuple = ()        # disc-integrated I/F the atmosphere shell and the glint add, 0, 10, .. 180 deg
 
     @property
     def surface_albedo(self):
-        """The geometric albedo the surface carries: p less the atmosphere shell's share at zero phase."""
-        return self.geometric_albedo - (self.atmosphere_disc[0] if self.atmosphere_disc else 0.0)
+        """The geometric albedo the diffuse surface carries: p less what the shell and the glint add at zero
+        phase."""
+        return self.geometric_albedo - (self.added_disc[0] if self.added_disc else 0.0)
 
     @property
     def full_disc(self):
@@ -97,18 +98,18 @@ def parse(body, raw):
                alpha_max_deg=_number(body, "alpha_max_deg", raw, 0.0, 180.0),
                near_side=bool(raw.get("near_side", False)), glint=_number(body, "glint", raw, 0.0, 10.0, 0.0),
                wind_m_s=_number(body, "wind_m_s", raw, 0.0, 30.0, 0.0),
-               atmosphere_disc=_atmosphere(body, raw))
+               added_disc=_atmosphere(body, raw))
 
 
 def _atmosphere(body, raw):
-    table = raw.get("atmosphere_disc", [])
+    table = raw.get("added_disc", [])
     if not isinstance(table, list) or len(table) not in (0, 19):
-        raise bodies.BodyDataError(f"{body}.photometry.atmosphere_disc: expected 19 numbers (0 to 180 deg), "
+        raise bodies.BodyDataError(f"{body}.photometry.added_disc: expected 19 numbers (0 to 180 deg), "
                                    f"got {table!r}")
-    values = tuple(_number(body, f"atmosphere_disc[{i}]", {f"atmosphere_disc[{i}]": v}, 0.0, 1.0)
+    values = tuple(_number(body, f"added_disc[{i}]", {f"added_disc[{i}]": v}, 0.0, 1.0)
                    for i, v in enumerate(table))
     if values and values[0] >= _number(body, "geometric_albedo", raw, 1e-3, 2.0):
-        raise bodies.BodyDataError(f"{body}.photometry.atmosphere_disc[0]: must be below the geometric albedo")
+        raise bodies.BodyDataError(f"{body}.photometry.added_disc[0]: must be below the geometric albedo")
     return values
 
 
@@ -176,7 +177,7 @@ def map_mean(rgb, body_law):
 
 def albedo_scale(body_law, mean_luminance):
     """A / (map mean): the factor of the map's linear colour, so the disc at zero phase averages p (the
-    surface's share of it where an atmosphere shell adds the rest)."""
+    surface's share of it where an atmosphere shell and the glint add the rest)."""
     if not (math.isfinite(mean_luminance) and mean_luminance > 0.0):
         raise ValueError(f"mean_luminance: must be > 0, got {mean_luminance!r}")
     return body_law.surface_albedo / (body_law.full_disc * mean_luminance)

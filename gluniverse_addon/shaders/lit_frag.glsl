@@ -1,6 +1,6 @@
 /* Textured bodies lit by the report's model, or (photometry.law.x = 1, the solar_system preset) by the
- * body's physical law: exposure * (1 AU / r)^2 * (T * I/F + the sea's glint); view space, so the eye is the
- * origin.
+ * body's physical law: exposure * (1 AU / r)^2 * (T * I/F + the sea's glint, on water only); view space, so
+ * the eye is the origin.
  * Shadows (docs/lighting.md "Eclipses", docs/phenomena.md): the visible part of the Sun's disc at the
  * fragment's true position and the light the rings let through scale the light's colour, i.e. the
  * diffuse and specular terms (the physical law: all of it). */
@@ -22,7 +22,9 @@ void main()
     float mu = max(dot(N, V), 1e-3);
     float alpha = atan(length(cross(L, V)), dot(L, V));
     float r = glu_reflectance(dot(N, L), mu, alpha, photometry);
-    c = lgt.color.rgb * photometry.extra.y * T * r;
+    float glint = (photometry.extra.z > 0.0) ? photometry.extra.z * glu_water(T) * glu_glint(N, L, V, photometry.extra.w)
+                                             : 0.0;
+    c = lgt.color.rgb * photometry.extra.y * (T * r + glint);
   }
   else {
     c = glu_shade(v_position, v_normal, T, vec3(0.0), lgt, material);

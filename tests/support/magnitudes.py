@@ -16,9 +16,9 @@ from gluniverse_addon.core import photometry
 
 # The phase angles each reference covers, degrees, as fitted and tested here; Venus's reaches 179 deg, but past
 # 175 the lit crescent is under 0.07 % of the disc and the fitted polynomial cannot follow it; the Earth's
-# atmosphere shell alone outshines its curve beyond about 157 deg (its forward scattering), so the Earth
-# stops at 150.
-RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 175.0), "Earth": (0.0, 150.0), "Moon": (0.0, 150.0),
+# atmosphere shell and sea glint alone outshine its curve beyond about 135 deg (forward scattering, and the
+# glint's Fresnel rise toward grazing incidence on a map without clouds), so the Earth stops at 130.
+RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 175.0), "Earth": (0.0, 130.0), "Moon": (0.0, 150.0),
               "Mars": (0.0, 120.0), "Jupiter": (0.0, 130.0), "Saturn": (0.0, 150.0), "Uranus": (0.0, 154.0),
               "Neptune": (0.0, 133.0)}
 _H = {"Mercury": -0.613, "Venus": -4.384, "Earth": -3.99, "Mars": -1.601, "Jupiter": -9.395, "Saturn": -8.95,
@@ -70,7 +70,7 @@ def model(name, alpha_deg):
     out = []
     for a in np.radians(alpha_deg):
         q = ref.disc_integral(lambda mu0, mu: surface(mu0, mu, a), a)
-        if law.atmosphere_disc:
-            q += np.interp(math.degrees(a), np.arange(0.0, 181.0, 10.0), law.atmosphere_disc)
+        if law.added_disc:
+            q += np.interp(math.degrees(a), np.arange(0.0, 181.0, 10.0), law.added_disc)
         out.append(-2.5 * math.log10(q * (RADIUS_KM[name] / photometry.AU_KM) ** 2))
     return np.array(out)
