@@ -93,6 +93,7 @@ def test_true_scale_far_from_origin_does_not_jitter(gpu_ready):
     images = []
     for focus in ("Sun", "Neptune"):
         scene = build_scene("solar_system", scale="true", focus=focus, textures=False, frame_end=10)
+        scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
         cam = scene.camera
         cam.parent = bpy.data.objects["Neptune System"]
         cam.matrix_parent_inverse.identity()
@@ -163,6 +164,7 @@ def test_gl_frames_carry_the_overlays_and_the_catalogue_sky(gpu_ready):
     from gluniverse_addon.draw import engine
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", textures=True, frame_end=5)
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     dg = scene.view_layers[0].depsgraph
     g = scene.gl_universe
     g.show_orbits = g.show_labels = False

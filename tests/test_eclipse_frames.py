@@ -51,6 +51,7 @@ def frames(scene, body, aim_km, distance_radii):
 def test_the_umbra_falls_on_nasas_point_of_greatest_eclipse(gpu_ready, options):
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", date=GREATEST_2024_UTC, textures=False, frame_end=3, **options)
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     lit, bare, (r, c) = frames(scene, "Earth", surface(*POINT_2024), 1.0)
     lum = lit @ [0.2126, 0.7152, 0.0722]
     bare_lum = bare @ [0.2126, 0.7152, 0.0722]
@@ -67,6 +68,7 @@ def test_the_earths_shadow_darkens_the_moon_in_a_lunar_eclipse(gpu_ready):
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", date="2025-03-14T06:58:43Z", textures=False, frame_end=3,
                         scale="true", focus="Moon")
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     # Aim at the Moon's point facing the Earth (its body-frame +x points roughly at the Earth).
     lit, bare, (r, c) = frames(scene, "Moon", np.array([1737.4, 0.0, 0.0]), 3.0)
     lum, bare_lum = lit @ [0.2126, 0.7152, 0.0722], bare @ [0.2126, 0.7152, 0.0722]
@@ -91,6 +93,7 @@ def test_eclipse_frame_matches_the_ray_traced_reference(gpu_ready, monkeypatch):
                                                                     light_time=False))
     scene = build_scene("solar_system", date=GREATEST_2024_UTC, textures=False, frame_end=3, scale="true",
                         focus="Earth", segments=256, rings=128)
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     scene.gl_universe.show_atmosphere = False               # the 2016 model and the shadow only
     _, _, _ = frames(scene, "Earth", surface(*POINT_2024), 0.6)
     dg = scene.view_layers[0].depsgraph

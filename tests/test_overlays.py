@@ -177,6 +177,7 @@ def near_mask(points, w, h, radius):
 def system(gpu_ready):
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", textures=False)
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     return scene
 
 

@@ -95,6 +95,7 @@ def test_map_mean_weights_and_errors():
     half = grey.copy()
     half[:, 16:48] = 0.0
     assert photometry.map_mean(half, moon) == pytest.approx(0.25, rel=1e-12)
+    assert photometry.map_mean(np.full((1, 1, 3), 0.5), moon) == pytest.approx(0.5)       # a flat colour
     with pytest.raises(ValueError, match="map"):
         photometry.map_mean(np.zeros((4, 8, 3)), law)
     with pytest.raises(ValueError, match="map"):

@@ -63,6 +63,7 @@ def _case(name):
     else:
         scale = "true" if "true" in name else "compressed"
         scene = build_scene("solar_system", textures=False, scale=scale, date="2017-10-01")
+        scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
         g = scene.gl_universe
         g.show_orbits = g.show_labels = g.show_markers = False
         if "Saturn" in name:

@@ -98,6 +98,7 @@ def test_rings_and_their_shadow_on_saturn(gpu_ready, date, shadowed):
     equinox the Sun is in the ring plane and there is none (docs/phenomena.md)."""
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", date=date, textures=False, frame_end=3)
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     dg = aim_saturn(scene, 6.0, elevation_deg=12.0)
     on = frame(scene, dg)
     scene.gl_universe.show_rings = False
@@ -121,6 +122,7 @@ def test_the_sun_is_darker_at_its_limb_as_published(gpu_ready):
     from gluniverse_addon.core import limb
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", textures=False, frame_end=3, scale="true", focus="Earth")
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     dg = aim(scene, "Sun", 6.0, towards_sun=0.5)
     on = frame(scene, dg)
     from support.frames import camera
@@ -146,6 +148,7 @@ def test_the_sun_is_darker_at_its_limb_as_published(gpu_ready):
 def test_the_earth_has_a_blue_day_limb_and_no_night_glow(gpu_ready):
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", textures=False, frame_end=3, scale="true", focus="Earth")
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     dg = aim(scene, "Earth", 4.0, towards_sun=0.0)
     on = frame(scene, dg)
     scene.gl_universe.show_atmosphere = False
@@ -161,6 +164,7 @@ def test_the_earth_has_a_blue_day_limb_and_no_night_glow(gpu_ready):
 def test_sun_glare_is_outside_the_disc_and_fades(gpu_ready):
     from gluniverse_addon.scene import build_scene
     scene = build_scene("solar_system", textures=False, frame_end=3, scale="true", focus="Earth")
+    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
     dg = aim(scene, "Sun", 8.0, towards_sun=0.5)
     scene.gl_universe.sun_glare = 0.2
     on = frame(scene, dg) @ LUM
