@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from gluniverse_addon.core import ephemeris, orbits, scale
+from support.scenes import shared_scene
 
 JD = 2460409.5          # 2024-04-08
 
@@ -175,10 +176,8 @@ def near_mask(points, w, h, radius):
 
 @pytest.fixture()
 def system(gpu_ready):
-    from gluniverse_addon.scene import build_scene
-    scene = build_scene("solar_system", textures=False)
-    scene.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md "Photometry")
-    return scene
+    """The default solar_system build, shared by its readers (each sets the overlay switches it draws with)."""
+    return shared_scene("solar_system", textures=False)
 
 
 def _set(scene, **values):
@@ -187,6 +186,7 @@ def _set(scene, **values):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 def test_orbit_line_pixels_follow_the_projected_core_positions(system):
     from gluniverse_addon.draw import overlays
     from gluniverse_addon.scene import frame_to_jd
@@ -220,6 +220,7 @@ def test_orbit_line_pixels_follow_the_projected_core_positions(system):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 def test_every_planet_shows_as_a_marker_in_the_default_view(system):
     from gluniverse_addon.draw import overlays
     from gluniverse_addon.draw.scene_draw import draw_scene
@@ -230,6 +231,7 @@ def test_every_planet_shows_as_a_marker_in_the_default_view(system):
     pos = world_positions(system)
     stars = body_objects(system)["Stars"]
     stars.hide_render = True
+    system.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md)
     try:
         def frame(markers):
             _set(system, show_orbits=False, show_labels=False, show_markers=markers)
@@ -241,6 +243,7 @@ def test_every_planet_shows_as_a_marker_in_the_default_view(system):
         on, off = frame(True), frame(False)
     finally:
         stars.hide_render = False
+        system.gl_universe.photometry = "physical"
     radii = overlays.body_radii(system)
     projected = overlays.project_bodies(pos, radii, view, proj, (w, h))
     small = [n for n, (_, _, r, _, _) in projected.items() if r < overlays.MARKER_RADIUS_PX]
@@ -292,6 +295,7 @@ def expected_markers(positions, radii, view, proj, w, h):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 @pytest.mark.parametrize("projection", ["perspective", "orthographic"])
 def test_marker_discs_match_their_float64_construction(system, projection):
     """Twenty dots on a grid (more than one marker block holds), bodies whose discs are just under and just
@@ -333,6 +337,7 @@ def test_marker_discs_match_their_float64_construction(system, projection):
 
 
 @pytest.mark.gpu
+@pytest.mark.shared_scene
 def test_labels_are_drawn_next_to_their_bodies(system):
     from gluniverse_addon.draw import overlays
     w, h = 1280, 720
@@ -441,7 +446,7 @@ def test_supersampled_frame_matches_the_ray_traced_reference_at_the_same_offsets
 def test_orbit_curves_pass_through_the_bodies(scale_mode, focus):
     from gluniverse_addon.scene import body_objects, build_scene
     from gluniverse_addon.scene.builder import Builder
-    from gluniverse_addon.scene.options import validate
+    from gluniverse_addon.core.options import validate
     from gluniverse_addon.scene.orbit_curves import add_orbit_curves
     from gluniverse_addon.scene.ownership import owned_objects
     opts = {"scale": scale_mode, "focus": focus, "textures": False, "frame_end": 10}

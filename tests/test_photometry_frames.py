@@ -68,10 +68,12 @@ def test_exposure_scales_the_frame_linearly(gpu_ready):
     assert np.allclose(metered[base > 0.01] / base[base > 0.01], ratio, rtol=1e-5)
 
 
-# sha256 (first 16 hex digits) of render_pixels' float32 RGBA bytes, 320 x 180, before the photometry
-# (commit b8a1f9d): the 2016 presets keep the report's model bit for bit.
-CLASSIC = {("heliocentric", True, 1): "b704470380b58f4a", ("heliocentric", False, 40): "d8bcfae755d36fab",
-           ("geocentric", True, 40): "db8ac5fbb43c0ae2", ("geocentric", False, 1): "d7b2c761e154221e"}
+# sha256 (first 16 hex digits) of render_pixels' float32 RGBA bytes, 320 x 180, drawn by the code without the
+# photometry (main at 9f66d97; the flat ones also at b8a1f9d, before the new Sun): the 2016 presets keep the
+# report's model bit for bit.  A change to the Sun or the maps changes the textured ones: take them again from
+# the code before the photometry's next change, never from the code under test.
+CLASSIC = {("heliocentric", True, 1): "05f744295cdbbc9a", ("heliocentric", False, 40): "d8bcfae755d36fab",
+           ("geocentric", True, 40): "8377da9a14695f14", ("geocentric", False, 1): "d7b2c761e154221e"}
 
 
 @pytest.mark.parametrize("preset,textures,frame", list(CLASSIC))
@@ -124,3 +126,15 @@ def test_glint_only_on_water(gpu_ready, monkeypatch):
         sea = (b > 2 * r) & (b > 1.2 * g)
         print(alpha, spot.sum(), sea.mean())
         assert sea.mean() >= 0.98
+
+
+def test_a_2016_scene_set_to_physical_keeps_the_report_model(gpu_ready):
+    """The 2016 presets have no true distances: photometry = 'physical' there draws the report's frame."""
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene.build import build_scene
+    scene = build_scene("heliocentric", textures=False)
+    scene.frame_set(1)
+    dg = scene.view_layers[0].depsgraph
+    report = engine.render_pixels(scene, dg, 96, 54)
+    scene.gl_universe.photometry = "physical"
+    assert np.array_equal(engine.render_pixels(scene, dg, 96, 54), report)

@@ -32,7 +32,7 @@ def _samples(n):
 
 @pytest.mark.parametrize("body", list(magnitudes.RANGES_DEG) + ["Pluto"])
 def test_reflectance_matches_the_reference(gpu_ready, body):
-    from gluniverse_addon import gpu_eval_terms
+    from glsl_reference.gpu import terms as gpu_eval_terms
     law = photometry.law(body)
     scale = float(np.float32(law.geometric_albedo / law.full_disc))
     mu0, mu, alpha = _samples(40_000)
@@ -63,7 +63,7 @@ def test_glint_and_water_match_the_reference(gpu_ready):
     ref + 0.0065 ref_without_G (the exponent's argument carries the cosine's float32 error; Walter's rational
     Lambda is within 0.0031 of Smith's exact one in G = 1 / (1 + Lambda + Lambda), twice); water exactly
     (colours off its thresholds by more than 1e-6 relative)."""
-    from gluniverse_addon import gpu_eval_terms
+    from glsl_reference.gpu import terms as gpu_eval_terms
     law = photometry.law("Earth")
     s2 = float(np.float32(law.slope_variance))
     rng = np.random.default_rng(5)

@@ -149,12 +149,14 @@ def map_mean(rgb, body_law):
     """Mean linear luminance of an equirectangular map (rows: latitude, columns: longitude, u = 0 at
     longitude 0, eastward) as the disc at zero phase shows it: each point weighted by its projected area
     times D(mu, mu), seen from the equatorial plane, averaged over the sub-observer longitude (near_side:
-    seen from longitude 0 alone, the hemisphere facing the Earth)."""
+    seen from longitude 0 alone, the hemisphere facing the Earth).  A 1 x 1 map is a flat colour."""
     a = np.asarray(rgb, dtype=np.float64)
     if a.ndim != 3 or a.shape[2] < 3 or a.shape[0] < 1 or a.shape[1] < 1:
         raise ValueError(f"map: expected an (h, w, 3 or 4) image, got shape {a.shape}")
     h, w = a.shape[:2]
     lum = a[..., :3] @ np.asarray(LUMINANCE)
+    if h * w == 1:
+        lum, h, w = np.full((2, 4), lum[0, 0]), 2, 4
     lat = (np.arange(h) + 0.5) / h * np.pi - np.pi / 2
     lon = (np.arange(w) + 0.5) / w * 2.0 * np.pi
     L, k = body_law.lommel_seeliger, body_law.minnaert_k

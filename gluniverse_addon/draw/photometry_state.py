@@ -16,7 +16,9 @@ _means = {}
 
 
 def physical(scene):
-    return scene.gl_universe.photometry == "physical"
+    """The physical photometry draws the solar_system preset (the 2016 scenes have no true distances)."""
+    g = scene.gl_universe
+    return g.photometry == "physical" and g.preset == "solar_system"
 
 
 def map_mean(ob):

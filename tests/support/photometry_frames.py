@@ -19,9 +19,10 @@ def build(textures=True):
 
 
 
-def place_camera(scene, body, alpha_deg, *, distance_radii=400.0, fill=FILL, size=128):
-    """Show `body` alone (the Sun kept as the light) from `distance_radii` of its radii at phase angle alpha,
-    filling `fill` of the frame's height; returns (distance in km, vertical field of view in radians)."""
+def place_camera(scene, body, alpha_deg, *, distance_radii=400.0, fill=FILL, size=128, toward=None):
+    """Show `body` alone (the Sun kept as the light) from `distance_radii` of its radii at phase angle alpha
+    (or from the direction of the body `toward`, at the phase angle the date gives), filling `fill` of the
+    frame's height; returns (distance in km, vertical field of view in radians)."""
     import mathutils
     from gluniverse_addon.draw import frame_state
     from gluniverse_addon.draw.matrices import ops as M
@@ -39,6 +40,9 @@ def place_camera(scene, body, alpha_deg, *, distance_radii=400.0, fill=FILL, siz
     axis /= np.linalg.norm(axis)
     a = math.radians(alpha_deg)
     e = s * math.cos(a) + np.cross(axis, s) * math.sin(a)          # s turned by alpha about axis
+    if toward is not None:
+        e = np.array(M.point(worlds[toward]), dtype=np.float64) - p
+        e /= np.linalg.norm(e)
     g = objs[body].gl_universe
     radius = float(g.radii[0])
     dist = distance_radii * radius
@@ -83,11 +87,43 @@ def true_distance_km(scene, name):
     return float(np.linalg.norm(np.subtract(M.point(w[name]), M.point(w["Sun"])))) * g.true_radii_km[0] / g.radii[0]
 
 
+def phase_from(scene, body, toward):
+    """The phase angle (deg) of `body` seen from the direction of `toward` at the scene's frame."""
+    from gluniverse_addon.draw import frame_state
+    from gluniverse_addon.draw.matrices import ops as M
+    from gluniverse_addon.scene import body_objects
+    objs = body_objects(scene)
+    w = frame_state.world_matrices(scene, scene.view_layers[0].depsgraph, objs,
+                                   scene.frame_current + scene.frame_subframe)
+    p = np.array(M.point(w[body]))
+    s, e = np.array(M.point(w["Sun"])) - p, np.array(M.point(w[toward])) - p
+    return math.degrees(math.atan2(np.linalg.norm(np.cross(s, e)), s @ e))
+
+
+def moon_flux(scene, alpha):
+    """(flux magnitude, phase angle) of the Moon seen from the Earth's direction on the day of the lunation
+    (quarter-day steps) whose phase angle is nearest alpha: the face the Earth sees, as Allen's law has it."""
+    best = None
+    for step in range(4 * 30):
+        offset = step / 4.0 / scene.gl_universe.days_per_frame
+        scene.frame_set(1 + int(offset), subframe=offset - int(offset))
+        a = phase_from(scene, "Moon", "Earth")
+        if best is None or abs(a - alpha) < abs(best[1] - alpha):
+            best = (offset, a)
+    offset, a = best
+    scene.frame_set(1 + int(offset), subframe=offset - int(offset))
+    d, fov = place_camera(scene, "Moon", a, toward="Earth")
+    scale = 2.0 ** scene.gl_universe.exposure * (AU_KM / true_distance_km(scene, "Moon")) ** 2
+    m = flux_magnitude(frame(scene), d, fov, scale)
+    scene.frame_set(1)
+    return m, a
+
+
 def flux(scene, name, alpha):
     """Mean over SPINS frames of the flux magnitude at 1 AU (per unit of 2^EV / r^2)."""
     from gluniverse_addon.core import bodies
     period_days = 360.0 / abs(bodies.get(name).rotation.w_rate)
-    spins = 1 if name == "Moon" else SPINS          # the Moon shows the Earth one face
+    spins = SPINS
     fluxes = []
     for j in range(spins):
         offset = j * period_days / SPINS / scene.gl_universe.days_per_frame
@@ -107,8 +143,9 @@ def residuals(scene, phases_deg):
     out = {}
     for name, (lo, hi) in magnitudes.RANGES_DEG.items():
         for a in phases_deg:
-            a = max(a, lo)
+            a = max(a, lo, 4.0 if name == "Moon" else 0.0)       # the Moon: clear of the Earth's penumbra
             if a <= hi:
-                out[(name, a)] = flux(scene, name, a) - magnitudes.absolute(name, a) \
+                m, a = moon_flux(scene, a) if name == "Moon" else (flux(scene, name, a), a)
+                out[(name, round(a, 1))] = m - magnitudes.absolute(name, a) \
                     - (magnitudes.h_magnitude(name) - magnitudes._H[name])
     return out
