@@ -24,7 +24,6 @@ from . import bodies
 from .constants import AU_KM
 
 PHASE_TERMS = 8
-MODES = ("physical", "report")
 EXPOSURE_RANGE = (-24.0, 24.0)
 DEFAULT_EXPOSURE = -2.0                    # stops: a full Earth's brightest 0.5 % of pixels at about 1
 _BLOCK = struct.Struct("=16f")
