@@ -6,42 +6,17 @@ from __future__ import annotations
 import math
 import struct
 
-import numpy as np
-
 from ..core import photometry
+from ..scene import materials
 from . import frame_state
 
 _LIGHT = struct.Struct("=24f")
-_means = {}
 
 
 def physical(scene):
     """The physical photometry draws the solar_system preset (the 2016 scenes have no true distances)."""
     g = scene.gl_universe
     return g.photometry == "physical" and g.preset == "solar_system"
-
-
-def map_mean(ob):
-    """Mean linear luminance of the body's map (its near side for the Moon), or of its flat colour;
-    remembered per image."""
-    g = ob.gl_universe
-    body_law = photometry.law(g.body)
-    image = g.image
-    if image is None:
-        return photometry.map_mean(np.asarray(g.flat_color[:], dtype=np.float64).reshape(1, 1, 3), body_law)
-    key = (image.name, image.filepath, tuple(image.size), body_law)
-    hit = _means.get(key)
-    if hit is None:
-        w, h = image.size
-        px = np.empty(w * h * 4, dtype=np.float32)
-        image.pixels.foreach_get(px)
-        c = px.reshape(h, w, 4)[..., :3].astype(np.float64)
-        if image.colorspace_settings.name == "sRGB" and not image.is_float:
-            c = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-        if len(_means) > 32:
-            _means.clear()
-        hit = _means[key] = photometry.map_mean(c, body_law)
-    return hit
 
 
 def exposure(scene, candidates):
@@ -68,7 +43,7 @@ def phase_angle(sun_view, centre_view):
 def block(ob, light_scale):
     """GluPhotometry bytes of a lit body (its law and map mean), lit by `light_scale`."""
     body_law = photometry.law(ob.gl_universe.body)
-    return photometry.pack(body_law, photometry.albedo_scale(body_law, map_mean(ob)), light_scale)
+    return photometry.pack(body_law, photometry.albedo_scale(body_law, materials.map_mean(ob)), light_scale)
 
 
 def scaled_light(light_bytes, factor):

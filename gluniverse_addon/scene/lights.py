@@ -188,6 +188,9 @@ def add_sun_lights(b, sun, bodies):
         add_driver(tree, node_value(materials.NODE_ATT), _att_expression("1"), _att_variables(b.scene, sun, body))
         for axis in range(3):
             add_driver(tree, node_value(materials.NODE_SUN, axis, output=False), "s", {"s": ("LOC", sun, axis)})
+        if b.o["preset"] == "solar_system":
+            near = bodies.get("Earth") if body.gl_universe.body == "Moon" and b.o.get("scale") != "true" else body
+            materials.sync_photometry(body, b.scene, sun, near or body, b.o.get("scale"))
     if design() == SUN_LAMPS:
         _sun_lamps(b, sun, bodies, b.o.get("scale") == "true")
     else:

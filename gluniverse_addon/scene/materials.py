@@ -91,6 +91,10 @@ NODE_SHININESS = "GLU shininess"  # Value: alpha
 NODE_PHONG = "GLU phong"          # Value: 0 = Blinn-Phong (N.H), 1 = Phong (R.V)
 NODE_SUN = "GLU sun position"     # Combine XYZ: the Sun's world position (driven by lights.py)
 NODE_POINT = "GLU point light"    # Value: 1 = L from the shading point (point light), 0 = from the centre
+NODE_PHYSICAL = "GLU physical"    # Value: 1 = the physical photometry (driven by scene.gl_universe.photometry)
+NODE_LIGHT_SCALE = "GLU light scale"   # Value: A / map mean * 2^EV * (1 AU / r)^2 (driven, solar_system)
+NODE_LAW = "GLU law"              # Combine XYZ: L (Lommel-Seeliger share), k (Minnaert), alpha_max (rad)
+NODE_PHASE = "GLU phase c"        # Value nodes "GLU phase c1" .. "GLU phase c8"
 
 
 def _node(nodes, kind, name, location):
@@ -160,8 +164,12 @@ def body_material(name, image, flat_color, *, emissive=False):
         md = _node(nodes, "ShaderNodeRGB", NODE_MD, (-1200, 300))
         md_t = _math(nodes, links, "MULTIPLY", tex.outputs["Color"], md.outputs[0], vector=True,
                      name="GLU Md*T", location=(-600, 200))
-        _cycles_surface(nodes, links, out, md_t, emit_t, factor.outputs[0])
-        _eevee_surface(nodes, links, md_t, emit_t, factor.outputs[0])
+        _node(nodes, "ShaderNodeCombineXYZ", NODE_SUN, (-1200, -1700))
+        physical = _node(nodes, "ShaderNodeValue", NODE_PHYSICAL, (-1500, 900)).outputs[0]
+        t_p = _math(nodes, links, "SCALE", tex.outputs["Color"], None, vector=True, location=(-600, 1200))
+        links.new(_photometry_factor(nodes, links), t_p.node.inputs["Scale"])
+        _cycles_surface(nodes, links, out, md_t, emit_t, factor.outputs[0], physical, t_p)
+        _eevee_surface(nodes, links, md_t, emit_t, factor.outputs[0], physical, t_p)
     mat.diffuse_color = (*flat_color, 1.0)
     cycles = getattr(mat, "cycles", None)
     if cycles is not None and hasattr(cycles, "emission_sampling"):
@@ -169,12 +177,27 @@ def body_material(name, image, flat_color, *, emissive=False):
     return mat
 
 
-def _cycles_surface(nodes, links, out, md_t, emit_t, factor):
-    """Principled (Lambert diffuse Md*T, emission, its own specular off) + a Beckmann highlight."""
+def _mix(nodes, links, factor, a, b, location):
+    """a where factor is 0, b where it is 1 (a vector Mix node); b None: black."""
+    mix = _node(nodes, "ShaderNodeMix", f"GLU mix {location[0]} {location[1]}", location)
+    mix.data_type = "VECTOR"
+    links.new(factor, mix.inputs["Factor"])
+    links.new(a, mix.inputs[4])
+    if b is not None:
+        links.new(b, mix.inputs[5])
+    else:
+        mix.inputs[5].default_value = (0.0, 0.0, 0.0)
+    return mix.outputs[1]
+
+
+def _cycles_surface(nodes, links, out, md_t, emit_t, factor, physical, t_p):
+    """Principled (Lambert diffuse Md*T, emission, its own specular off) + a Beckmann highlight; physical: the
+    diffuse colour T * P (_photometry_factor: Lambert's mu0 taken out), no emission, no highlight."""
     bsdf = _node(nodes, "ShaderNodeBsdfPrincipled", NODE_BSDF, (300, 0))
-    links.new(_math(nodes, links, "SCALE", md_t, None, vector=True, location=(0, 200)), bsdf.inputs["Base Color"])
-    links.new(factor, bsdf.inputs["Base Color"].links[0].from_node.inputs["Scale"])
-    links.new(emit_t, bsdf.inputs["Emission Color"])
+    report = _math(nodes, links, "SCALE", md_t, None, vector=True, location=(0, 200))
+    links.new(factor, report.node.inputs["Scale"])
+    links.new(_mix(nodes, links, physical, report, t_p, (150, 250)), bsdf.inputs["Base Color"])
+    links.new(_mix(nodes, links, physical, emit_t, None, (150, -100)), bsdf.inputs["Emission Color"])
     bsdf.inputs["Emission Strength"].default_value = 1.0
     bsdf.inputs["Metallic"].default_value = 0.0
     bsdf.inputs["Roughness"].default_value = 1.0
@@ -189,7 +212,7 @@ def _cycles_surface(nodes, links, out, md_t, emit_t, factor):
     links.new(_math(nodes, links, "MULTIPLY", factor, n_dot_v, location=(0, 800)), ms_scaled.node.inputs["Scale"])
     glossy = _node(nodes, "ShaderNodeBsdfGlossy", NODE_GLOSSY, (300, 500))
     glossy.distribution = "BECKMANN"
-    links.new(ms_scaled, glossy.inputs["Color"])
+    links.new(_mix(nodes, links, physical, ms_scaled, None, (150, 600)), glossy.inputs["Color"])
     add = _node(nodes, "ShaderNodeAddShader", "GLU diffuse + highlight", (900, 200))
     links.new(bsdf.outputs[0], add.inputs[0])
     links.new(glossy.outputs[0], add.inputs[1])
@@ -197,8 +220,9 @@ def _cycles_surface(nodes, links, out, md_t, emit_t, factor):
     out.target = "CYCLES"
 
 
-def _eevee_surface(nodes, links, md_t, emit_t, factor):
-    """The report's equation as emission, with the lamp's irradiance and shadows from Shader to RGB.
+def _eevee_surface(nodes, links, md_t, emit_t, factor, physical, t_p):
+    """The report's equation as emission, with the lamp's irradiance and shadows from Shader to RGB
+    (physical: T * P * D, P from _photometry_factor).
 
     D = Shader-to-RGB(white Lambert) * factor = Lc*att*max(N.L, 0)*shadow; colour =
     T*(Me + Ga*Ma + att*La*Ma) + Md*T*D + Ms*D*x^alpha / N.L, x = N.H (Blinn-Phong) or R.V (Phong),
@@ -206,7 +230,7 @@ def _eevee_surface(nodes, links, md_t, emit_t, factor):
     """
     y = -1400
     geo = _node(nodes, "ShaderNodeNewGeometry", "GLU geometry", (-1200, y))
-    sun = _node(nodes, "ShaderNodeCombineXYZ", NODE_SUN, (-1200, y - 300))
+    sun = nodes[NODE_SUN]
     white = _node(nodes, "ShaderNodeBsdfDiffuse", "GLU white Lambert", (-1200, y + 400))
     white.inputs["Color"].default_value = (1.0, 1.0, 1.0, 1.0)
     to_rgb = _node(nodes, "ShaderNodeShaderToRGB", "GLU irradiance", (-900, y + 400))
@@ -254,11 +278,114 @@ def _eevee_surface(nodes, links, md_t, emit_t, factor):
     total = _math(nodes, links, "ADD", _math(nodes, links, "ADD", emit_t, diffuse, vector=True, location=(1800, y + 400)),
                   spec, vector=True, location=(2100, y + 200))
     emission = _node(nodes, "ShaderNodeEmission", "GLU EEVEE model", (2400, y + 200))
-    links.new(total, emission.inputs["Color"])
+    law = _math(nodes, links, "MULTIPLY", t_p, irradiance, vector=True, location=(2100, y + 600))
+    links.new(_mix(nodes, links, physical, total, law, (2250, y + 400)), emission.inputs["Color"])
     emission.inputs["Strength"].default_value = 1.0
     out = _node(nodes, "ShaderNodeOutputMaterial", "GLU EEVEE output", (2700, y + 200))
     out.target = "EEVEE"
     links.new(emission.outputs[0], out.inputs["Surface"])
+
+
+def _photometry_factor(nodes, links):
+    """P = S f(alpha) D(mu0, mu) / mu0 (core.photometry's law with Lambert's mu0 taken out, so a Lambert BSDF
+    or the lamp's irradiance times P gives the law; S = NODE_LIGHT_SCALE), L toward the Sun from the body's
+    centre, mu0 >= 1e-4, mu >= 1e-3 (as lit_frag.glsl)."""
+    x0 = -3000
+    geo = _node(nodes, "ShaderNodeNewGeometry", "GLU photometry geometry", (x0, 1400))
+    info = _node(nodes, "ShaderNodeObjectInfo", "GLU photometry object", (x0, 1100))
+    law = _node(nodes, "ShaderNodeCombineXYZ", NODE_LAW, (x0, 800))
+    scale = _node(nodes, "ShaderNodeValue", NODE_LIGHT_SCALE, (x0, 600))
+    sep = _node(nodes, "ShaderNodeSeparateXYZ", "GLU law parts", (x0 + 300, 800))
+    links.new(law.outputs[0], sep.inputs[0])
+    ls, k, amax = sep.outputs[0], sep.outputs[1], sep.outputs[2]
+    n, v = geo.outputs["Normal"], geo.outputs["Incoming"]
+    light = _math(nodes, links, "NORMALIZE", _math(nodes, links, "SUBTRACT", nodes[NODE_SUN].outputs[0],
+                                                    info.outputs["Location"], vector=True, location=(x0 + 300, 1200)),
+                  vector=True, location=(x0 + 600, 1200))
+    mu0 = _math(nodes, links, "MAXIMUM", _math(nodes, links, "DOT_PRODUCT", n, light, vector=True,
+                                               location=(x0 + 900, 1300)), 1e-4, location=(x0 + 1200, 1300))
+    mu = _math(nodes, links, "MAXIMUM", _math(nodes, links, "DOT_PRODUCT", n, v, vector=True,
+                                              location=(x0 + 900, 1100)), 1e-3, location=(x0 + 1200, 1100))
+    cos_a = _math(nodes, links, "DOT_PRODUCT", light, v, vector=True, location=(x0 + 900, 900))
+    alpha = _math(nodes, links, "ARCCOSINE", _math(nodes, links, "MINIMUM", _math(nodes, links, "MAXIMUM", cos_a,
+                                                                                 -1.0, location=(x0 + 1200, 900)),
+                                                   1.0, location=(x0 + 1500, 900)), location=(x0 + 1800, 900))
+    x = _math(nodes, links, "DIVIDE", _math(nodes, links, "MINIMUM", alpha, amax, location=(x0 + 2100, 900)),
+              math.pi, location=(x0 + 2400, 900))
+    m = None
+    for i in range(8, 0, -1):                   # Horner: m = x (c1 + x (c2 + ... x c8))
+        c = _node(nodes, "ShaderNodeValue", f"{NODE_PHASE}{i}", (x0 + 2400, 700 - 60 * i)).outputs[0]
+        m = c if m is None else _math(nodes, links, "MULTIPLY_ADD", m, x, location=(x0 + 2700 + 100 * (8 - i), 700))
+        if m is not c:
+            links.new(c, m.node.inputs[2])
+    m = _math(nodes, links, "MULTIPLY", m, x, location=(x0 + 3500, 700))
+    f = _math(nodes, links, "POWER", 10.0, _math(nodes, links, "MULTIPLY", m, -0.4, location=(x0 + 3700, 700)),
+              location=(x0 + 3900, 700))
+    # D / mu0 = L 2 / (mu0 + mu) + (1 - L) (mu0 mu)^(k - 1)
+    ls_part = _math(nodes, links, "MULTIPLY", ls, _math(nodes, links, "DIVIDE", 2.0, _math(
+        nodes, links, "ADD", mu0, mu, location=(x0 + 1500, 1300)), location=(x0 + 1800, 1300)), location=(x0 + 2100, 1300))
+    minnaert = _math(nodes, links, "POWER", _math(nodes, links, "MULTIPLY", mu0, mu, location=(x0 + 1500, 1150)),
+                     _math(nodes, links, "SUBTRACT", k, 1.0, location=(x0 + 1500, 1000)), location=(x0 + 1800, 1150))
+    rest = _math(nodes, links, "MULTIPLY", _math(nodes, links, "SUBTRACT", 1.0, ls, location=(x0 + 1800, 1000)),
+                 minnaert, location=(x0 + 2100, 1150))
+    d = _math(nodes, links, "ADD", ls_part, rest, location=(x0 + 2400, 1250))
+    return _math(nodes, links, "MULTIPLY", scale.outputs[0], _math(nodes, links, "MULTIPLY", f, d,
+                                                                   location=(x0 + 4100, 1000)), location=(x0 + 4300, 1000))
+
+
+_means = {}
+
+
+def map_mean(ob):
+    """core.photometry.map_mean of the body's map (linear; its near side for the Moon), or of its flat colour;
+    remembered per image."""
+    import numpy as np
+
+    from ..core import photometry
+    g = ob.gl_universe
+    body_law = photometry.law(g.body)
+    image = g.image
+    if image is None:
+        return photometry.map_mean(np.asarray(g.flat_color[:], dtype=np.float64).reshape(1, 1, 3), body_law)
+    key = (image.name, image.filepath, tuple(image.size), body_law)
+    hit = _means.get(key)
+    if hit is None:
+        w, h = image.size
+        px = np.empty(w * h * 4, dtype=np.float32)
+        image.pixels.foreach_get(px)
+        c = px.reshape(h, w, 4)[..., :3].astype(np.float64)
+        if image.colorspace_settings.name == "sRGB" and not image.is_float:
+            c = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+        if len(_means) > 32:
+            _means.clear()
+        hit = _means[key] = photometry.map_mean(c, body_law)
+    return hit
+
+
+def sync_photometry(ob, scene, sun, distance_to, scale_mode):
+    """The physical photometry's values and drivers in ob's node material (the solar_system preset): the law's
+    L, k, alpha_max and phase coefficients, NODE_PHYSICAL following scene.gl_universe.photometry and
+    NODE_LIGHT_SCALE = A / map mean * 2^exposure * (1 AU / r)^2, r from the scene distance between `sun` and
+    `distance_to` (the body, or the Earth for the Moon in compressed scale) through the scale's law."""
+    from ..core import photometry, scale
+    body_law = photometry.law(ob.gl_universe.body)
+    tree = ob.data.materials[0].node_tree
+    nodes = tree.nodes
+    if body_law is None or NODE_LAW not in nodes:
+        return
+    nodes[NODE_LAW].inputs[0].default_value = body_law.lommel_seeliger
+    nodes[NODE_LAW].inputs[1].default_value = body_law.minnaert_k
+    nodes[NODE_LAW].inputs[2].default_value = math.radians(body_law.alpha_max_deg)
+    for i, c in enumerate(body_law.phase_mag, start=1):
+        nodes[f"{NODE_PHASE}{i}"].outputs[0].default_value = c
+    a = photometry.albedo_scale(body_law, map_mean(ob))
+    if scale_mode == "true":
+        irradiance = f"pow({photometry.AU_KM / scale.TRUE_KM_PER_UNIT!r}/d, 2.0)"
+    else:
+        irradiance = f"pow({scale.COMPRESSED_AU_UNITS!r}/d, {2.0 / scale.DISTANCE_POWER!r})"
+    add_driver(tree, node_value(NODE_LIGHT_SCALE), f"{a!r}*pow(2.0, ev)*{irradiance}",
+               {"ev": ("SCENE", scene, "gl_universe.exposure"), "d": ("LOC_DIFF", sun, distance_to)})
+    add_driver(tree, node_value(NODE_PHYSICAL), "m", {"m": ("SCENE", scene, "gl_universe.photometry")})
 
 
 def highlight(specular, shininess):
