@@ -273,7 +273,7 @@ FRAMES = [("heliocentric", 150, None),                 # the preset's camera: th
 @pytest.mark.parametrize("preset,frame,aim", FRAMES, ids=[f[0] + (f"-{f[2][0]}" if f[2] else "") for f in FRAMES])
 def test_engine_frames_light_the_same_pixels(gpu_ready, preset, frame, aim, engine):
     scene = _build(preset)
-    scene.gl_universe.photometry = "report"      # EEVEE and Cycles carry the report's model (docs/engines.md)
+    scene.gl_universe.photometry = "report"      # the report's model here (the physical: test_photometry_engines)
     scene.frame_set(frame)
     if aim is not None:
         _aim(scene, *aim)
@@ -304,7 +304,7 @@ def test_eclipse_day_at_true_scale(gpu_ready, engine, request):
         request.applymarker(pytest.mark.xfail(strict=True, reason="EEVEE 4.2 caps a point light's power: "
                                               "no light reaches true-scale distances (docs/engines.md)"))
     scene = _build("solar_system", scale="true", focus="Earth")
-    scene.gl_universe.photometry = "report"      # EEVEE and Cycles carry the report's model (docs/engines.md)
+    scene.gl_universe.photometry = "report"      # the report's model here (the physical: test_photometry_engines)
     scene.frame_set(scene.frame_start)
     _aim(scene, "Earth", 15.0)
     gl, ambient = gl_frames(scene, 160, 90)
