@@ -12,23 +12,20 @@ from benchkit import ROOT, median_time
 
 def bench_render_cli(rep, quick, plot):
     """scripts/render.py --engine gl frames/s against the floor draw + readback + PNG encoding."""
-    import importlib.util
     import subprocess
     import bpy
     from gluniverse_addon.draw import engine
+    from gluniverse_addon.render import png, srgb
     from gluniverse_addon.scene import build_scene
-    spec = importlib.util.spec_from_file_location("glu_render_cli", ROOT / "scripts" / "render.py")
-    cli = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(cli)
     w, h = (640, 360) if quick else (1280, 720)
     scene = build_scene("heliocentric")
     dg = scene.view_layers[0].depsgraph
     engine.render_pixels(scene, dg, w, h)
     t_px = median_time(lambda: engine.render_pixels(scene, dg, w, h), 3 if quick else 7)
     px = engine.render_pixels(scene, dg, w, h)
-    t_srgb = median_time(lambda: cli.linear_to_srgb8(px), 5)
-    b8 = cli.linear_to_srgb8(px)
-    t_png = median_time(lambda: cli.encode_png(b8), 5)
+    t_srgb = median_time(lambda: srgb.linear_to_srgb8(px), 5)
+    b8 = srgb.linear_to_srgb8(px)
+    t_png = median_time(lambda: png.encode_png(b8), 5)
     floor = t_px + t_srgb + t_png
     short, long = (2, 8) if quick else (4, 40)
     walls = {}

@@ -26,31 +26,10 @@ from functools import cache
 
 import numpy as np
 
-from ..scene.mesh import mesh_arrays
+from . import mesh_bounds
 from .shader_source import source
 
 MARGIN_PX = 1.25          # samples lie within 0.71 px of the pixel centre; the rest is slack
-_inner_cache = {}
-
-
-def _inner_radius(me, radii):
-    """The smallest distance from the centre to a face plane of the mesh, in unit-sphere space of `radii`
-    (1 for the true ellipsoid; a UV sphere's facets lie inside it), and the largest vertex radius."""
-    key = (me.session_uid, len(me.vertices), len(me.loops), tuple(round(r, 9) for r in radii))
-    hit = _inner_cache.get(key)
-    if hit is None:
-        if len(_inner_cache) > 256:
-            _inner_cache.clear()
-        co = np.asarray(mesh_arrays(me)[0], dtype=np.float64).reshape(-1, 3, 3) / np.asarray(radii, np.float64)
-        n = np.cross(co[:, 1] - co[:, 0], co[:, 2] - co[:, 0])
-        norm = np.linalg.norm(n, axis=1)
-        ok = norm > 1e-12 * max(float(norm.max()), 1e-300)
-        dist = np.abs(np.einsum("ij,ij->i", n[ok], co[ok, 0])) / norm[ok]
-        hit = _inner_cache[key] = (float(dist.min()) if len(dist) else 0.0,
-                                   float(np.linalg.norm(co.reshape(-1, 3), axis=1).max()))
-    return hit
-
-
 def _pixel_footprint(proj, width, height):
     """(constant, per unit of depth) size of a pixel in view units: ortho and perspective cameras."""
     p = np.asarray(proj, dtype=np.float64)
@@ -64,21 +43,38 @@ def _unproject(inv_proj, ndc_xy, z):
 
 
 def _screen_box(corners_view, proj, width, height, near_z):
-    """NDC box (x0, y0, x1, y1) of view-space points widened by the margin, and whether the points straddle
-    the near plane (then the box is the whole screen); (None, False) off screen or all behind it."""
+    """NDC box (x0, y0, x1, y1) of the convex hull of view-space points, clipped to the part in front of the
+    near plane and widened by the margin, and whether the points straddle that plane; (None, False) off
+    screen or all behind it.  The clipped hull's vertices lie among the points in front and the crossings
+    of the segments between a point in front and one behind."""
     behind = corners_view[:, 2] > near_z
     if np.all(behind):
         return None, False
+    pts = corners_view[~behind]
     if np.any(behind):
-        return (-1.0, -1.0, 1.0, 1.0), True
-    clip = np.concatenate([corners_view, np.ones((len(corners_view), 1))], axis=1) @ np.asarray(proj).T
+        a = pts[:, None, :]
+        b = corners_view[behind][None, :, :]
+        t = (near_z - a[..., 2]) / (b[..., 2] - a[..., 2])
+        cut = (a + (b - a) * t[..., None]).reshape(-1, 3)
+        cut[:, 2] = near_z
+        pts = np.concatenate([pts, cut])
+    clip = np.concatenate([pts, np.ones((len(pts), 1))], axis=1) @ np.asarray(proj).T
     ndc = clip[:, :2] / clip[:, 3:]
     pad = 2.0 * (MARGIN_PX + 1.0) / np.array([width, height])
     lo = np.maximum(ndc.min(axis=0) - pad, -1.0)
     hi = np.minimum(ndc.max(axis=0) + pad, 1.0)
     if np.any(lo >= hi):
         return None, False
-    return (lo[0], lo[1], hi[0], hi[1]), False
+    return (lo[0], lo[1], hi[0], hi[1]), bool(np.any(behind))
+
+
+def _touches_near_plane(centre, extent, inv_proj, near_z):
+    """True when a sphere (view space) reaches the near plane's rectangle: the plane then cuts the body in
+    the frame and the cut is an edge the silhouette test does not see."""
+    rect = _unproject(inv_proj, np.array([[-1.0, -1.0], [1.0, 1.0]]), -1.0)
+    lo, hi = rect.min(axis=0), rect.max(axis=0)
+    nearest = np.array([min(max(centre[0], lo[0]), hi[0]), min(max(centre[1], lo[1]), hi[1]), near_z])
+    return float(np.linalg.norm(centre - nearest)) < extent
 
 
 def _near_z(inv_proj):
@@ -94,10 +90,11 @@ def edge_quads(bodies, rings, proj, width, height):
     """Vertices of the mask's boxes, {attribute: (6 k, n) float32}, or None when none is on screen.
 
     bodies: [(A, inner)]: A (4, 4) view-space matrix taking the unit sphere to the body's ellipsoid (its
-    model-view times the radii), inner the mesh's inner radius there (_inner_radius); rings: [(A, inner)]:
+    model-view times the radii), inner the mesh's inner radius there (mesh_bounds.inner_radius); rings: [(A, inner)]:
     A taking the unit disc of the plane z = 0 to the rings' outer edge, inner the inner edge's radius
-    there; proj: camera -> clip (rows), unjittered.  A body whose box reaches behind the near plane is
-    marked whole.
+    there; proj: camera -> clip (rows), unjittered.  A body the near plane cuts inside the frame is marked
+    whole (the whole frame); one that only reaches behind the plane beside the frame gets the box of its part
+    in front (a cube face's view of the bodies around it).
     """
     inv_proj = np.linalg.inv(np.asarray(proj, dtype=np.float64))
     near_z = _near_z(inv_proj)
@@ -109,7 +106,10 @@ def edge_quads(bodies, rings, proj, width, height):
         if not sv[-1] > 0.0:
             continue
         extent = sv[0] + (MARGIN_PX + 1.0) * (fp_const + fp_depth * max(-c[2], 0.0))
-        box, whole = _screen_box(c + extent * _CUBE, proj, width, height, near_z)
+        box, straddles = _screen_box(c + extent * _CUBE, proj, width, height, near_z)
+        whole = straddles and _touches_near_plane(c, extent, inv_proj, near_z)
+        if whole:
+            box = (-1.0, -1.0, 1.0, 1.0)
         if box is not None:
             scale = MARGIN_PX / sv[-1]                  # a pixel footprint in unit-sphere units, at least
             boxes.append((box, np.linalg.inv(a), c, (inner, scale * fp_const, scale * fp_depth, float(whole))))
@@ -157,7 +157,7 @@ def frame_edges(objs, worlds, view, *, with_rings):
         mv = view @ np.asarray(worlds[name], dtype=np.float64).reshape(4, 4)
         if name == "Sun" and g.unlit_only:
             mv[:3, :3] *= g.core_radius / g.radius
-        inner, outer = _inner_radius(ob.data, tuple(g.radii))
+        inner, outer = mesh_bounds.inner_radius(ob.data, tuple(g.radii))
         a = mv.copy()
         a[:3, :3] = mv[:3, :3] * (np.asarray(g.radii, dtype=np.float64) * max(outer, 1.0))
         bodies.append((a, inner / max(outer, 1.0)))
@@ -207,13 +207,18 @@ def mask_shader():
     return gpu.shader.create_from_info(info)
 
 
-def _screen_shader(fragment, samplers, weight=False):
+def screen_shader(fragment, samplers, *, push=(), block=None):
+    """A full-screen pass (blit_vert.glsl) of `fragment` with float 2D `samplers`, push constants `push`
+    [(type, name)] and optionally one uniform block (typedef file, struct name, block name)."""
     import gpu
     info = gpu.types.GPUShaderCreateInfo()
+    if block is not None:
+        info.typedef_source(source(block[0]))
+        info.uniform_buf(0, block[1], block[2])
     for i, name in enumerate(samplers):
         info.sampler(i, "FLOAT_2D", name)
-    if weight:
-        info.push_constant("FLOAT", "weight")
+    for kind, name in push:
+        info.push_constant(kind, name)
     info.vertex_in(0, "VEC2", "pos")
     info.fragment_out(0, "VEC4", "fragColor")
     info.vertex_source(source("blit_vert.glsl"))
@@ -223,22 +228,22 @@ def _screen_shader(fragment, samplers, weight=False):
 
 @cache
 def sum_shader():
-    return _screen_shader("edge_sum_frag.glsl", ("edge_mask", "pass_frame"))
+    return screen_shader("edge_sum_frag.glsl", ("edge_mask", "pass_frame"))
 
 
 @cache
 def resolve_shader():
-    return _screen_shader("edge_resolve_frag.glsl", ("edge_mask", "pass_sum", "sky"), weight=True)
+    return screen_shader("edge_resolve_frag.glsl", ("edge_mask", "pass_sum", "sky"), push=(("FLOAT", "weight"),))
 
 
 @cache
 def copy_shader():
-    return _screen_shader("edge_copy_frag.glsl", ("source_frame",))
+    return screen_shader("edge_copy_frag.glsl", ("source_frame",))
 
 
 @cache
 def zero_shader():
-    return _screen_shader("edge_zero_frag.glsl", ())
+    return screen_shader("edge_zero_frag.glsl", ())
 
 
 def disjoint_rects(quads, width, height):
@@ -292,8 +297,9 @@ def _draw(shader, batch, samplers=(), *, weight=None, value=None):
 
 # ----------------------------------------------------------------------------- the passes
 
-def render(draw_layers, quads, width, height, offsets):
-    """The supersampled frame as a float (h, w, 4) array (linear, alpha = 1).
+def render_texture(draw_layers, quads, width, height, offsets):
+    """(texture, framebuffer) of the supersampled frame, RGBA32F, linear, left on the GPU (the panorama's
+    faces are resampled from there).
 
     draw_layers(jitter_ndc_xy, sky=..., scene_layer=..., overlays=...) draws those layers of the frame into
     the bound framebuffer; quads: edge_quads() of the frame (None: no edges on screen); offsets: the
@@ -320,13 +326,35 @@ def render(draw_layers, quads, width, height, offsets):
         else:
             with frame_fb.bind():
                 draw_layers((0.0, 0.0), sky=False, scene_layer=True, overlays=True)
-        with frame_fb.bind():
-            px = read_frame(frame_fb, width, height)
     finally:
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
         gpu.state.blend_set(saved[2])
-    return px
+    return frame, frame_fb
+
+
+def scene_frame(scene, depsgraph, view, proj, width, height, *, frame, offsets, for_render=True):
+    """The scene drawn with `view` / `proj` (rows) into a new width x height RGBA32F frame, linear, left on
+    the GPU: (texture, framebuffer or None, offscreen or None).  With several `offsets` the edge-masked
+    supersampling (render_texture: its framebuffer comes back); with one, a plain pass into an offscreen,
+    which the caller frees.  for_render: draw_scene's (the viewport passes False and one offset)."""
+    import gpu
+    from . import antialias
+    from .scene_draw import draw_scene
+    if len(offsets) > 1:
+        def draw_layers(jitter, *, sky, scene_layer, overlays):
+            draw_scene(scene, depsgraph, view, antialias.jitter_projection(proj, jitter), encode_srgb=False,
+                       for_render=for_render, frame=frame, sky_layer=sky, scene_layer=scene_layer,
+                       overlay_layer=overlays)
+        quads = scene_quads(scene, depsgraph, view, proj, width, height, frame)
+        texture, fb = render_texture(draw_layers, quads, width, height, offsets)
+        return texture, fb, None
+    off = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
+    with off.bind():
+        fb = gpu.state.active_framebuffer_get()
+        fb.clear(color=(0.0, 0.0, 0.0, 1.0), depth=1.0)
+        draw_scene(scene, depsgraph, view, proj, encode_srgb=False, for_render=for_render, frame=frame)
+    return off.texture_color, None, off
 
 
 def read_frame(fb, width, height):

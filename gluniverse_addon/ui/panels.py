@@ -107,6 +107,7 @@ class GLU_PT_viewport(_Panel, bpy.types.Panel):
             col.prop(g, "show_atmosphere")
             col.prop(g, "limb_darkening")
             col.prop(g, "sun_glare")
+            col.prop(g, "show_hud")
             col = self.layout.column()
             col.prop(g, "star_brightness")
             col.prop(g, "limiting_magnitude")
@@ -114,6 +115,41 @@ class GLU_PT_viewport(_Panel, bpy.types.Panel):
         if viewport.last_error():
             self.layout.label(text=viewport.last_error(), icon="ERROR")
         self.layout.label(text="Fly: Shift+` (WASD, Q/E, Shift faster)", icon="INFO")
+
+
+class GLU_PT_camera(_Panel, bpy.types.Panel):
+    """The scene camera's projection: its own fields, the ones Cycles and GL_UNIVERSE both read."""
+    bl_idname = "GLU_PT_camera"
+    bl_label = "Camera"
+    bl_parent_id = "GLU_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return context.scene.camera is not None and context.scene.camera.type == "CAMERA"
+
+    def draw(self, context):
+        cam = context.scene.camera.data
+        col = self.layout.column()
+        col.prop(cam, "type", text="Projection")
+        if cam.type == "PANO":
+            col.prop(cam, "panorama_type", text="Panorama")
+            if cam.panorama_type.startswith("FISHEYE"):
+                col.prop(cam, "fisheye_fov")
+                if cam.panorama_type == "FISHEYE_EQUISOLID":
+                    col.prop(cam, "fisheye_lens")
+            elif cam.panorama_type == "EQUIRECTANGULAR":
+                row = col.row(align=True)
+                row.prop(cam, "latitude_min")
+                row.prop(cam, "latitude_max")
+                row = col.row(align=True)
+                row.prop(cam, "longitude_min")
+                row.prop(cam, "longitude_max")
+            from ..core.panorama import KINDS
+            if cam.panorama_type in KINDS:
+                col.label(text="Renders and the viewport's camera view show the panorama", icon="INFO")
+            else:
+                col.label(text="GL-Universe draws fisheye, equirectangular and mirror ball panoramas only",
+                          icon="ERROR")
 
 
 class GLU_PT_render(_Panel, bpy.types.Panel):
@@ -126,5 +162,5 @@ class GLU_PT_render(_Panel, bpy.types.Panel):
         self.layout.operator(ids.RENDER_ANIMATION, icon="RENDER_ANIMATION")
 
 
-CLASSES = (GLU_PT_main, GLU_PT_lighting, GLU_PT_viewport, GLU_PT_render)
+CLASSES = (GLU_PT_main, GLU_PT_lighting, GLU_PT_viewport, GLU_PT_camera, GLU_PT_render)
 register, unregister = bpy.utils.register_classes_factory(CLASSES)
