@@ -106,6 +106,11 @@ def drawing_flags(p):
                    help="star brightness factor, > 0 (default: the scene's)")
     p.add_argument("--limiting-magnitude", type=number(float, -2.0, 12.0), default=None,
                    help="faintest star drawn, -2 to 12 (default: the scene's)")
+    p.add_argument("--exposure", type=number(float, -24.0, 24.0), default=None, metavar="EV",
+                   help="exposure in stops, -24 to 24: a pixel is 2^EV x I/F x (1 AU / r)^2 (physical photometry, "
+                        "solar_system; default: the scene's, -2)")
+    p.add_argument("--auto-exposure", action="store_true",
+                   help="meter the brightest lit body in view (--exposure then shifts the metered value)")
     p.add_argument("--hud", nargs="?", const=hud.DEFAULT_ITEMS, default=None, metavar="ITEMS",
                    help=f"an overlay bottom left, any engine: a comma list of {', '.join(hud.ITEMS)} "
                         f"(date and time in UTC; alone: {hud.DEFAULT_ITEMS})")

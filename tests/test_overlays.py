@@ -231,6 +231,7 @@ def test_every_planet_shows_as_a_marker_in_the_default_view(system):
     pos = world_positions(system)
     stars = body_objects(system)["Stars"]
     stars.hide_render = True
+    system.gl_universe.photometry = "report"      # thresholds in the report model's light (docs/lighting.md)
     try:
         def frame(markers):
             _set(system, show_orbits=False, show_labels=False, show_markers=markers)
@@ -242,6 +243,7 @@ def test_every_planet_shows_as_a_marker_in_the_default_view(system):
         on, off = frame(True), frame(False)
     finally:
         stars.hide_render = False
+        system.gl_universe.photometry = "physical"
     radii = overlays.body_radii(system)
     projected = overlays.project_bodies(pos, radii, view, proj, (w, h))
     small = [n for n, (_, _, r, _, _) in projected.items() if r < overlays.MARKER_RADIUS_PX]

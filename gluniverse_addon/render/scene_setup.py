@@ -9,7 +9,7 @@ from .errors import UsageError
 ENGINES = {"gl": "GL_UNIVERSE", "eevee": None, "cycles": "CYCLES", "workbench": "BLENDER_WORKBENCH"}
 SKY_FLAGS = (("orbits", "show_orbits"), ("labels", "show_labels"), ("markers", "show_markers"),
              ("samples", "aa_samples"), ("star_brightness", "star_brightness"),
-             ("limiting_magnitude", "limiting_magnitude"))
+             ("limiting_magnitude", "limiting_magnitude"), ("exposure", "exposure"), ("auto_exposure", "auto_exposure"))
 WORKBENCH_AA = [("OFF", 1), ("FXAA", 1), ("5", 5), ("8", 8), ("11", 11), ("16", 16), ("32", 32)]
 
 

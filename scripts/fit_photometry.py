@@ -1,0 +1,99 @@
+"""Fit each body's phase function f(alpha) to its reference curve and print the bodies.toml lines.
+
+The law is glsl_reference.photometry's: I/F = A f(alpha) D(mu0, mu).  Its disc integral is
+A f(alpha) J(alpha), so f = Phi_ref(alpha) J(0) / J(alpha) with Phi_ref the reference's phase curve
+(Mallama & Hilton 2018 through Skyfield's magnitudelib, Allen 1973 for the Moon); -2.5 log10 f is
+fitted by least squares with a polynomial sum_{i=1..8} c_i x^i, x = alpha / pi (f(0) = 1), over the
+reference's range.  Where an atmosphere shell and the sea's glint add their own light (the Earth) the
+diffuse surface gets what they leave: p_s f J / J(0) = p Phi_ref - a(alpha), p_s = p - a(0), with a their
+disc-integrated I/F measured from GL frames (--measure-added: the Earth alone at 0, 10, .. 180 deg, four
+spins averaged, with the shell and the glint and without).  Run: .venv/bin/python
+scripts/fit_photometry.py [--measure-added] [--write]  (--write puts added_disc, alpha_max_deg and
+phase_mag into gluniverse_addon/core/bodies.toml).
+"""
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+from glsl_reference import photometry as ref  # noqa: E402
+from gluniverse_addon.core import photometry  # noqa: E402
+from support import magnitudes  # noqa: E402
+
+DEGREE = photometry.PHASE_TERMS
+
+
+def measure_added(body="Earth"):
+    """The disc-integrated I/F (relative to the disc's area) the shell and the glint add at 0, 10, .. 180 deg,
+    from GL frames."""
+    import dataclasses
+
+    from support import photometry_frames as pf
+    scene = pf.build()
+    law = photometry.law(body)
+    radius = photometry.bodies.get(body).radius_equatorial_km / photometry.AU_KM
+    plain = dataclasses.replace(law, glint=0.0)
+    original = photometry.law
+    out = []
+    try:
+        for a in range(0, 181, 10):
+            fluxes = []
+            for on in (True, False):
+                scene.gl_universe.show_atmosphere = on
+                photometry.law = original if on else (lambda name: plain if name == body else original(name))
+                fluxes.append(10 ** (-0.4 * pf.flux(scene, body, min(max(a, 0.5), 179.5))))
+            out.append(max(0.0, (fluxes[0] - fluxes[1]) / (np.pi * radius * radius)))
+    finally:
+        photometry.law = original
+    return out
+
+
+def fit(body, atmosphere=None):
+    law = photometry.law(body)
+    lo, hi = magnitudes.RANGES_DEG[body]
+    a = np.linspace(lo, hi, 400)
+    disk = lambda mu0, mu: ref.disk(mu0, mu, law.lommel_seeliger, law.minnaert_k)  # noqa: E731
+    j = np.array([ref.disc_integral(disk, np.radians(x)) for x in a])
+    table = atmosphere if atmosphere is not None else law.added_disc
+    shell = np.interp(a, np.arange(0.0, 181.0, 10.0), table) if table else np.zeros_like(a)
+    surface = law.geometric_albedo * 10 ** (-0.4 * magnitudes.phase_curve(body, a)) - shell
+    p_s = law.geometric_albedo - (table[0] if table else 0.0)
+    target = -2.5 * np.log10(surface / p_s) + 2.5 * np.log10(j / ref.disc_integral(disk, 0.0))
+    x = np.radians(a) / np.pi
+    basis = np.stack([x ** i for i in range(1, DEGREE + 1)], axis=1)
+    if not np.all(np.isfinite(target)):
+        raise SystemExit(f"fit_photometry: {body}'s surface gets no light left at some phase (the shell outshines "
+                         "the reference there): shorten its range")
+    c = np.linalg.lstsq(basis, target, rcond=None)[0]
+    res = basis @ c - target
+    return c, float(np.sqrt(np.mean(res ** 2))), float(np.abs(res).max())
+
+
+def main():
+    toml = Path(photometry.bodies.DATA_FILE)
+    text = toml.read_text()
+    shells = {}
+    if "--measure-added" in sys.argv:
+        shells["Earth"] = measure_added()
+        line = "added_disc = [" + ", ".join(f"{v:.5f}" for v in shells["Earth"]) + "]\n"
+        print(f"# Earth's shell and glint\n{line}", end="")
+        text = re.sub(r"(\[Earth\.photometry\]\n(?:(?!added_disc|alpha_max_deg)[^\n]*\n)*)"
+                      r"(added_disc = [^\n]*\n)?", lambda m: m.group(1) + line, text, count=1)
+    for body in magnitudes.RANGES_DEG:
+        c, rms, worst = fit(body, shells.get(body))
+        lines = (f"alpha_max_deg = {magnitudes.RANGES_DEG[body][1]}\n"
+                 "phase_mag = [" + ", ".join(f"{v:.7e}" for v in c) + "]\n")
+        print(f"# {body}: fit rms {rms:.4f} mag, worst {worst:.4f} mag\n{lines}", end="")
+        text = re.sub(rf"(\[{body}\.photometry\]\n(?:(?!alpha_max_deg)[^\n]*\n)*)alpha_max_deg = [^\n]*\n"
+                      r"phase_mag = [^\n]*\n",
+                      lambda m: m.group(1) + lines, text)
+    if "--write" in sys.argv:
+        toml.write_text(text)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,140 @@
+"""GL frames under the physical photometry: every body's disc-integrated flux against its reference curve
+with one exposure constant, the Moon against the Earth per pixel, the exposure in the frame, and the 2016
+presets' frames bit for bit as before the photometry."""
+import hashlib
+
+import numpy as np
+import pytest
+
+from support import magnitudes
+from support import photometry_frames as pf
+
+pytestmark = pytest.mark.gpu
+PHASES_DEG = (2.0, 30.0, 60.0, 90.0, 120.0, 150.0)
+
+
+@pytest.fixture(scope="module")
+def residuals(gpu_ready):
+    return pf.residuals(pf.build(), PHASES_DEG)
+
+
+def test_disc_integrated_flux_follows_the_reference_curves(residuals):
+    """Each body alone in true scale, 400 radii away, 128 x 128 px, 2 to 150 deg of phase, the disc's summed
+    linear luminance against Mallama & Hilton 2018 (Allen 1973 for the Moon) after one constant for all:
+    RMS <= 0.1 mag, every body's RMS <= 0.2, no view worse than 0.35."""
+    v = np.array(list(residuals.values()))
+    constant = v.mean()
+    lines = []
+    for name in magnitudes.RANGES_DEG:
+        d = np.array([r - constant for (n, _), r in residuals.items() if n == name])
+        lines.append(f"{name} rms {np.sqrt(np.mean(d ** 2)):.3f} worst {np.abs(d).max():.3f}")
+        assert np.sqrt(np.mean(d ** 2)) <= 0.2, name
+    print("\n".join(lines))
+    worst = max(residuals, key=lambda k: abs(residuals[k] - constant))
+    print(f"all: rms {np.sqrt(np.mean((v - constant) ** 2)):.3f}, worst {worst} {residuals[worst] - constant:+.3f}")
+    assert np.sqrt(np.mean((v - constant) ** 2)) <= 0.1
+    assert np.abs(v - constant).max() <= 0.35, worst
+
+
+def test_moon_fainter_per_pixel_than_the_earth(gpu_ready):
+    """A shared exposure, equal phase (30 deg), both about 1 AU from the Sun: the Earth's lit pixels average
+    more than twice the Moon's (geometric albedos 0.434 and 0.12)."""
+    scene = pf.build()
+    means = {}
+    for name in ("Earth", "Moon"):
+        pf.place_camera(scene, name, 30.0)
+        y = pf.frame(scene) @ pf.LUMINANCE
+        means[name] = y[y > 1e-4].mean()
+    print(means)
+    assert means["Earth"] > 2.0 * means["Moon"]
+
+
+def test_exposure_scales_the_frame_linearly(gpu_ready):
+    """One stop doubles every lit pixel (float frames: exactly, the factor is a power of two); the auto exposure
+    of a lone full Earth at about 1 AU is the fixed one shifted by the Earth's distance only."""
+    scene = pf.build()
+    scene.gl_universe.show_atmosphere = False
+    pf.place_camera(scene, "Mars", 20.0)
+    base = pf.frame(scene)
+    scene.gl_universe.exposure += 1.0
+    brighter = pf.frame(scene)
+    assert base.max() > 0.01
+    assert np.array_equal(brighter, 2.0 * base)
+    scene.gl_universe.exposure -= 1.0
+    scene.gl_universe.auto_exposure = True
+    metered = pf.frame(scene)
+    ratio = metered.max() / base.max()
+    assert ratio > 1.0            # Mars at 1.5 AU is fainter than the full Earth the meter aims at
+    assert np.allclose(metered[base > 0.01] / base[base > 0.01], ratio, rtol=1e-5)
+
+
+# sha256 (first 16 hex digits) of render_pixels' float32 RGBA bytes, 320 x 180, drawn by the code without the
+# photometry (main at 9f66d97; the flat ones also at b8a1f9d, before the new Sun): the 2016 presets keep the
+# report's model bit for bit.  A change to the Sun or the maps changes the textured ones: take them again from
+# the code before the photometry's next change, never from the code under test.
+CLASSIC = {("heliocentric", True, 1): "05f744295cdbbc9a", ("heliocentric", False, 40): "d8bcfae755d36fab",
+           ("geocentric", True, 40): "8377da9a14695f14", ("geocentric", False, 1): "d7b2c761e154221e"}
+
+
+@pytest.mark.parametrize("preset,textures,frame", list(CLASSIC))
+def test_2016_presets_frames_unchanged(gpu_ready, preset, textures, frame):
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene.build import build_scene
+    scene = build_scene(preset, textures=textures)
+    assert scene.gl_universe.photometry == "report"
+    scene.frame_set(frame)
+    px = engine.render_pixels(scene, scene.view_layers[0].depsgraph, 320, 180)
+    assert hashlib.sha256(np.ascontiguousarray(px).tobytes()).hexdigest()[:16] == CLASSIC[(preset, textures, frame)]
+
+
+@pytest.mark.bpy
+def test_presets_choose_their_photometry_and_exposure_is_clamped():
+    from gluniverse_addon.core import photometry
+    from gluniverse_addon.scene.build import build_scene
+    scene = build_scene("solar_system", textures=False)
+    g = scene.gl_universe
+    assert g.photometry == "physical" and g.exposure == photometry.DEFAULT_EXPOSURE and not g.auto_exposure
+    g.exposure = 100.0
+    assert g.exposure == photometry.EXPOSURE_RANGE[1]
+    assert build_scene("heliocentric", textures=False).gl_universe.photometry == "report"
+
+
+def test_glint_only_on_water(gpu_ready, monkeypatch):
+    """The Earth 6 radii away at 10 and 40 deg of phase with the sea's glint and without: the glint adds light
+    (at its peak more than half the dark sea's median: measured 0.76 of it at 10 deg, 0.9 % of the frame's
+    brightest, the polar ice; its weight is the clear-sky fraction 0.33), never takes any, and where it adds more than a tenth of its peak the pixel's colour is the sea's (the water test on the
+    colour ratios of the frame without glint, 98 %; the rest are coast pixels blending both)."""
+    import dataclasses
+
+    from gluniverse_addon.core import photometry
+    scene = pf.build()
+    scene.gl_universe.show_atmosphere = False
+    earth = photometry.law("Earth")
+    for alpha in (10.0, 40.0):
+        pf.place_camera(scene, "Earth", alpha, size=192, distance_radii=6)
+        with_glint = pf.frame(scene, 192)
+        with monkeypatch.context() as m:
+            m.setattr(photometry, "law", lambda name, _law=photometry.law: dataclasses.replace(earth, glint=0.0)
+                      if name == "Earth" else _law(name))
+            without = pf.frame(scene, 192)
+        added = (with_glint - without) @ pf.LUMINANCE
+        lum = without @ pf.LUMINANCE
+        water = (without[..., 2] > 2 * without[..., 0]) & (without[..., 2] > 1.2 * without[..., 1]) & (lum > 0)
+        assert added.min() >= -1e-6 and added.max() > 0.5 * np.median(lum[water])
+        spot = added > 0.1 * added.max()
+        r, g, b = without[spot, 0], without[spot, 1], without[spot, 2]
+        sea = (b > 2 * r) & (b > 1.2 * g)
+        print(alpha, spot.sum(), sea.mean())
+        assert sea.mean() >= 0.98
+
+
+def test_a_2016_scene_set_to_physical_keeps_the_report_model(gpu_ready):
+    """The 2016 presets have no true distances: photometry = 'physical' there draws the report's frame."""
+    from gluniverse_addon.draw import engine
+    from gluniverse_addon.scene.build import build_scene
+    scene = build_scene("heliocentric", textures=False)
+    scene.frame_set(1)
+    dg = scene.view_layers[0].depsgraph
+    report = engine.render_pixels(scene, dg, 96, 54)
+    scene.gl_universe.photometry = "physical"
+    assert np.array_equal(engine.render_pixels(scene, dg, 96, 54), report)
