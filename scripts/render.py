@@ -32,7 +32,8 @@ from gluniverse_addon.core.constants import MAX_FRAME, PRESETS  # noqa: E402
 from gluniverse_addon.core.panorama import PROJECTIONS  # noqa: E402
 from gluniverse_addon.draw import hud  # noqa: E402
 from gluniverse_addon.render import frame_loop, join, scene_setup, video  # noqa: E402
-from gluniverse_addon.render.checks import check_args, check_gpu  # noqa: E402,F401  (tests call these)
+from gluniverse_addon.render import checks  # noqa: E402
+from gluniverse_addon.render.checks import check_gpu  # noqa: E402,F401  (tests call it)
 from gluniverse_addon.render.arguments import number, parse_frames, parse_resolution  # noqa: E402
 from gluniverse_addon.render.errors import FrameError, Interrupted, RunError, UsageError  # noqa: E402
 from gluniverse_addon.render.png import encode_png  # noqa: E402,F401  (scripts/bench.py times these two)
@@ -149,6 +150,12 @@ def check_projection(args):
                          f"(use --engine gl or cycles for {args.projection})")
     if args.resolution is None:
         args.resolution = DEFAULT_RESOLUTIONS.get(args.projection, (1280, 720))
+
+
+def check_args(args):
+    """Every flag checked before anything is built or written (UsageError naming the flag)."""
+    check_projection(args)
+    checks.check_args(args)
 
 
 def set_projection(scene, args):
@@ -277,7 +284,6 @@ def main(argv=None):
     stop = StopFlag().install()
     try:
         args = parser().parse_args(_argv() if argv is None else argv)
-        check_projection(args)
         check_args(args)
         stop.check(args.frames.first)
         if args.join is not None:

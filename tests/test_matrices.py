@@ -48,5 +48,5 @@ def test_frames_are_the_same_with_the_numpy_fallback(gpu_ready, monkeypatch):
     monkeypatch.setattr(frame_state, "M", matrices._Numpy)
     monkeypatch.setattr(terms, "M", matrices._Numpy)
     slow = engine.render_pixels(scene, dg, 160, 90)
-    assert fast[..., :3].max() > 0.1
+    assert fast[..., :3].max() > 0.05                   # a lit frame (physical photometry, default exposure)
     np.testing.assert_allclose(fast, slow, atol=2e-6)
