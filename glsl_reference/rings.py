@@ -7,7 +7,9 @@ opacity 1 - exp(-tau/mu); mu = max(|n.V|, 1e-6), mu0 = |n.L| (1/mu0 floored the 
 Planet shadow: overlap of the Sun's disc and the ellipsoid's disc in the space where the
 ellipsoid is a unit sphere (MathWorld's circle-circle area).  Ring shadow: exp(-tau(r)/mu0) at the
 radius where the ray toward the Sun crosses the ring plane.
-The ring block is a dict: centre (3,), pole (3,), a, c, r_in, r_out, sun_radius; table (n, 4).
+Physical photometry (the block's optional "law" = (P0, B0, h)): P = P0 (1 - a/pi)^3.3 (1 + B0 / (1 + tan(a/2)/h))
+instead of the Lambert sphere's (Dones et al. 1993's power law, Hapke's shadow-hiding surge).
+The ring block is a dict: centre (3,), pole (3,), a, c, r_in, r_out, sun_radius, law (optional); table (n, 4).
 """
 from __future__ import annotations
 
@@ -65,6 +67,15 @@ def lambert_sphere_phase(L, V):
     cos_a = np.einsum("ij,ij->i", L, V) / (np.linalg.norm(L, axis=1) * np.linalg.norm(V, axis=1))
     a = np.arctan2(np.linalg.norm(np.cross(L, V), axis=1), np.einsum("ij,ij->i", L, V))
     return 8.0 / (3.0 * np.pi) * (np.sin(a) + (np.pi - a) * cos_a)
+
+
+def physical_phase(L, V, law):
+    """P0 ((pi - a)/pi)^3.3 (1 + B0 / (1 + tan(a/2) / h)), a = acos(L.V) of unit rows."""
+    p0, b0, h = law
+    L, V = _rows(L), _rows(V)
+    a = np.arccos(np.clip(np.einsum("ij,ij->i", L, V), -1.0, 1.0))
+    surge = np.where(a < np.pi, b0 / (1.0 + np.tan(a / 2.0) / h), 0.0)
+    return p0 * ((np.pi - a) / np.pi) ** 3.3 * (1.0 + surge)
 
 
 def opacity(tau, mu_v):
@@ -142,7 +153,8 @@ def shade(P, V, L, rg, table):
     s = table_lookup(table, r, rg["r_in"], rg["r_out"])
     mu_v, mu_s = V @ n, L @ n
     out = np.empty((P.shape[0], 4))
-    out[:, :3] = reflectance(s[:, :3], s[:, 3], mu_v, mu_s) * \
-        (lambert_sphere_phase(L, V) * planet_shadow(P, L, rg))[:, None]
+    law = rg.get("law")
+    phase = lambert_sphere_phase(L, V) if law is None else physical_phase(L, V, law)
+    out[:, :3] = reflectance(s[:, :3], s[:, 3], mu_v, mu_s) * (phase * planet_shadow(P, L, rg))[:, None]
     out[:, 3] = opacity(s[:, 3], mu_v)
     return out

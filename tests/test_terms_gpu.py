@@ -91,14 +91,15 @@ def test_limb_profile_in_a_rendered_close_up(gpu_ready):
 
 # ---------------------------------------------------------------- rings
 
-def _ring_setup(seed=0):
+def _ring_setup(seed=0, law=None):
+    """law: rings.physical_law(...) for the physical photometry's phase law (None: the Lambert sphere's)."""
     rng = np.random.default_rng(seed)
     a, c, r_in, r_out = rings.radii_km()
     pole = rng.normal(size=3)
     pole /= np.linalg.norm(pole)
     centre = rng.uniform(-4e5, 4e5, 3)              # Saturn's centre relative to the eye, km
-    rg = dict(centre=centre, pole=pole, a=a, c=c, r_in=r_in, r_out=r_out, sun_radius=SUN_RADIUS_AT_SATURN)
-    block = rings.pack(centre, pole, a, c, r_in, r_out, SUN_RADIUS_AT_SATURN)
+    rg = dict(centre=centre, pole=pole, a=a, c=c, r_in=r_in, r_out=r_out, sun_radius=SUN_RADIUS_AT_SATURN, law=law)
+    block = rings.pack(centre, pole, a, c, r_in, r_out, SUN_RADIUS_AT_SATURN, law=law)
     e1 = np.cross(pole, [1.0, 0, 0] if abs(pole[0]) < 0.9 else [0, 1.0, 0])
     e1 /= np.linalg.norm(e1)
     return rng, rg, block, (e1, np.cross(pole, e1))
@@ -127,7 +128,9 @@ def _ring_check(P, V, L, rg, block, table):
     along the radius, V and L tilted by 4 eps across the ring plane (either side of the plane, and L in
     it, accepted within it) - widened by 1e-6 + RING_REL |ref| and, in the planet's penumbra, by
     16 eps / R_sun |ref| (the penumbra is ~1e-3 rad wide: angle errors of ~eps become fraction
-    errors of eps / R_sun)."""
+    errors of eps / R_sun); with the physical phase law also by the phase angle's float32 error (8 eps rad)
+    through d ln P / da = n / (pi - a) + B0 / (2 h) (the power law's zero at 180 deg, the surge's slope), its
+    1e-6 floor scaled by the law's peak P0 (1 + B0) over the Lambert sphere's 8/3."""
     g = terms().ring_shade(P, V, L, block, table)
     pole = rg["pole"]
     radial = P - rg["centre"]
@@ -152,6 +155,12 @@ def _ring_check(P, V, L, rg, block, table):
     shadow = ref_rings.planet_shadow(P, L, rg)
     penumbra = (shadow > 0) & (shadow < 1)
     tol = 1e-6 + RING_REL * np.abs(r) + np.where(penumbra, 16 * EPS / rg["sun_radius"], 0.0)[:, None] * np.abs(r)
+    if rg.get("law") is not None:
+        p0, b0, h = rg["law"]
+        tol = tol + 1e-6 * (p0 * (1.0 + b0) / (8.0 / 3.0) - 1.0)   # the floor in units of the law's peak
+        a = np.arctan2(np.linalg.norm(np.cross(L, V), axis=1), np.einsum("ij,ij->i", L, V))
+        slope = rings.PHASE_EXPONENT / np.maximum(np.pi - a, 1e-30) + b0 / (2.0 * h)
+        tol = tol + (8 * EPS * slope)[:, None] * np.abs(r)
     assert np.all(np.isfinite(g))
     outside = np.maximum(np.maximum(lo - g, g - hi), 0.0)        # distance from the envelope
     ratio = float(np.max(outside / tol))
@@ -209,6 +218,63 @@ def test_ring_shade_hard_cases(gpu_ready, case):
         assert np.all(g[:, :3] == 0.0)
     if "plane_l" in flags and "plane_v" not in flags:
         assert np.all(g[:, :3] < 1e-5)              # a Sun in the ring plane lights nothing (float32 mu_s ~ 1e-7)
+
+
+PHYSICAL_LAW = (1.5, 0.8, 0.01)        # albedo scale, surge amplitude B0, width h (rad): a strong, narrow surge
+RING_PHYSICAL = ("random", "phase 0", "phase 180", "phase 179", "opening 1e-4 rad", "unlit face")
+
+
+@pytest.mark.parametrize("case", RING_PHYSICAL)
+def test_ring_shade_physical_law(gpu_ready, case):
+    """The physical photometry's phase law (Dones et al.'s power law and Hapke's surge) on the GPU against the
+    reference: random geometry, the eye along the Sun (phase 0) and opposite it (180, 179 deg: the unlit face
+    straight through), the eye within 1e-4 rad of the ring plane, the unlit face at random phases."""
+    law = rings.physical_law(*PHYSICAL_LAW)
+    rng, rg, block, basis = _ring_setup(5, law)
+    table = rings.profile()
+    n = 20_000
+    P = _ring_points(rg, basis, rng.uniform(rg["r_in"] * 0.97, rg["r_out"] * 1.03, n), rng.uniform(0, 2 * np.pi, n))
+    V, L = _units(rng, n), _units(rng, n)
+    pole = rg["pole"]
+    if case == "phase 0":
+        V = L.copy()
+    elif case in ("phase 180", "phase 179"):
+        V = -L
+        if case == "phase 179":
+            V = V + np.radians(1.0) * _units(rng, n)
+            V /= np.linalg.norm(V, axis=1, keepdims=True)
+    elif case == "opening 1e-4 rad":
+        V -= (V @ pole)[:, None] * pole
+        V /= np.linalg.norm(V, axis=1, keepdims=True)
+        V = V + 1e-4 * np.sign(L @ pole)[:, None] * pole
+        V /= np.linalg.norm(V, axis=1, keepdims=True)
+    elif case == "unlit face":
+        V = V * np.where((V @ pole) * (L @ pole) > 0, -1.0, 1.0)[:, None]
+    g, ref, over = _ring_check(P, V, L, rg, block, table)
+    assert over <= 1.0, (case, over)
+    lit = ref[:, :3].max(axis=1) > 0
+    if case == "phase 180":
+        assert np.all(g[:, :3] < 1e-6)                          # the power law's zero
+    else:
+        assert lit.mean() > 0.3                                 # not a test of zeros
+
+
+def test_physical_phase_law_against_the_lambert_sphere(gpu_ready):
+    """The same geometry with the two phase laws: the physical one's light over the Lambert sphere's is
+    P(a) / P_Lambert(a) wherever the rings are lit (the law changes nothing else), opacity identical."""
+    rng, rg, block, basis = _ring_setup(6)
+    law = rings.physical_law(*PHYSICAL_LAW)
+    _, _, physical_block, _ = _ring_setup(6, law)
+    table = rings.profile()
+    n = 5000
+    P = _ring_points(rg, basis, rng.uniform(rg["r_in"], rg["r_out"], n), rng.uniform(0, 2 * np.pi, n))
+    V, L = _units(rng, n), _units(rng, n)
+    lambert, physical = terms().ring_shade(P, V, L, block, table), terms().ring_shade(P, V, L, physical_block, table)
+    assert np.array_equal(lambert[:, 3], physical[:, 3])
+    cos_a = np.einsum("ij,ij->i", L, V)
+    expected = rings.physical_phase(cos_a, law) / rings.phase(cos_a)
+    lit = lambert[:, 1] > 1e-4
+    assert np.allclose(physical[lit, 1] / lambert[lit, 1], expected[lit], rtol=1e-4)
 
 
 def test_edge_on_sweep_has_no_flicker(gpu_ready):

@@ -13,6 +13,13 @@ function of a Lambert sphere at phase angle a (cos a = L.V), P = 8/(3 pi) (sin a
 normalised so that an isotropic scatterer has P = 1: macroscopic icy particles back-scatter
 (P(0) = 8/3) and the unlit side, seen at high phase, is dim.
 Direct transmission along a slant path: exp(-tau/mu).
+
+Under the physical photometry (photometry = "physical") P is the ring particles' measured phase law
+instead: Dones, Cuzzi & Showalter (1993)'s power law P = C ((pi - a) / pi)^n with n = 3.3 (Voyager
+photometry of the A ring), C = 2 pi^n / int_0^pi b^n sin b db so that P averages 1 over the sphere,
+times Hapke's (1986) shadow-hiding opposition surge 1 + B0 / (1 + tan(a / 2) / h), the form French et
+al. (2007) fit to the rings at true opposition; the albedo scale, B0 and h are fitted to Mallama &
+Hilton (2018) eq. 10 (docs/lighting.md).
 """
 from __future__ import annotations
 
@@ -22,6 +29,12 @@ import numpy as np
 
 from . import bodies, floats, rotation
 
+PHASE_EXPONENT = 3.3     # Dones et al. 1993's power-law phase function (shaders/rings.glsl GLU_RING_PHASE_N)
+# The physical photometry's constants: the scale of the table's albedos (1: as published; a free fit gives 0.98),
+# the opposition surge's amplitude B0 and width h (rad) fitted to Mallama & Hilton 2018 eq. 10 (scripts/fit_rings.py).
+PHYSICAL_ALBEDO_SCALE = 1.0
+SURGE_AMPLITUDE = 0.57
+SURGE_WIDTH = 0.0117
 MU_MIN = 1e-6            # |cos| floor: edge-on views and a Sun in the ring plane stay finite
 TABLE_TEXELS = 2048      # 30.4 km per texel: the 325 km Encke Gap spans 10 texels
 R_IN_KM = 74_491.0       # C ring inner edge (PDS Ring-Moon Systems Node, saturn_tables.html)
@@ -147,6 +160,38 @@ def phase(cos_alpha):
     return 8.0 / (3.0 * np.pi) * (np.sqrt(1.0 - c * c) + (np.pi - a) * c)
 
 
+def power_law_norm(n=PHASE_EXPONENT):
+    """C of the power law P = C ((pi - a) / pi)^n averaging 1 over the sphere: 2 pi^n / int_0^pi b^n sin b db
+    (Gauss-Legendre, 64 nodes: exact to 1e-15 for the smooth integrand)."""
+    x, w = np.polynomial.legendre.leggauss(64)
+    b = 0.5 * np.pi * (x + 1.0)
+    return 2.0 * np.pi ** n / float(0.5 * np.pi * np.sum(w * b ** n * np.sin(b)))
+
+
+def physical_law(albedo_scale=None, surge_amplitude=None, surge_width=None):
+    """(P0, B0, h): the physical phase law's zero-phase value without the surge (C times the albedo scale),
+    the surge's amplitude and width (rad), checked; the module's fitted constants by default."""
+    s = PHYSICAL_ALBEDO_SCALE if albedo_scale is None else albedo_scale
+    b0 = SURGE_AMPLITUDE if surge_amplitude is None else surge_amplitude
+    h = SURGE_WIDTH if surge_width is None else surge_width
+    for name, v, ok, allowed in (("albedo_scale", s, lambda v: 0.0 < v <= 10.0, "(0, 10]"),
+                                 ("surge_amplitude", b0, lambda v: 0.0 <= v <= 10.0, "[0, 10]"),
+                                 ("surge_width", h, lambda v: 1e-5 <= v <= 1.0, "[1e-5, 1]")):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not ok(v):
+            raise ValueError(f"{name}: must be a number in {allowed}, got {v!r}")
+    return float(s) * power_law_norm(), float(b0), float(h)
+
+
+def physical_phase(cos_alpha, law=None):
+    """The physical photometry's ring-particle phase function (n,) times the albedo scale:
+    P0 (1 - a / pi)^n (1 + B0 / (1 + tan(a / 2) / h)), law = physical_law()."""
+    p0, b0, h = physical_law() if law is None else law
+    a = np.arccos(np.clip(np.asarray(cos_alpha, dtype=np.float64), -1.0, 1.0))
+    with np.errstate(divide="ignore"):
+        surge = b0 / (1.0 + np.tan(0.5 * a) / h)
+    return p0 * (1.0 - a / np.pi) ** PHASE_EXPONENT * (1.0 + surge)
+
+
 def ring_shadow_on_planet(P, L, n, table, r_in=R_IN_KM, r_out=R_OUT_KM):
     """Fraction (n,) of sunlight reaching points P (relative to Saturn's centre) through the rings.
 
@@ -217,16 +262,17 @@ def _vec3(name, v):
     return xyz
 
 
-def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS):
+def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS, law=None):
     """The GluRings uniform block (shaders/rings.glsl), float32 (4, 4).
 
     centre: Saturn's centre in the shading space (eye-relative), pole_dir: unit pole in that space,
-    a, c, r_in, r_out: lengths in that space's unit."""
-    return np.array(block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels),
+    a, c, r_in, r_out: lengths in that space's unit; law: physical_law() for the physical photometry's
+    phase law, None for the Lambert sphere's (the report's)."""
+    return np.array(block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels, law),
                     dtype=np.float32).reshape(4, 4)
 
 
-def block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS):
+def block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS, law=None):
     """pack()'s 16 values, checked, as float64 Python floats in the block's order (the draw casts them to
     float32 with struct, the same rounding, without NumPy's per-call cost each frame)."""
     x, y, z = _vec3("centre", centre)
@@ -237,5 +283,6 @@ def block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TAB
         raise ValueError(f"radii: need 0 < c <= a < r_in < r_out, got a={a}, c={c}, r_in={r_in}, r_out={r_out}")
     if not (0.0 <= sun_radius_rad < 0.1):
         raise ValueError(f"sun_radius_rad: must be in [0, 0.1), got {sun_radius_rad!r}")
+    p0, b0, h = (0.0, 0.0, 0.0) if law is None else law
     return (x, y, z, 0.0, px, py, pz, float(sun_radius_rad), float(a), float(c), float(r_in), float(r_out),
-            float(texels), 0.0, 0.0, 0.0)
+            float(texels), p0, b0, h)

@@ -14,7 +14,7 @@ import struct
 import numpy as np
 
 from ..core import atmosphere, bodies, floats, limb, rings
-from . import batches, frame_state, term_shaders
+from . import batches, frame_state, photometry_state, term_shaders
 from .cache import CACHE
 from .matrices import ops as M
 from .matrices import raw_bytes, target_block
@@ -89,10 +89,11 @@ def glare_vertices(centre_view, sun_radius_rad, extent):
 
 def ring_block(scene, saturn_ob, saturn_mv, frame):
     """GluRings for Saturn in view space (scene units) as bytes (rings.pack's float32 values), or rings.NO_RINGS
-    when there is no Saturn.
+    when there is no Saturn; the physical photometry's phase law (rings.physical_law) where it draws the scene.
     saturn_mv: Saturn's model-view (draw.matrices backend), as its body is drawn with."""
     if saturn_ob is None:
         return rings.NO_RINGS
+    law = rings.physical_law() if photometry_state.physical(scene) else None
     g = saturn_ob.gl_universe
     s = g.radii[0] / g.true_radii_km[0]                       # scene units per km
     sx, sy, sz = frame_state.heliocentric(scene, frame).helio["Saturn"].tolist()        # cached per frame
@@ -103,8 +104,8 @@ def ring_block(scene, saturn_ob, saturn_mv, frame):
         n = math.sqrt(x * x + y * y + z * z)                  # M.axes' unit pole, on floats
         return _BLOCK16.pack(*rings.block_values(M.point(saturn_mv), (x / n, y / n, z / n), a * s, c * s, r_in * s,
                                                  r_out * s, bodies.get("Sun").radius_equatorial_km
-                                                 / math.sqrt(sx * sx + sy * sy + sz * sz)))
-    return _remember("rings", (raw_bytes(saturn_mv), s, sx, sy, sz), make)
+                                                 / math.sqrt(sx * sx + sy * sy + sz * sz), law=law))
+    return _remember("rings", (raw_bytes(saturn_mv), s, sx, sy, sz, law), make)
 
 
 def limb_block(sun_ob, sun_mv, darkening=True):

@@ -5,11 +5,13 @@ struct GluRings {
   vec4 centre; /* xyz: Saturn's centre */
   vec4 pole;   /* xyz: unit ring-plane normal (Saturn's north pole); w: Sun angular radius (rad) */
   vec4 radii;  /* x: equatorial a, y: polar c, z: ring inner radius, w: ring outer radius */
-  vec4 table;  /* x: texel count of the radial table (rgb albedo, a normal optical depth) */
+  vec4 table;  /* x: texel count of the radial table (rgb albedo, a normal optical depth); y: P0 of the physical
+                * photometry's phase law (0: the report's Lambert sphere), z: its surge amplitude B0, w: width h */
 };
 /* glu: functions */
 
 #define GLU_RING_MU_MIN 1e-6
+#define GLU_RING_PHASE_N 3.3       /* core/rings.py PHASE_EXPONENT: Dones et al. 1993's power law */
 
 /* The radial table at radius r: rgb albedo, a normal optical depth; zero outside the rings.
  * Texel centres at (i + 0.5)/n of the span, linear between them, clamped at the ends. */
@@ -39,6 +41,16 @@ float glu_ring_phase(vec3 L, vec3 V)
   float c = dot(L, V);
   float a = atan(length(cross(L, V)), c);
   return 0.84882636 * (sin(a) + (3.14159265 - a) * c);             /* 8/(3 pi) */
+}
+
+/* The physical photometry's ring-particle phase function at the angle a between L and V (unit):
+ * P0 (1 - a/pi)^n (Dones et al. 1993's power law, P0 its zero-phase value times the albedo scale) times
+ * Hapke's shadow-hiding surge 1 + B0 / (1 + tan(a/2) / h). */
+float glu_ring_phase_physical(vec3 L, vec3 V, GluRings rg)
+{
+  float a = atan(length(cross(L, V)), dot(L, V));
+  float x = max(1.0 - a * 0.31830988618379067, 0.0);
+  return rg.table.y * pow(x, GLU_RING_PHASE_N) * (1.0 + rg.table.z / (1.0 + tan(0.5 * a) / rg.table.w));
 }
 
 /* (1 - exp(-d)) / d for d >= 0 without cancellation: a series below 0.05 (error < 1e-9). */
@@ -155,7 +167,7 @@ float glu_ring_shadow_on_planet(sampler2D table, vec3 P, vec3 L, GluRings rg)
 }
 
 /* A point P of the ring plane seen along V (unit, toward the eye) lit from L (unit, toward the Sun):
- * rgb = I/F (Lambert-sphere phase) times the planet's shadow (multiply by the light colour), a = opacity
+ * rgb = I/F (Lambert-sphere phase, or the physical photometry's where table.y > 0) times the planet's shadow (multiply by the light colour), a = opacity
  * 1 - exp(-tau/|n.V|) (blend ALPHA_PREMULT: colour + (1 - a) * behind). */
 vec4 glu_ring_shade(sampler2D table, vec3 P, vec3 V, vec3 L, GluRings rg)
 {
@@ -164,6 +176,7 @@ vec4 glu_ring_shade(sampler2D table, vec3 P, vec3 V, vec3 L, GluRings rg)
   vec4 s = glu_ring_sample(table, r, rg);
   float mu_v = dot(rg.pole.xyz, V);
   float mu_s = dot(rg.pole.xyz, L);
-  vec3 c = glu_ring_reflectance(s.rgb, s.a, mu_v, mu_s) * (glu_ring_phase(L, V) * glu_planet_shadow_on_ring(P, L, rg));
+  float phase = (rg.table.y > 0.0) ? glu_ring_phase_physical(L, V, rg) : glu_ring_phase(L, V);
+  vec3 c = glu_ring_reflectance(s.rgb, s.a, mu_v, mu_s) * (phase * glu_planet_shadow_on_ring(P, L, rg));
   return vec4(c, 1.0 - glu_ring_transmission(s.a, mu_v));
 }

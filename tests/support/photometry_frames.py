@@ -9,13 +9,13 @@ FILL = 0.8                                          # of the frame's height the 
 SPINS = 4          # frames a quarter turn of the body apart, averaged (the maps are not uniform in longitude)
 
 
-def build(textures=True):
-    """The solar_system preset in true scale at the March equinox of 2024 (the Sun over the Earth's equator, so the
-    views of the Earth from its equatorial plane at every phase angle see the latitudes its map is normalised
-    for)."""
+def build(textures=True, date="2024-03-20T03:06:00"):
+    """The solar_system preset in true scale, by default at the March equinox of 2024 (the Sun over the Earth's
+    equator, so the views of the Earth from its equatorial plane at every phase angle see the latitudes its map
+    is normalised for)."""
     from gluniverse_addon.scene.build import build_scene
-    return build_scene("solar_system", date="2024-03-20T03:06:00", scale="true", focus="Earth", segments=96,
-                       rings=48, textures=textures)
+    return build_scene("solar_system", date=date, scale="true", focus="Earth", segments=96, rings=48,
+                       textures=textures)
 
 
 
@@ -149,3 +149,51 @@ def residuals(scene, phases_deg):
                 out[(name, round(a, 1))] = m - magnitudes.absolute(name, a) \
                     - (magnitudes.h_magnitude(name) - magnitudes._H[name])
     return out
+
+
+# Saturn with its rings against Mallama & Hilton 2018 eq. 10, which covers phase angles to 6.5 deg and ring openings
+# to 27 deg: four oppositions' dates (the rings open 26, 24, 18 and 9 deg to the Sun) and phases the eye reaches
+# from the Earth's side.
+RING_DATES = ("2017-06-15T00:00:00", "2019-07-09T00:00:00", "2021-08-02T00:00:00", "2023-08-27T00:00:00")
+RING_PHASES_DEG = (0.3, 2.0, 5.5)
+RING_DISTANCE_RADII = 3000.0      # the phase angle across the rings within 0.05 deg (the surge is ~1 deg wide)
+
+
+def sub_latitudes(scene):
+    """Saturnicentric latitudes (deg) of the Sun and the camera: the ring opening each sees."""
+    from gluniverse_addon.draw import frame_state
+    from gluniverse_addon.draw.matrices import ops as M
+    from gluniverse_addon.scene import body_objects
+    objs = body_objects(scene)
+    w = frame_state.world_matrices(scene, scene.view_layers[0].depsgraph, objs,
+                                   scene.frame_current + scene.frame_subframe)
+    p = np.array(M.point(w["Saturn"]))
+    pole = np.array(M.column(w["Saturn"], 2))
+    pole /= np.linalg.norm(pole)
+    out = []
+    for v in (np.array(M.point(w["Sun"])) - p, np.array(scene.camera.location) - p):
+        out.append(math.degrees(math.asin(pole @ v / np.linalg.norm(v))))
+    return tuple(out)
+
+
+def saturn_ring_fluxes(dates=RING_DATES, phases_deg=RING_PHASES_DEG, size=256):
+    """[(date, alpha, sun latitude, eye latitude, flux magnitude with the rings)], each frame Saturn and its
+    rings alone from RING_DISTANCE_RADII, the rings' outer edge at 0.9 of the frame's half height."""
+    from gluniverse_addon.core import rings
+    a, _, _, r_out = rings.radii_km()
+    out = []
+    for date in dates:
+        scene = build(date=date)
+        scene.gl_universe.show_rings = True
+        for alpha in phases_deg:
+            d, fov = place_camera(scene, "Saturn", alpha, distance_radii=RING_DISTANCE_RADII,
+                                  fill=0.9 * a / r_out, size=size)
+            scale = 2.0 ** scene.gl_universe.exposure * (AU_KM / true_distance_km(scene, "Saturn")) ** 2
+            out.append((date, alpha, *sub_latitudes(scene), flux_magnitude(frame(scene, size), d, fov, scale)))
+    return out
+
+
+def saturn_ring_reference(sun_lat, eye_lat, alpha):
+    """M&H eq. 10, V(1, 1, alpha) of the globe and the rings (Skyfield's _saturn_magnitude)."""
+    from skyfield import magnitudelib as ml
+    return float(ml._saturn_magnitude(1.0, 1.0, alpha, sun_lat, eye_lat, rings=True))
