@@ -278,3 +278,36 @@ def test_cycles_renders_the_rings_with_their_gaps():
     assert at(105_000) > 0.05
     assert at(145_000) < 0.01             # outside the A ring: black sky
     assert at(60_000) < 0.01              # inside the C ring (no planet here): black
+
+
+def test_physical_phase_law():
+    """Dones et al.'s power law normalised to the isotropic scatterer (its mean over the sphere is 1, against
+    40-digit mpmath's integral of ((pi - a)/pi)^3.3 sin a), P0 (1 + B0) at phase 0, 0 at 180 deg, the surge
+    half gone at tan(a/2) = h; the core and the reference agree; bad constants name the field."""
+    import mpmath as mp
+    mp.mp.dps = 40
+    integral = mp.quad(lambda a: ((mp.pi - a) / mp.pi) ** mp.mpf("3.3") * mp.sin(a), [0, mp.pi])
+    assert rings.power_law_norm() == pytest.approx(float(2 / integral), rel=1e-13)
+    p0, b0, h = law = rings.physical_law(1.0, 0.5, 0.01)
+    assert p0 == rings.power_law_norm()
+    assert rings.physical_phase(1.0, law)[0] == pytest.approx(p0 * 1.5, rel=1e-15)
+    assert rings.physical_phase(-1.0, law)[0] == 0.0
+    a = 2 * math.atan(h)
+    assert rings.physical_phase(math.cos(a), law)[0] == pytest.approx(p0 * (1 - a / math.pi) ** 3.3 * 1.25, rel=1e-9)
+    L = np.random.default_rng(4).normal(size=(100, 3))
+    V = np.random.default_rng(5).normal(size=(100, 3))
+    L, V = L / np.linalg.norm(L, axis=1)[:, None], V / np.linalg.norm(V, axis=1)[:, None]
+    assert np.allclose(ref.physical_phase(L, V, law), rings.physical_phase(np.einsum("ij,ij->i", L, V), law),
+                       rtol=1e-12)
+    for kwargs, field in (({"albedo_scale": 0.0}, "albedo_scale"), ({"surge_amplitude": -1.0}, "surge_amplitude"),
+                          ({"surge_width": 0.0}, "surge_width"), ({"surge_width": float("nan")}, "surge_width")):
+        with pytest.raises(ValueError, match=field):
+            rings.physical_law(**kwargs)
+
+
+def test_report_block_keeps_the_lambert_sphere():
+    """Without a law the block's table.yzw are 0 (the report's phase law); with one they carry (P0, B0, h)."""
+    block = rings.pack((0, 0, 0), (0, 0, 1), 1, 0.9, 1.2, 2.3, 1e-3)
+    assert np.all(block[3, 1:] == 0.0)
+    law = rings.physical_law()
+    assert np.allclose(rings.pack((0, 0, 0), (0, 0, 1), 1, 0.9, 1.2, 2.3, 1e-3, law=law)[3, 1:], law, rtol=1e-7)

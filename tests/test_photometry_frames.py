@@ -36,6 +36,36 @@ def test_disc_integrated_flux_follows_the_reference_curves(residuals):
     assert np.abs(v - constant).max() <= 0.35, worst
 
 
+# Views apart from those scripts/fit_rings.py fitted the surge to (pf.RING_DATES, pf.RING_PHASES_DEG): the 2018, 2022
+# and 2024 oppositions (the rings open 26, 14 and 4 deg), 1 to 6 deg of phase.
+RING_TEST_DATES = ("2018-06-27T00:00:00", "2022-08-14T00:00:00", "2024-09-08T00:00:00")
+RING_TEST_PHASES_DEG = (1.0, 3.5, 6.0)
+
+
+def test_saturn_with_rings_follows_eq_10(residuals):
+    """Saturn and its rings alone, 3000 radii away, 256 x 256 px, their summed flux against Mallama & Hilton 2018
+    eq. 10 (globe and rings) with the constant of the other bodies' frames: RMS <= 0.1 mag, no view worse than
+    0.35, and the rings' share (GL with the rings less the same view without) within 0.15 mag of eq. 10's over
+    eq. 11 (the globe alone) at every opening (measured: RMS 0.027, worst 0.071, share within 0.126, the worst at
+    the 4 deg opening, where eq. 10 is fainter than eq. 11 at 3.5 and 6 deg of phase: the two fits disagree there).
+    The surge was fitted to other views (scripts/fit_rings.py)."""
+    constant = np.array(list(residuals.values())).mean()
+    rows = pf.saturn_ring_fluxes(RING_TEST_DATES, RING_TEST_PHASES_DEG)
+    d = np.array([m - pf.saturn_ring_reference(sun, eye, a) - constant for _, a, sun, eye, m in rows])
+    for row, r in zip(rows, d):
+        print(row[0][:10], f"alpha {row[1]:.1f} opening {row[2]:.1f}/{row[3]:.1f} residual {r:+.3f}")
+    print(f"rms {np.sqrt(np.mean(d ** 2)):.3f} worst {np.abs(d).max():.3f}")
+    assert np.sqrt(np.mean(d ** 2)) <= 0.1
+    assert np.abs(d).max() <= 0.35
+    off = pf.saturn_ring_fluxes(RING_TEST_DATES, RING_TEST_PHASES_DEG, show_rings=False)
+    share = np.array([on[-1] - bare[-1] for on, bare in zip(rows, off)])
+    share_ref = np.array([pf.saturn_ring_reference(sun, eye, a) - magnitudes.absolute("Saturn", a)
+                          for _, a, sun, eye, _ in rows])
+    print("rings' share GL", np.round(share, 3), "eq. 10 - eq. 11", np.round(share_ref, 3))
+    assert np.abs(share - share_ref).max() <= 0.15
+    assert np.all(share[np.array([row[3] for row in rows]) > 20.0] < -0.5)     # open rings add half a magnitude
+
+
 def test_moon_fainter_per_pixel_than_the_earth(gpu_ready):
     """A shared exposure, equal phase (30 deg), both about 1 AU from the Sun: the Earth's lit pixels average
     more than twice the Moon's (geometric albedos 0.434 and 0.12)."""

@@ -17,9 +17,9 @@ Direct transmission along a slant path: exp(-tau/mu).
 Under the physical photometry (photometry = "physical") P is the ring particles' measured phase law
 instead: Dones, Cuzzi & Showalter (1993)'s power law P = C ((pi - a) / pi)^n with n = 3.3 (Voyager
 photometry of the A ring), C = 2 pi^n / int_0^pi b^n sin b db so that P averages 1 over the sphere,
-times Hapke's (1986) shadow-hiding opposition surge 1 + B0 / (1 + tan(a / 2) / h), the form French et
-al. (2007) fit to the rings at true opposition; the albedo scale, B0 and h are fitted to Mallama &
-Hilton (2018) eq. 10 (docs/lighting.md).
+times Hapke's (1986) shadow-hiding opposition surge 1 + B0 / (1 + tan(a / 2) / h) (French et al. 2007
+compare it with the rings at true opposition); B0 and h are fitted to Mallama & Hilton (2018) eq. 10,
+the albedos kept as published (docs/lighting.md "Saturn's rings").
 """
 from __future__ import annotations
 
@@ -186,7 +186,7 @@ def physical_phase(cos_alpha, law=None):
     """The physical photometry's ring-particle phase function (n,) times the albedo scale:
     P0 (1 - a / pi)^n (1 + B0 / (1 + tan(a / 2) / h)), law = physical_law()."""
     p0, b0, h = physical_law() if law is None else law
-    a = np.arccos(np.clip(np.asarray(cos_alpha, dtype=np.float64), -1.0, 1.0))
+    a = np.arccos(np.clip(np.atleast_1d(np.asarray(cos_alpha, dtype=np.float64)), -1.0, 1.0))
     with np.errstate(divide="ignore"):
         surge = b0 / (1.0 + np.tan(0.5 * a) / h)
     return p0 * (1.0 - a / np.pi) ** PHASE_EXPONENT * (1.0 + surge)

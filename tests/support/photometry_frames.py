@@ -176,15 +176,15 @@ def sub_latitudes(scene):
     return tuple(out)
 
 
-def saturn_ring_fluxes(dates=RING_DATES, phases_deg=RING_PHASES_DEG, size=256):
-    """[(date, alpha, sun latitude, eye latitude, flux magnitude with the rings)], each frame Saturn and its
-    rings alone from RING_DISTANCE_RADII, the rings' outer edge at 0.9 of the frame's half height."""
+def saturn_ring_fluxes(dates=RING_DATES, phases_deg=RING_PHASES_DEG, size=256, show_rings=True):
+    """[(date, alpha, sun latitude, eye latitude, flux magnitude)], each frame Saturn and its rings (or its globe
+    alone: show_rings False) from RING_DISTANCE_RADII, the rings' outer edge at 0.9 of the frame's half height."""
     from gluniverse_addon.core import rings
     a, _, _, r_out = rings.radii_km()
     out = []
     for date in dates:
         scene = build(date=date)
-        scene.gl_universe.show_rings = True
+        scene.gl_universe.show_rings = show_rings
         for alpha in phases_deg:
             d, fov = place_camera(scene, "Saturn", alpha, distance_radii=RING_DISTANCE_RADII,
                                   fill=0.9 * a / r_out, size=size)
