@@ -126,28 +126,77 @@ def build_cost(frames=10_000, repeats=3):
     return out
 
 
-def replan_cost(frames, body="Earth"):
-    """(build seconds, Focus Body seconds, replanned bodies) on a compressed build of `frames` frames."""
+REPLAN_SCENES = (("compressed", {}), ("true scale about the Earth", dict(scale="true", focus="Earth")))
+REPLAN_BODIES = ("Earth", "Moon", "Mars", "Jupiter")
+
+
+class PreviousReplan:
+    """Within: the replan as it was before its samples were reused - the model evaluated on the whole
+    date array at once (no ephemeris blocks) and the key times sampled again as checked times."""
+
+    def __enter__(self):
+        from gluniverse_addon.core import ephemeris, keyframes
+        self.saved = ephemeris.BLOCK_DATES, keyframes._samples
+        ephemeris.BLOCK_DATES = 1 << 62
+
+        def samples(t, lo, hi, fractions):
+            s = np.concatenate([(t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel(), t, [lo, hi]])
+            return np.unique(keyframes._f32(s[(s >= lo) & (s <= hi)]))
+        keyframes._samples = samples
+
+    def __exit__(self, *exc):
+        from gluniverse_addon.core import ephemeris, keyframes
+        ephemeris.BLOCK_DATES, keyframes._samples = self.saved
+
+
+def replan_cost(frames=10_000, repeats=3):
+    """{(scene label, body): {"previous" | "now": (Focus Body seconds, replanned bodies, key values)}} on
+    builds of `frames` frames, best of `repeats`, the two interleaved in the same run."""
     from gluniverse_addon.scene import aims, build_scene
-    t = time.perf_counter()
-    scene = build_scene("solar_system", frame_end=frames, textures=False)
-    t_build = time.perf_counter() - t
-    t = time.perf_counter()
-    replanned = aims.focus(scene, body)
-    return t_build, time.perf_counter() - t, replanned
+    from support import key_views as kv
+    out = {}
+    for _ in range(repeats):
+        for label, extra in REPLAN_SCENES:
+            for body in REPLAN_BODIES:
+                for variant in ("previous", "now"):
+                    with PreviousReplan() if variant == "previous" else contextlib.nullcontext():
+                        scene = build_scene("solar_system", frame_end=frames, textures=False, **extra)
+                        t = time.perf_counter()
+                        replanned = aims.focus(scene, body)
+                        seconds = time.perf_counter() - t
+                    cell = out.setdefault((label, body), {})
+                    cell[variant] = (min(cell.get(variant, (np.inf,))[0], seconds), replanned, kv.key_values(scene))
+    return out
+
+
+def replan_lines(cost, frames=10_000):
+    columns = ["scene", "Focus Body", "bodies replanned", "key values after", "previous s", "now s", "speed-up"]
+    lines = [f"Focus Body on a {frames:,}-frame build (aims.focus: the camera and view_keys.ensure), best of 3, with "
+             "the previous replan (the model on the whole date array at once, the key times sampled twice) "
+             "interleaved in the same run; both write the same keys:", "",
+             "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    for (label, body), cell in cost.items():
+        (t0, _, v0), (t1, replanned, v1) = cell["previous"], cell["now"]
+        assert v0 == v1, (label, body, v0, v1)
+        lines.append(f"| {label} | {body} | {len(replanned)} | {v1:,} | {t0:.2f} | {t1:.2f} | {t0 / t1:.2f}x |")
+    return lines
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--frames", type=int, default=400)
     ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument("--replan-only", action="store_true", help="only the Focus Body replan times (no docs)")
     args = ap.parse_args()
     sys.path[:0] = [str(ROOT), str(ROOT / "tests")]       # the add-on, and the measure in tests/support
     import bpy  # noqa: F401
+    if args.replan_only:
+        print("\n".join(replan_lines(replan_cost())))
+        return
     rows, worst = view_rows(args.frames)
     cost = build_cost()
     (v0, t0), (v1, t1) = cost["previous"], cost["per view"]
-    replans = [(n, *replan_cost(n)) for n in (250, 10_000)]
+    replans = replan_lines(replan_cost())
     header = ["scene", "view", "previous budget: bodies / Moon / terminator px; key values", "bodies px (worst)", "Moon from Earth px", "terminator px", "key values",
               "bodies replanned", "aim + replan s"]
     lines = [TITLE, "",
@@ -165,10 +214,8 @@ def main():
     lines += ["| " + " | ".join(r) + " |" for r in rows]
     lines += ["", f"10,000-frame compressed build (best of 3, same run): previous budget {v0:,} key values in "
               f"{t0:.2f} s; per-view budgets {v1:,} key values ({v1 / 7371:.2f}x the 7,371 of the table above, "
-              f"{v1 / v0:.2f}x the previous build in this run) in {t1:.2f} s ({t1 / t0:.2f}x).",
-              "Focus Body Earth on a compressed build replans "
-              + "; ".join(f"{len(r)} bodies in {s:.2f} s at {n:,} frames (the build: {b:.2f} s)"
-                          for n, b, s, r in replans) + ".", "",
+              f"{v1 / v0:.2f}x the previous build in this run) in {t1:.2f} s ({t1 / t0:.2f}x).", ""]
+    lines += replans + ["",
               f"**Default and why:** the keys hold every offered view within {worst:.3f} px at 1920 x 1080 on these "
               "frames; the build keys the default and top views and the Sun's direction at every body, and a view "
               "that needs more (Focus Body, eclipses) replans only the offsets it needs, in the operator's undo step.",

@@ -123,6 +123,65 @@ def test_focus_operator_reports_the_replanned_bodies(capfd):
     assert "Focus Earth" in again and "replanned" not in again, again
 
 
+
+def _animation_state():
+    """Every F-curve's keys, handles and modifiers, every action's custom properties and every object's
+    transform, by owner: what an undo step restores."""
+    import bpy
+    from bpy_extras import anim_utils
+    out = {}
+    for ob in bpy.data.objects:
+        out[("object", ob.name)] = (tuple(ob.matrix_basis.col[3]), tuple(ob.rotation_euler),
+                                    ob.parent.name if ob.parent else None)
+        anim = ob.animation_data
+        action = anim.action if anim else None
+        if action is None:
+            continue
+        out[("action", ob.name)] = {k: action[k] for k in action.keys()}
+        bag = anim_utils.action_get_channelbag_for_slot(action, anim.action_slot)
+        for fc in bag.fcurves if bag is not None else []:
+            kp = fc.keyframe_points
+            arrays = []
+            for prop in ("co", "handle_left", "handle_right"):
+                a = np.empty(2 * len(kp), dtype=np.float32)
+                kp.foreach_get(prop, a)
+                arrays.append(a.tobytes())
+            out[("fcurve", ob.name, fc.data_path, fc.array_index)] = (tuple(arrays), tuple(m.type for m in fc.modifiers))
+    return out
+
+
+def test_replan_is_one_undo_step_that_changes_only_the_replanned_keys():
+    """Focus Body replans inside the operator's own undo step (bl_options UNDO; scene.view_keys pushes no
+    step of its own and calls no operator).  bpy.ops.ed.undo cannot run headless, so the data an undo
+    restores is held instead: view_keys.ensure changes the location F-curves and the stored budget of
+    the System empties it names, and nothing else; the operator adds only the camera's aim to that."""
+    import bpy
+    from gluniverse_addon import registration
+    from gluniverse_addon.scene import build_scene, view_keys
+    from gluniverse_addon.ui.operators import GLU_OT_focus_body
+    assert "UNDO" in GLU_OT_focus_body.bl_options
+    scene = build_scene("solar_system", date=DATE, frame_start=1, frame_end=60, textures=False)
+    before = _animation_state()
+    replanned = view_keys.ensure(scene, ("focus", "Mars"))
+    after = _animation_state()
+    assert replanned and set(before) == set(after)
+    changed = {k for k in before if before[k] != after[k]}
+    systems = {f"{n} System" for n in replanned}
+    expected = {("action", s) for s in systems} | {("fcurve", s, "location", i) for s in systems for i in range(3)}
+    assert changed <= expected and {k for k in changed if k[0] == "fcurve"} == {k for k in expected if k[0] == "fcurve"}
+    registration.register()
+    try:
+        bpy.context.window.scene = scene
+        before = _animation_state()
+        assert bpy.ops.glu.focus_body(body="Earth") == {"FINISHED"}
+        after = _animation_state()
+    finally:
+        registration.unregister()
+    changed = {k for k in before if before[k] != after[k]}
+    assert ("object", scene.camera.name) in changed
+    assert all(k[1].endswith(" System") for k in changed - {("object", scene.camera.name)}), changed
+
+
 @pytest.mark.parametrize("scale_mode", ["compressed", "true"])
 def test_camera_distance_bounds_hold_on_the_ephemeris(scale_mode):
     """The least camera distances view_budgets rests on (paths.camera_distances, from the orbits'

@@ -37,6 +37,7 @@ _SUN_MASS_RATIO = {"Jupiter": 1047.348644, "Saturn": 3497.9018, "Uranus": 22902.
 _memo = {}
 MEMO_DATES = 1024           # arrays of up to this many dates are remembered (a draw window's, not a build's)
 _MEMO_ENTRIES = 64
+BLOCK_DATES = 4096          # position() works through long date arrays in blocks of about this many dates
 
 
 def _remembered(key, jd, make):
@@ -209,6 +210,15 @@ def position(body, jd_tdb, center="sun", model="auto"):
     model = _model(model)
     jd = _dates(jd_tdb)
     flat = np.atleast_1d(jd)
+    if flat.size > 2 * BLOCK_DATES:
+        return np.concatenate([_position(body, part, center, model)
+                               for part in np.array_split(flat, flat.size // BLOCK_DATES)])
+    pos = _position(body, flat, center, model)
+    return pos[0] if jd.ndim == 0 else pos
+
+
+def _position(body, flat, center, model):
+    """position() on 1-D dates, the names checked."""
     if model == "de421":
         pos = precise.position(body, flat, center="Sun" if center == "sun" else "Earth")
     elif body == "Moon" and center == "earth":
@@ -217,7 +227,7 @@ def position(body, jd_tdb, center="sun", model="auto"):
         pos = heliocentric(body, flat, model)
         if center == "earth":
             pos = pos - heliocentric("Earth", flat, model)
-    return pos[0] if jd.ndim == 0 else pos
+    return pos
 
 
 def relative_to(body, focus, jd_tdb, model="auto"):

@@ -336,10 +336,11 @@ def _key_times(grid):
 
 
 def _samples(t, lo, hi, fractions):
-    """Checked times: the fractions of every segment of keys t meeting [lo, hi], the keys, the ends."""
+    """Checked times between the keys t: the fractions of every segment meeting [lo, hi] and the ends
+    (the keys in [lo, hi] are checked too, against the samples the keys were made from)."""
     s = (t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel()
-    s = np.concatenate([s, t, [lo, hi]])
-    return np.unique(_f32(s[(s >= lo) & (s <= hi)]))
+    s = np.concatenate([s, [lo, hi]])
+    return np.setdiff1d(_f32(s[(s >= lo) & (s <= hi)]), t)
 
 
 def _evaluate(trajectory, velocity, grids, spans=None, fractions=None):
@@ -379,8 +380,9 @@ def _evaluate(trajectory, velocity, grids, spans=None, fractions=None):
         plans.append(plan)
         if spans is not None:
             c = checks[i]
-            shown = interpolate(plan, c)
-            exact = exact_all[m:m + len(c)].reshape(shown.shape)
+            inside = (t >= spans[i][0]) & (t <= spans[i][1])
+            shown = interpolate(plan, np.concatenate([c, t[inside]]))
+            exact = np.concatenate([exact_all[m:m + len(c)].reshape(len(c), -1), p[inside]])
             m += len(c)
             errors.append(float(np.max(np.linalg.norm(shown - exact, axis=-1))))
     return plans, errors
