@@ -131,13 +131,15 @@ REPLAN_BODIES = ("Earth", "Moon", "Mars", "Jupiter")
 
 
 class PreviousReplan:
-    """Within: the replan as it was before its samples were reused - the model evaluated on the whole
-    date array at once (no ephemeris blocks) and the key times sampled again as checked times."""
+    """Within: the replan as it was before - the model evaluated on the whole date array at once (no
+    ephemeris blocks), the Moon's velocity by differences of its positions (no paths.velocity), and the
+    key times sampled again as checked times."""
 
     def __enter__(self):
-        from gluniverse_addon.core import ephemeris, keyframes
-        self.saved = ephemeris.BLOCK_DATES, keyframes._samples
+        from gluniverse_addon.core import ephemeris, keyframes, paths
+        self.saved = ephemeris.BLOCK_DATES, keyframes._samples, paths.velocity
         ephemeris.BLOCK_DATES = 1 << 62
+        paths.velocity = lambda o, name: None
 
         def samples(t, lo, hi, fractions):
             s = np.concatenate([(t[:-1, None] + np.diff(t)[:, None] * fractions[None, :]).ravel(), t, [lo, hi]])
@@ -145,8 +147,8 @@ class PreviousReplan:
         keyframes._samples = samples
 
     def __exit__(self, *exc):
-        from gluniverse_addon.core import ephemeris, keyframes
-        ephemeris.BLOCK_DATES, keyframes._samples = self.saved
+        from gluniverse_addon.core import ephemeris, keyframes, paths
+        ephemeris.BLOCK_DATES, keyframes._samples, paths.velocity = self.saved
 
 
 def replan_cost(frames=10_000, repeats=3):
@@ -172,8 +174,8 @@ def replan_cost(frames=10_000, repeats=3):
 def replan_lines(cost, frames=10_000):
     columns = ["scene", "Focus Body", "bodies replanned", "key values after", "previous s", "now s", "speed-up"]
     lines = [f"Focus Body on a {frames:,}-frame build (aims.focus: the camera and view_keys.ensure), best of 3, with "
-             "the previous replan (the model on the whole date array at once, the key times sampled twice) "
-             "interleaved in the same run; both write the same keys:", "",
+             "the previous replan (the model on the whole date array at once, the Moon's velocity by differences, "
+             "the key times sampled twice) interleaved in the same run; both write the same number of key values:", "",
              "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
     for (label, body), cell in cost.items():
         (t0, _, v0), (t1, replanned, v1) = cell["previous"], cell["now"]

@@ -262,3 +262,19 @@ def test_remembered_solutions_are_the_ones_computed_afresh_and_cannot_be_changed
     long = 2461000.5 + np.arange(ephemeris.MEMO_DATES + 1, dtype=np.float64)
     ephemeris.position("Uranus", long)
     assert not ephemeris._memo
+
+
+@pytest.mark.parametrize("span, tolerance", [((2451545.0, 2469807.5), 5e-9), ((625673.5, 2816787.5), 5e-7)])
+def test_the_moon_series_own_derivative_matches_its_differences(span, tolerance):
+    """moon.geocentric_motion's velocity (the series differentiated term by term, what the key planner's
+    Moon handles come from) against 4th-order central differences of moon.geocentric at dates on a
+    2^-8-day grid (the steps exact): relative error within the differences' own noise (the model's
+    float64 phases: 2e-9 near J2000, 2e-7 at 3000 BC), at 2,000 dates over 2000-2050 and the whole range."""
+    from gluniverse_addon.core import moon
+    d = 2.0 ** -8
+    jd = np.round(np.linspace(span[0] + 1, span[1] - 1, 2000) / d) * d
+    pos, vel = moon.geocentric_motion(jd)
+    g = moon.geocentric
+    diff = (g(jd - 2 * d) - 8 * g(jd - d) + 8 * g(jd + d) - g(jd + 2 * d)) / (12 * d)
+    assert np.array_equal(pos, g(jd))
+    assert np.max(np.linalg.norm(vel - diff, axis=1) / np.linalg.norm(vel, axis=1)) <= tolerance

@@ -229,3 +229,21 @@ def test_classic_scenes_keep_the_2016_numbers():
     assert (h["Moon"].parent, h["Moon"].orbit_radius, h["Moon"].orbit_rate) == ("Earth", 8.0, -50.0)
     assert (g["Sun"].orbit_radius, g["Sun"].orbit_rate) == (90.0, -20.0)
     assert (g["Earth"].radius, g["Earth"].spin_rate, g["Moon"].orbit_rate) == (12.756, 5.0, 12.5)
+
+
+@pytest.mark.parametrize("scale_mode", ["compressed", "true"])
+def test_the_moon_offset_rate_matches_its_differences(scale_mode):
+    """paths.velocity for the Moon's System offset (the series' derivative through scale.satellite_rate)
+    against 4th-order central differences of paths.trajectory on a 2^-8-frame grid over 10,000 frames
+    at a day a frame: within 5e-9 of the speed (the differences' own noise is 2e-9)."""
+    from gluniverse_addon.core import paths
+    from gluniverse_addon.core.options import validate
+    o = validate("solar_system", dict(frame_end=10_000, textures=False, scale=scale_mode,
+                                      **({"focus": "Earth"} if scale_mode == "true" else {})))
+    assert paths.velocity(o, "Earth") is None
+    d = 2.0 ** -8
+    f = np.round(np.linspace(1, 10_000, 500) / d) * d
+    tr = paths.trajectory(o, "Moon")
+    diff = (tr(f - 2 * d) - 8 * tr(f - d) + 8 * tr(f + d) - tr(f + 2 * d)) / (12 * d)
+    v = paths.velocity(o, "Moon")(f)
+    assert np.max(np.linalg.norm(v - diff, axis=1) / np.linalg.norm(v, axis=1)) <= 5e-9

@@ -77,7 +77,8 @@ def sun_from_barycentre(jd, model):
     return _remembered(("sun offset", model), jd, make)
 
 
-def _dates(jd_tdb):
+def dates(jd_tdb):
+    """Checked TDB dates (a number or a 1-D array) inside the model range (ValueError naming jd_tdb)."""
     jd = np.asarray(jd_tdb, dtype=np.float64)
     if jd.ndim > 1:
         raise ValueError(f"jd_tdb: expected a number or a 1-D array, got shape {jd.shape}")
@@ -208,7 +209,7 @@ def position(body, jd_tdb, center="sun", model="auto"):
     body = bodies.canonical(body, field="body")
     center = bodies.canonical(center, field="center", names=("Sun", "Earth")).lower()
     model = _model(model)
-    jd = _dates(jd_tdb)
+    jd = dates(jd_tdb)
     flat = np.atleast_1d(jd)
     if flat.size > 2 * BLOCK_DATES:
         return np.concatenate([_position(body, part, center, model)

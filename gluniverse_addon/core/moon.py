@@ -102,39 +102,70 @@ def _powers(z, lo, hi):
     return out
 
 
-def _series(args, E):
-    """(sum-l, sum-r, sum-b) of Tables 47.A and 47.B on args (n, 4) = D, M, M', F in radians.
+def _series(args, E, rates=None, E_rate=None):
+    """(sum-l, sum-r, sum-b) of Tables 47.A and 47.B on args (n, 4) = D, M, M', F in radians; with
+    rates (n, 4) (their rates, rad per unit time) and E_rate (E's) also the three sums' rates.
 
     sum c E^|m| sin(a D + m M + m' M' + d F) is the imaginary part of sum_u e^{iu} sum_v C[u, v]
     E^|m| e^{iv} with u = a D + d F and v = m M + m' M': the same sum grouped by the arguments' parts
-    (tests/test_core_ephemeris.py holds it to the term-by-term sum), about 4x faster."""
+    (tests/test_core_ephemeris.py holds it to the term-by-term sum), about 4x faster.  Its rate:
+    sum_u e^{iu} (i u' inner_u + sum_v C[u, v] (i v' + |m| E' / E) E^|m| e^{iv})."""
     z = np.exp(1j * args.T)                                                   # (4, n)
     pd, pm, pmp, pf = _powers(z[0], 0, 4), _powers(z[1], -2, 2), _powers(z[2], -3, 4), _powers(z[3], -3, 3)
     pm = pm * np.stack([E * E, E, np.ones_like(E), E, E * E])                 # E^|m| e^{imM}
-    out = []
+    out, moving = [], []
     for (us, vs, c), columns in ((_LR_SERIES, 2), (_B_SERIES, 1)):
         eu = pd[us[:, 0]] * pf[us[:, 1] + 3]                                  # (pairs u, n)
         ev = pm[vs[:, 0] + 2] * pmp[vs[:, 1] + 3]                             # (pairs v, n)
         inner = (c @ ev.view(np.float64)).view(np.complex128)                  # C real: rows of sum_v C e^{iv}
         n = len(us)
         out += [np.einsum("kn,kn->n", eu, inner[j * n:(j + 1) * n]) for j in range(columns)]
-    return out[0].imag, out[1].real, out[2].imag
+        if rates is not None:
+            r = rates.T
+            u_rate = us[:, :1] * r[0] + us[:, 1:] * r[3]                       # (pairs u, n)
+            v_rate = 1j * (vs[:, :1] * r[1] + vs[:, 1:] * r[2]) + np.abs(vs[:, :1]) * (E_rate / E)
+            inner_rate = (c @ np.ascontiguousarray(ev * v_rate).view(np.float64)).view(np.complex128)
+            moving += [np.einsum("kn,kn->n", eu, 1j * u_rate * inner[j * n:(j + 1) * n]
+                                 + inner_rate[j * n:(j + 1) * n]) for j in range(columns)]
+    sums = (out[0].imag, out[1].real, out[2].imag)
+    return sums if rates is None else sums + (moving[0].imag, moving[1].real, moving[2].imag)
+
+
+def _poly_rate(t, *c):
+    """d/dt of _poly(t, *c)."""
+    return _poly(t, *(k * ck for k, ck in enumerate(c) if k))
+
+
+def _arguments(t):
+    """The series' polynomials in Julian centuries t: L', D, M, M', F (degrees) and E."""
+    return ((218.3164477, 481267.88123421, -0.0015786, 1 / 538841, -1 / 65194000),
+            (297.8501921, 445267.1114034, -0.0018819, 1 / 545868, -1 / 113065000),
+            (357.5291092, 35999.0502909, -0.0001536, 1 / 24490000),
+            (134.9633964, 477198.8675055, 0.0087414, 1 / 69699, -1 / 14712000),
+            (93.2720950, 483202.0175233, -0.0036539, -1 / 3526000, 1 / 863310000),
+            (1.0, -0.002516, -0.0000074))
 
 
 def ecliptic_of_date(jd_tt):
     """(longitude rad, latitude rad, distance km) of the Moon, mean ecliptic and equinox of date."""
+    return _ecliptic(jd_tt)
+
+
+def _ecliptic(jd_tt, rates=False):
+    """ecliptic_of_date, and with rates also the three values' rates per day."""
     t = (np.atleast_1d(np.asarray(jd_tt, dtype=np.float64)) - J2000) / 36525.0
-    Lp = _poly(t, 218.3164477, 481267.88123421, -0.0015786, 1 / 538841, -1 / 65194000)
-    D = _poly(t, 297.8501921, 445267.1114034, -0.0018819, 1 / 545868, -1 / 113065000)
-    M = _poly(t, 357.5291092, 35999.0502909, -0.0001536, 1 / 24490000)
-    Mp = _poly(t, 134.9633964, 477198.8675055, 0.0087414, 1 / 69699, -1 / 14712000)
-    F = _poly(t, 93.2720950, 483202.0175233, -0.0036539, -1 / 3526000, 1 / 863310000)
+    polys = _arguments(t)
+    Lp, D, M, Mp, F, E = (_poly(t, *c) for c in polys)
     A1 = np.radians(119.75 + 131.849 * t)
     A2 = np.radians(53.09 + 479264.290 * t)
     A3 = np.radians(313.45 + 481266.484 * t)
-    E = 1 - 0.002516 * t - 0.0000074 * t * t
     args = np.radians(np.stack([D % 360, M % 360, Mp % 360, F % 360], axis=-1))   # (n, 4)
-    sl, sr, sb = _series(args, E)
+    if rates:
+        per_day = [_poly_rate(t, *c) / 36525.0 for c in polys]            # degrees (E: 1) per day
+        Lp_r, E_r = np.radians(per_day[0]), per_day[5]
+        sl, sr, sb, sl_r, sr_r, sb_r = _series(args, E, np.radians(np.stack(per_day[1:5], axis=-1)), E_r)
+    else:
+        sl, sr, sb = _series(args, E)
     Lpr, Fr, Mpr = np.radians(Lp), np.radians(F), np.radians(Mp)
     sl += 3958 * np.sin(A1) + 1962 * np.sin(Lpr - Fr) + 318 * np.sin(A2)
     sb += (-2235 * np.sin(Lpr) + 382 * np.sin(A3) + 175 * np.sin(A1 - Fr) + 175 * np.sin(A1 + Fr)
@@ -142,7 +173,18 @@ def ecliptic_of_date(jd_tt):
     lon = np.radians(Lp + sl / 1e6)
     lat = np.radians(sb / 1e6)
     dist = 385000.56 + sr / 1000.0
-    return lon, lat, dist
+    if not rates:
+        return lon, lat, dist
+    A1_r, A2_r, A3_r = (np.radians(k) / 36525.0 for k in (131.849, 479264.290, 481266.484))
+    F_r, Mp_r = np.radians(per_day[4]), np.radians(per_day[3])
+    sl_r += 3958 * np.cos(A1) * A1_r + 1962 * np.cos(Lpr - Fr) * (Lp_r - F_r) + 318 * np.cos(A2) * A2_r
+    sb_r += (-2235 * np.cos(Lpr) * Lp_r + 382 * np.cos(A3) * A3_r + 175 * np.cos(A1 - Fr) * (A1_r - F_r)
+             + 175 * np.cos(A1 + Fr) * (A1_r + F_r) + 127 * np.cos(Lpr - Mpr) * (Lp_r - Mp_r)
+             - 115 * np.cos(Lpr + Mpr) * (Lp_r + Mp_r))
+    return lon, lat, dist, Lp_r + np.radians(sl_r / 1e6), np.radians(sb_r / 1e6), sr_r / 1000.0
+
+
+PRECESSION_STEP_DAYS = 10.0      # the precession matrices' rate by a central difference over +- this
 
 
 def geocentric(jd_tt):
@@ -152,3 +194,19 @@ def geocentric(jd_tt):
                   dist * np.sin(lat)], axis=-1)
     P = precession_to_j2000(np.atleast_1d(jd_tt))
     return np.einsum("nij,nj->ni", P, v)
+
+
+def geocentric_motion(jd_tt):
+    """(geocentric position (n, 3) km, its velocity (n, 3) km per day), J2000 ecliptic: the series'
+    own derivative (the precession's by a central difference over PRECESSION_STEP_DAYS)."""
+    jd = np.atleast_1d(np.asarray(jd_tt, dtype=np.float64))
+    lon, lat, dist, lon_r, lat_r, dist_r = _ecliptic(jd, rates=True)
+    cl, sl, cL, sL = np.cos(lat), np.sin(lat), np.cos(lon), np.sin(lon)
+    v = np.stack([dist * cl * cL, dist * cl * sL, dist * sl], axis=-1)
+    v_r = (np.stack([cl * cL, cl * sL, sl], axis=-1) * dist_r[:, None]
+           + dist[:, None] * np.stack([-sl * cL * lat_r - cl * sL * lon_r, -sl * sL * lat_r + cl * cL * lon_r,
+                                       cl * lat_r], axis=-1))
+    P = precession_to_j2000(jd)
+    P_r = (precession_to_j2000(jd + PRECESSION_STEP_DAYS) - precession_to_j2000(jd - PRECESSION_STEP_DAYS)) / (
+        2 * PRECESSION_STEP_DAYS)
+    return np.einsum("nij,nj->ni", P, v), np.einsum("nij,nj->ni", P_r, v) + np.einsum("nij,nj->ni", P, v_r)

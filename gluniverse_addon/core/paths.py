@@ -31,6 +31,15 @@ def trajectory(o, name):
                                                   o["scale"], o["focus"])
 
 
+def velocity(o, name):
+    """d trajectory / d frame where the model has its own derivative (the Moon's series), else None (the
+    key planner then differences the trajectory)."""
+    if name != "Moon":
+        return None
+    return lambda frames: positions.moon_rate(frame_jd(o, np.asarray(frames, dtype=np.float64)),
+                                              o["scale"]) * o["days_per_frame"]
+
+
 def period_frames(o, name):
     """The canonical window for the key spacing: one orbit (the Moon's month); relative to a focus
     other than the Sun a path also carries the focus's year, so at most a year (the Sun: the focus's)."""
@@ -246,7 +255,8 @@ def plan(o, name, budget=None, frames=None):
     first, last = frames or (o["frame_start"], o["frame_end"])
     return keyframes.plan_hermite_channels(trajectory(o, name), float(first), float(last),
                                            budgets(o)[name] if budget is None else budget,
-                                           anchor_frame=float(o["epoch_frame"]), period_frames=period_frames(o, name))
+                                           anchor_frame=float(o["epoch_frame"]), period_frames=period_frames(o, name),
+                                           velocity=velocity(o, name))
 
 
 def estimate_values(o):
@@ -254,5 +264,5 @@ def estimate_values(o):
     b = budgets(o)
     return sum(keyframes.estimate_channels(trajectory(o, n), float(o["frame_start"]), float(o["frame_end"]),
                                            b[n], anchor_frame=float(o["epoch_frame"]),
-                                           period_frames=period_frames(o, n))
+                                           period_frames=period_frames(o, n), velocity=velocity(o, n))
                for n in b)

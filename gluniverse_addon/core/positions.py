@@ -10,7 +10,7 @@ from functools import cache
 
 import numpy as np
 
-from . import bodies, ephemeris, scale
+from . import bodies, ephemeris, moon, scale
 from .constants import AU_KM, J2000
 
 # The Moon's geocentric distance never leaves 356,000 - 407,000 km (Meeus, Astronomical Algorithms
@@ -28,6 +28,16 @@ def local_offsets(name, jd, scale_mode, focus="Sun"):
     if scale_mode == "true":
         return ephemeris.relative_to(name, focus, jd) / scale.TRUE_KM_PER_UNIT
     return scale.heliocentric(ephemeris.position(name, jd), scale_mode)
+
+
+def moon_rate(jd, scale_mode):
+    """d local_offsets("Moon") / d jd (n, 3), scene units per day, from the series' own derivative
+    (moon.geocentric_motion) on 1-D TDB dates, in blocks of ephemeris.BLOCK_DATES."""
+    jd = ephemeris.dates(np.atleast_1d(np.asarray(jd, dtype=np.float64)))
+    parts = np.array_split(jd, max(1, jd.size // ephemeris.BLOCK_DATES))
+    earth_km = bodies.get("Earth").radius_equatorial_km
+    return np.concatenate([scale.satellite_rate(*moon.geocentric_motion(part), earth_km, scale_mode)
+                           for part in parts])
 
 
 def world_positions(jd, scale_mode, focus="Sun"):

@@ -60,3 +60,16 @@ def satellite(vectors_km, planet_radius_km, mode):
         return np.asarray(vectors_km, dtype=np.float64) / TRUE_KM_PER_UNIT
     planet_r = radius(planet_radius_km, mode)
     return _along(vectors_km, lambda d: planet_r * (d / planet_radius_km) ** RADIUS_POWER)
+
+
+def satellite_rate(vectors_km, rates_km, planet_radius_km, mode):
+    """The rate of satellite(vectors_km) for vectors moving at rates_km (…, 3), per the rates' unit of time:
+    compressed, d' = R' (d / R)^p along the unit vector u has the rate (d' / d) (v - (1 - p) u (u . v))."""
+    v = np.asarray(rates_km, dtype=np.float64)
+    if check_mode(mode) == "true":
+        return v / TRUE_KM_PER_UNIT
+    g = np.asarray(vectors_km, dtype=np.float64)
+    d = np.linalg.norm(g, axis=-1, keepdims=True)
+    u = g / d
+    gain = radius(planet_radius_km, mode) * (d / planet_radius_km) ** RADIUS_POWER / d
+    return gain * (v - (1.0 - RADIUS_POWER) * u * np.sum(u * v, axis=-1, keepdims=True))
