@@ -1,7 +1,7 @@
 """Keys in every view the add-on offers: the worst on-screen error of the keyed positions and the keys
 each view writes, and what the 10,000-frame build costs against the previous budget.
 
-    .venv/bin/python scripts/bench_keys_views.py [--frames 400] [--write-docs]
+    .venv/bin/python scripts/bench_keys_views.py [--frames 400] [--write-docs | --replan-only]
 
 Per scene (solar_system from 2024-04-08: compressed at a day a frame, true scale about the Earth at a
 day and at a minute a frame; the eclipse views on the Find Eclipse scene, a minute a frame) and view
@@ -10,7 +10,10 @@ fresh build: the view is aimed with scene.aims (which replans what it needs), th
 evaluation of the keys (fcurve.evaluate) is held against core.positions.world_positions at every
 other frame and every 8th half frame (tests/support/key_views.py), in pixels of a 1920 x 1080 frame:
 bodies relative to the camera, the Moon's offset from the Earth, the terminator's shift at the limb.
---write-docs replaces this benchmark's section of docs/benchmarks.md.
+Then the 10,000-frame build's cost against the previous budget, and Focus Body Earth, Moon, Mars and Jupiter
+on 10,000-frame builds (compressed and true scale) against the previous replan (PreviousReplan), interleaved
+in the same run (--replan-only: that table alone).  --write-docs replaces this benchmark's section of
+docs/benchmarks.md.
 """
 import argparse
 import contextlib
