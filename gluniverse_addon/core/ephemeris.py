@@ -37,6 +37,7 @@ _SUN_MASS_RATIO = {"Jupiter": 1047.348644, "Saturn": 3497.9018, "Uranus": 22902.
 _memo = {}
 MEMO_DATES = 1024           # arrays of up to this many dates are remembered (a draw window's, not a build's)
 _MEMO_ENTRIES = 64
+BLOCK_DATES = 4096          # position() works through long date arrays in blocks of about this many dates
 
 
 def _remembered(key, jd, make):
@@ -76,7 +77,8 @@ def sun_from_barycentre(jd, model):
     return _remembered(("sun offset", model), jd, make)
 
 
-def _dates(jd_tdb):
+def dates(jd_tdb):
+    """Checked TDB dates (a number or a 1-D array) inside the model range (ValueError naming jd_tdb)."""
     jd = np.asarray(jd_tdb, dtype=np.float64)
     if jd.ndim > 1:
         raise ValueError(f"jd_tdb: expected a number or a 1-D array, got shape {jd.shape}")
@@ -207,8 +209,17 @@ def position(body, jd_tdb, center="sun", model="auto"):
     body = bodies.canonical(body, field="body")
     center = bodies.canonical(center, field="center", names=("Sun", "Earth")).lower()
     model = _model(model)
-    jd = _dates(jd_tdb)
+    jd = dates(jd_tdb)
     flat = np.atleast_1d(jd)
+    if flat.size > 2 * BLOCK_DATES:
+        return np.concatenate([_position(body, part, center, model)
+                               for part in np.array_split(flat, flat.size // BLOCK_DATES)])
+    pos = _position(body, flat, center, model)
+    return pos[0] if jd.ndim == 0 else pos
+
+
+def _position(body, flat, center, model):
+    """position() on 1-D dates, the names checked."""
     if model == "de421":
         pos = precise.position(body, flat, center="Sun" if center == "sun" else "Earth")
     elif body == "Moon" and center == "earth":
@@ -217,7 +228,7 @@ def position(body, jd_tdb, center="sun", model="auto"):
         pos = heliocentric(body, flat, model)
         if center == "earth":
             pos = pos - heliocentric("Earth", flat, model)
-    return pos[0] if jd.ndim == 0 else pos
+    return pos
 
 
 def relative_to(body, focus, jd_tdb, model="auto"):
