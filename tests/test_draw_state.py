@@ -136,7 +136,7 @@ def test_shadow_blocks_of_a_frame_come_from_its_windows_pre_pass():
     scene = fake_scene(ECLIPSE_2024 - 20 * minute, days_per_frame=minute, scale="compressed")
     for frame in (21, 5, 40):                           # frame 21 is the greatest eclipse
         jd = scene.gl_universe.epoch_jd + (frame - 1) * minute           # frame_to_jd's arithmetic
-        blocks = shadow_state.blocks(scene, frame, lambda body: np.eye(3))
+        blocks = shadow_state.blocks(scene, frame, lambda body: np.eye(3), ["Earth", "Moon"])
         assert set(blocks) == set(scalar_candidates(jd)) == {"Earth"}
         assert len(shadows._fetched["positions"]) >= 3 * 3 * 20     # light-time positions of the window's eclipse frames
         fetched, shadows._fetched["positions"] = shadows._fetched["positions"], {}

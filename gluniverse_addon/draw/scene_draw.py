@@ -15,7 +15,7 @@ import numpy as np
 from ..core import floats
 from ..core import lighting as params
 from ..core import photometry
-from ..scene.ownership import body_objects
+from ..scene.ownership import shown_bodies
 from . import batches, frame_state, mesh_bounds, overlays, photometry_state, shadow_state, sky, terms
 from .cache import CACHE
 from .matrices import ops as M
@@ -88,10 +88,6 @@ def _light_block(scene, sun_view):
     return _VEC3.pack(x, y, z) + rest          # pack_light: the position less the eye (the origin), float32
 
 
-def _shown(ob, for_render):
-    return not (ob.hide_render if for_render else ob.hide_viewport)
-
-
 def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True,
                frame=None, sky_layer=True, scene_layer=True, overlay_layer=True):
     """Draw the GL-Universe scene into the bound framebuffer: the sky, the bodies, the overlays.
@@ -113,10 +109,7 @@ def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=
     view_rows = np.asarray(view_matrix, dtype=np.float64)
     proj_rows = np.asarray(projection_matrix, dtype=np.float64)
     view = M.from_rows(view_rows)
-    try:                                  # every body's visibility is read here: a deleted one raises
-        objs = {n: o for n, o in body_objects(scene, check=False).items() if _shown(o, for_render)}
-    except ReferenceError:
-        objs = {n: o for n, o in body_objects(scene).items() if _shown(o, for_render)}
+    objs = shown_bodies(scene, depsgraph.view_layer, for_render)
     if frame is None:
         frame = scene.frame_current + scene.frame_subframe
     worlds = frame_state.world_matrices(scene, depsgraph, objs, frame)
@@ -208,7 +201,7 @@ def _prepare_bodies(scene, objs, worlds, mvs, view, proj_rows, light_ubo, encode
     ubos = CACHE.ubos
     proj_bytes = M.col_major(M.from_rows(proj_rows))
     planes = frustum_planes(proj_rows)
-    shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]))
+    shadow_blocks = shadow_state.blocks(scene, frame, lambda body: M.axes(worlds[body]), objs)
     lit, unlit, sun_lit = lit_shader(), unlit_shader(), sun_shader()
     with_terms = terms.wanted(scene)
     ring_block = terms.ring_block(scene, objs.get("Saturn"), mvs.get("Saturn"), frame) \

@@ -62,12 +62,15 @@ def _radius(name):
     return r
 
 
-def blocks(scene, frame, axes_of):
-    """{body: (6, 4) float32 GluShadows block}; `axes_of(body)` gives the body's (3, 3) world axes."""
+def blocks(scene, frame, axes_of, shown):
+    """{body: (6, 4) float32 GluShadows block} of the bodies in `shown` (names of the bodies drawn);
+    `axes_of(body)` gives the body's (3, 3) world axes.  A hidden body casts no shadow and gets no
+    block, as a hidden object in Cycles and EEVEE (the Sun's light stays: it is the scene's light)."""
     g = scene.gl_universe
     if g.preset != "solar_system":
         return {}
-    key = (g.build_id, float(frame))
+    shown = frozenset(shown)
+    key = (g.build_id, float(frame), shown)
     hit = CACHE.shadow_blocks.get(key)
     if hit is None:
         if len(CACHE.shadow_blocks) >= _CACHE_FRAMES:
@@ -77,8 +80,9 @@ def blocks(scene, frame, axes_of):
         if found is None:                     # the pre-pass of the frame's whole window at once
             found = snap.window["candidates"] = candidates_many(snap.window["helio"])
             _prefetch(snap.window["jds"], found)
+        visible = {body: [o for o in occ if o in shown] for body, occ in found[snap.index].items() if body in shown}
         hit = CACHE.shadow_blocks[key] = {body: shadows.shadow_block(body, snap.jd, occluders=occ, axes=axes_of(body))
-                             for body, occ in found[snap.index].items()}
+                                          for body, occ in visible.items() if occ}
     return hit
 
 

@@ -138,9 +138,9 @@ def edge_quads(bodies, rings, proj, width, height):
 
 def scene_quads(scene, depsgraph, view, proj, width, height, frame):
     """edge_quads() of what draw_scene draws for a render at `frame` (view: world -> camera, float64)."""
-    from ..scene.ownership import body_objects
+    from ..scene.ownership import shown_bodies
     from . import frame_state, terms
-    objs = {n: o for n, o in body_objects(scene).items() if not o.hide_render}
+    objs = shown_bodies(scene, depsgraph.view_layer, True)
     worlds = frame_state.world_matrices(scene, depsgraph, objs, frame)
     bodies, rings = frame_edges(objs, worlds, view, with_rings=terms.wanted(scene) and scene.gl_universe.show_rings)
     return edge_quads(bodies, rings, proj, width, height)

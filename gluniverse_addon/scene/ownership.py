@@ -61,6 +61,41 @@ def body_objects(scene, *, check=True):
     return dict(found)
 
 
+def shown_bodies(scene, view_layer, for_render):
+    """body_objects() of the bodies a render (for_render) or the viewport shows in `view_layer` (is_shown)."""
+    try:                                  # every body's visibility is read here: a deleted one raises
+        objs = body_objects(scene, check=False)
+        rendered = _rendered_collections(view_layer) if for_render else None
+        return {n: o for n, o in objs.items() if _shown(o, view_layer, rendered)}
+    except ReferenceError:
+        return {n: o for n, o in body_objects(scene).items() if is_shown(o, view_layer, for_render)}
+
+
+def is_shown(ob, view_layer, for_render):
+    """Whether a render (for_render) or the viewport shows `ob` in `view_layer`, as Cycles and EEVEE
+    decide: for a render, hide_render off and the object in a collection the layer renders (not
+    excluded, no collection on the way hidden for render); in the viewport, ob.visible_get() (hide_viewport,
+    the eye, the collections, local view)."""
+    return _shown(ob, view_layer, _rendered_collections(view_layer) if for_render else None)
+
+
+def _shown(ob, view_layer, rendered):
+    if rendered is None:
+        return ob.visible_get(view_layer=view_layer)
+    return not ob.hide_render and any(c in rendered for c in ob.users_collection)
+
+
+def _rendered_collections(view_layer):
+    out, todo = set(), [view_layer.layer_collection]
+    while todo:
+        layer = todo.pop()
+        if layer.exclude or layer.collection.hide_render:
+            continue
+        out.add(layer.collection)
+        todo.extend(layer.children)
+    return out
+
+
 def anchor(scene, body, role="SYSTEM"):
     """The owned SYSTEM (orbit) or AXIS empty of `body`, or None."""
     for o in owned_objects(scene, (role,)):
