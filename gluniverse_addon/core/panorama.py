@@ -125,6 +125,31 @@ def directions(lens, u, v):
     return _axis_angle(theta, np.where(r > 0.0, x / safe, 1.0), np.where(r > 0.0, y / safe, 0.0)), valid
 
 
+def image_coords(lens, d):
+    """directions()' inverse: (u, v, valid) of unit camera-space directions d (..., 3); valid is False
+    where the image does not show the direction."""
+    d = np.asarray(d, dtype=np.float64)
+    x, y, z = d[..., 0], d[..., 1], d[..., 2]
+    if lens.kind == "EQUIRECTANGULAR":
+        lon, lat = np.arctan2(x, -z), np.arcsin(np.clip(y, -1.0, 1.0))
+        u = (lon - lens.lon_min) / (lens.lon_max - lens.lon_min)
+        v = (lat - lens.lat_min) / (lens.lat_max - lens.lat_min)
+        return u, v, (u >= 0.0) & (u <= 1.0) & (v >= 0.0) & (v <= 1.0)
+    theta = np.arccos(np.clip(-z, -1.0, 1.0))
+    rho = np.hypot(x, y)
+    safe = np.where(rho > 0.0, rho, 1.0)
+    cos_phi, sin_phi = np.where(rho > 0.0, x / safe, 1.0), np.where(rho > 0.0, y / safe, 0.0)
+    if lens.kind == "MIRRORBALL":
+        r = np.sin(theta / 2.0)
+        return (1.0 + r * cos_phi) / 2.0, (1.0 + r * sin_phi) / 2.0, np.ones(r.shape, dtype=bool)
+    if lens.kind == "FISHEYE_EQUIDISTANT":
+        r = theta / (lens.fov / 2.0)
+        return (1.0 + r * cos_phi) / 2.0, (1.0 + r * sin_phi) / 2.0, r <= 1.0
+    r = 2.0 * lens.lens * np.sin(theta / 2.0)
+    valid = (theta <= lens.fov / 2.0) & (r <= 2.0 * lens.lens)
+    return 0.5 + r * cos_phi / lens.sensor[0], 0.5 + r * sin_phi / lens.sensor[1], valid
+
+
 class Face(NamedTuple):
     """One cube face to draw: rotation (3, 3) camera -> face view space (rows: right, up, back);
     crop (a0, b0, a1, b1) in the face's image plane at unit distance (the whole face is [-1, 1]^2);

@@ -384,6 +384,8 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
     if w < 1 or h < 1:
         raise ValueError(f"size: width and height must be >= 1, got {size!r}")
     s = settings(scene)
+    if panorama_faces:
+        s = dict(s, labels=False, markers=False)
     if not (s["orbits"] or s["labels"] or s["markers"]):
         return None
     view = np.asarray(view, dtype=np.float64)
@@ -399,48 +401,53 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
         _, batch, layout = _overlay_geometry(scene, s, positions, radii, view, proj, (w, h))
     markers = marker_blocks(positions, radii, view, proj, (w, h)) if s["markers"] else ()
 
-    def submit():
-        import gpu
-        saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
-        try:
-            gpu.state.depth_mask_set(False)
-            gpu.state.face_culling_set("NONE")          # the quads have either winding
-            gpu.state.blend_set("ALPHA")
-            target = (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0)
-            gpu.state.depth_test_set("LESS_EQUAL")
-            if batch is not None:
-                shader = line_shader()
-                shader.bind()
-                shader.uniform_float("target", target)
-                batch.draw(shader)
-            if markers:
-                shader = marker_shader()
-                shader.bind()
-                shader.uniform_float("target", target)
-                slots = _marker_batch(shader)
-                for ubo, count in markers:
-                    shader.uniform_block("markers", ubo)
-                    slots.draw_range(shader, elem_start=0, elem_count=6 * count)
-            if layout is not None:
-                gpu.state.depth_test_set("NONE")
-                _draw_labels(layout, (w, h))
-        finally:
-            gpu.state.depth_test_set(saved[0])
-            gpu.state.depth_mask_set(saved[1])
-            gpu.state.blend_set(saved[2])
-    return submit
+    return lambda: draw_prepared(batch, markers, layout, (w, h), encode_srgb=encode_srgb)
+
+
+def draw_prepared(batch, markers, layout, size, *, encode_srgb, depth_test=True):
+    """Draw prepared overlays into the bound framebuffer: the orbit lines' batch (or None), marker_blocks()
+    and label_layout() (or None) for a size (width, height) px target; depth_test: the lines and markers
+    tested against the bound depth buffer (a panoramic frame has none).  Restores Blender's GPU state."""
+    import gpu
+    saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
+    try:
+        gpu.state.depth_mask_set(False)
+        gpu.state.face_culling_set("NONE")          # the quads have either winding
+        gpu.state.blend_set("ALPHA")
+        target = (1.0 if encode_srgb else 0.0, 0.0, 0.0, 0.0)
+        gpu.state.depth_test_set("LESS_EQUAL" if depth_test else "NONE")
+        if batch is not None:
+            shader = line_shader()
+            shader.bind()
+            shader.uniform_float("target", target)
+            batch.draw(shader)
+        if markers:
+            shader = marker_shader()
+            shader.bind()
+            shader.uniform_float("target", target)
+            slots = _marker_batch(shader)
+            for ubo, count in markers:
+                shader.uniform_block("markers", ubo)
+                slots.draw_range(shader, elem_start=0, elem_count=6 * count)
+        if layout is not None:
+            gpu.state.depth_test_set("NONE")
+            _draw_labels(layout, size)
+    finally:
+        gpu.state.depth_test_set(saved[0])
+        gpu.state.depth_mask_set(saved[1])
+        gpu.state.blend_set(saved[2])
 
 
 def _float32(a):
     return a if a.dtype == np.float32 else a.astype(np.float32)
 
 
-label_frame = None          # (width, height) whose lines set the label size instead of the target's (a panorama's faces)
+panorama_faces = False      # True while a panorama's faces are drawn: draw.panorama_overlays draws their labels and markers
 
 
 def font_px(size):
-    """Label size: 12 px at 720 lines (of label_frame where it is set), at least 10 px."""
-    return max(10, round((label_frame or size)[1] / 60))
+    """Label size: 12 px at 720 lines, at least 10 px."""
+    return max(10, round(size[1] / 60))
 
 
 MARKER_SLOTS = 16          # bodies per marker draw (marker_types.glsl's arrays)

@@ -6,7 +6,8 @@ front halves of the four sides; all five but the back up to 250.5 degrees; six b
 what the image sees.  Each face is drawn like a perspective frame, the edge-masked supersampling
 included (draw.supersample.scene_frame, per face), copied into its place in one RGBA32F atlas on the
 GPU and freed; one full-screen pass (panorama_frag.glsl) then computes every pixel's direction by the
-camera's law, picks the face that sees it nearest its middle and interpolates it bilinearly.  A face is
+camera's law, picks the face that sees it nearest its middle and interpolates it bilinearly; the labels
+and markers are drawn over that in the frame's own pixels (draw.panorama_overlays).  A face is
 drawn a few texels past its edges, so the interpolation near an edge reads that face's own texels and
 the frame is continuous across the edges.
 """
@@ -118,9 +119,10 @@ def _place(atlas_fb, texture, offset, size):
         _triangle(shader).draw(shader)
 
 
-def _resample(lens, faces, offsets, atlas, width, height, into=None):
+def _resample(lens, faces, offsets, atlas, width, height, into=None, overlay=None):
     """The panoramic frame from the atlas: (height, width, 4) float32, linear, row 0 at the bottom; or, with
-    `into` = (offscreen, (x, y)), drawn into that offscreen's rectangle at (x, y) (returns None)."""
+    `into` = (offscreen, (x, y)), drawn into that offscreen's rectangle at (x, y) (returns None).  overlay:
+    the call that draws the labels and markers over it (draw.panorama_overlays.prepare) or None."""
     import gpu
     from .supersample import read_frame
     shader = resample_shader()
@@ -136,6 +138,8 @@ def _resample(lens, faces, offsets, atlas, width, height, into=None):
             shader.uniform_block("u_pano", ubo)
             shader.uniform_sampler("atlas", atlas)
             _triangle(shader).draw(shader)
+            if overlay is not None:
+                overlay()
             return read_frame(fb, width, height) if into is None else None
     finally:
         if into is None:
@@ -153,7 +157,7 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     Each face is drawn, copied into its place in one atlas texture and freed, so at the peak the GPU holds
     the atlas, one face's buffers and the output."""
     import gpu
-    from . import overlays, sky, supersample
+    from . import overlays, panorama_overlays, sky, supersample
     limit = int(gpu.capabilities.max_texture_size_get())
     faces = core.plan(lens, width, height, max_texels=limit // 2, turn=turn)
     places, atlas_size = atlas_layout(faces, limit)
@@ -161,7 +165,9 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
     saved = (gpu.state.depth_test_get(), gpu.state.depth_mask_get(), gpu.state.blend_get())
     atlas = gpu.types.GPUTexture(atlas_size, format="RGBA32F")
     atlas_fb = gpu.types.GPUFrameBuffer(color_slots=atlas)
-    overlays.label_frame = (width, height)        # one label size in every face: the panoramic frame's
+    overlay = panorama_overlays.prepare(scene, depsgraph, view, lens, (width, height), frame=frame,
+                                        for_render=for_render)
+    overlays.panorama_faces = True                # the labels and markers: drawn in the frame after the resample
     sky.solid_angle_weighting = True              # each star's light the same wherever it falls in a face
     try:
         for face, place in zip(faces, places):
@@ -172,9 +178,9 @@ def render(scene, depsgraph, view, lens, width, height, *, frame, offsets, clip,
             _place(atlas_fb, texture, place, face.size)
             if offscreen is not None:
                 offscreen.free()
-        return _resample(lens, faces, places, atlas, width, height, into)
+        return _resample(lens, faces, places, atlas, width, height, into, overlay)
     finally:
-        overlays.label_frame = None
+        overlays.panorama_faces = False
         sky.solid_angle_weighting = False
         gpu.state.depth_test_set(saved[0])
         gpu.state.depth_mask_set(saved[1])
