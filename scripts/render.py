@@ -192,9 +192,13 @@ def aim_camera(scene, args, progress):
         replanned = aims.top(scene, args.date_frame)
     elif args.camera != "default":
         try:
-            replanned = aims.focus(scene, args.camera)        # aims and follows, as in the add-on
+            # aims and follows, as in the add-on; the body's exposure unless --exposure gave one
+            replanned = aims.focus(scene, args.camera, exposure=args.exposure is None)
         except ValueError as exc:
             raise UsageError(f"--camera: {exc}") from None
+        ev = aims.focus_exposure(scene, args.camera) if args.exposure is None else None
+        if ev is not None:
+            progress.say(f"exposure {ev:+.2f} EV for {args.camera} (a full disc as bright as a full Earth's)")
     if replanned:
         progress.say(f"replanned the keys of {', '.join(replanned)} for this view")
 

@@ -220,3 +220,15 @@ def auto_exposure(readings, default=DEFAULT_EXPOSURE):
     reference = metered(law("Earth"), 0.0, 1.0)
     lo, hi = EXPOSURE_RANGE
     return min(hi, max(lo, default + math.log2(reference / peak)))
+
+
+def focus_exposure(name, helio_km, default=DEFAULT_EXPOSURE):
+    """The fixed exposure (stops) at which a full disc of body `name` at the heliocentric position `helio_km`
+    (km) is as bright as a full Earth at 1 AU is at `default`: default + log2((r / 1 AU)^2 p_Earth / p_body)
+    (p the geometric albedos), within EXPOSURE_RANGE; None for a body without a law (the Sun)."""
+    body_law = law(name)
+    if body_law is None:
+        return None
+    ratio = law("Earth").geometric_albedo / (body_law.geometric_albedo * irradiance(helio_km))
+    lo, hi = EXPOSURE_RANGE
+    return min(hi, max(lo, check_exposure(default) + math.log2(ratio)))

@@ -8,7 +8,7 @@ import math
 import numpy as np
 from mathutils import Matrix, Vector
 
-from ..core import classic, positions, shadows, timescale
+from ..core import classic, ephemeris, photometry, positions, shadows, timescale
 from ..core.constants import CLASSIC_PRESETS
 from ..core.paths import FOCUS_DIRECTION, FOCUS_RADII, TOP_MARGIN
 from . import view_keys
@@ -21,9 +21,22 @@ def focus_offset(radius):
     return Vector(FOCUS_DIRECTION).normalized() * radius * FOCUS_RADII
 
 
-def focus(scene, body):
+def focus_exposure(scene, body):
+    """The fixed exposure Focus Body sets for `body`: core.photometry.focus_exposure at its true heliocentric
+    position on the scene's current frame; None where it sets none (the report's photometry, so the 2016
+    presets; auto exposure; the Sun)."""
+    g = scene.gl_universe
+    if g.preset != "solar_system" or g.photometry != "physical" or g.auto_exposure or body == "Sun":
+        return None
+    jd = frame_to_jd(scene, scene.frame_current + scene.frame_subframe)
+    return photometry.focus_exposure(body, ephemeris.position(body, jd))
+
+
+def focus(scene, body, *, exposure=True):
     """Aim the scene camera at `body` and make it follow the body's orbit (not its spin); replan the
-    keys the view needs.  ValueError naming `body` when it is not in the scene."""
+    keys the view needs; with `exposure`, set scene.gl_universe.exposure to focus_exposure() where there
+    is one, so the body's full disc is as bright as a full Earth's at the default.  ValueError naming
+    `body` when it is not in the scene."""
     objs = body_objects(scene)
     if body not in objs or scene.camera is None:
         raise ValueError(f"body: {body} is not in this GL-Universe scene")
@@ -41,6 +54,9 @@ def focus(scene, body):
         cam.location = ob.matrix_world.translation + offset
     cam.rotation_euler = (-offset).to_track_quat("-Z", "Y").to_euler()
     cam.data.clip_start = max(1e-4, radius * 0.01)
+    ev = focus_exposure(scene, body) if exposure else None
+    if ev is not None:
+        scene.gl_universe.exposure = ev
     return view_keys.ensure(scene, ("focus", body))
 
 

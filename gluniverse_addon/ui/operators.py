@@ -99,7 +99,9 @@ class GLU_OT_focus_body(bpy.types.Operator):
         except ValueError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        self.report({"INFO"}, f"Focus {self.body}{_keys_note(replanned)}")
+        ev = aims.focus_exposure(context.scene, self.body)
+        exposure = "" if ev is None else f", exposure {ev:+.2f} EV"
+        self.report({"INFO"}, f"Focus {self.body}{exposure}{_keys_note(replanned)}")
         return {"FINISHED"}
 
 
