@@ -241,12 +241,6 @@ def body_radii(scene):
     return out
 
 
-def _hidden(scene, for_render):
-    """Names of the bodies hidden in this kind of drawing (hide_render / hide_viewport)."""
-    from ..scene import body_objects
-    return {n for n, ob in body_objects(scene).items() if (ob.hide_render if for_render else ob.hide_viewport)}
-
-
 def _radii(objs):
     """body_radii() of these objects."""
     out = {}
@@ -255,14 +249,6 @@ def _radii(objs):
         r = g.radii[0] if g is not None else None
         out[name] = float(r) if r else float(max(ob.dimensions)) / 2.0
     return out
-
-
-def _radii_and_hidden(scene, for_render):
-    """(body_radii(scene), _hidden(scene, for_render)) in one pass over the bodies."""
-    from ..scene import body_objects
-    objs = body_objects(scene)
-    hidden = {n for n, ob in objs.items() if (ob.hide_render if for_render else ob.hide_viewport)}
-    return _radii({n: ob for n, ob in objs.items() if n != "Stars"}), hidden
 
 
 def _orbit_paths(scene, positions):
@@ -367,7 +353,7 @@ def draw_overlays(scene, positions, view, projection, size, *, encode_srgb, for_
     positions: {body name: float64 (3,) world position at this frame}; view, projection:
     float64 4x4; size: (width, height) px.  Uses the bound depth buffer (bodies hide lines and
     markers) without writing it; restores Blender's GPU state.  `for_render` picks the frame's
-    visibility (hide_render) over the viewport's; `shown`: {name: object} of the bodies that
+    visibility over the viewport's (scene.ownership.is_shown, in the scene's first view layer); `shown`: {name: object} of the bodies that
     visibility leaves, when the caller has them (draw_scene).  The geometry and the label layout are
     made once for the same inputs (redraws of a frame reuse them).
     """
@@ -390,8 +376,11 @@ def prepare_overlays(scene, positions, view, projection, size, *, encode_srgb, f
         return None
     view = np.asarray(view, dtype=np.float64)
     proj = np.asarray(projection, dtype=np.float64)
-    if shown is None:
-        radii, hidden = _radii_and_hidden(scene, for_render)
+    if shown is None:                            # any position but those of the bodies hidden
+        from ..scene.ownership import body_objects, shown_bodies
+        objs = body_objects(scene)
+        hidden = set(objs) - set(shown_bodies(scene, scene.view_layers[0], for_render))
+        radii = _radii({n: ob for n, ob in objs.items() if n != "Stars"})
         positions = {n: floats.xyz(p) for n, p in positions.items() if n != "Stars" and n not in hidden}
     else:
         radii = _radii({n: ob for n, ob in shown.items() if n != "Stars"})
