@@ -120,6 +120,7 @@ def test_focus_operator_reports_the_replanned_bodies(capfd):
     finally:
         registration.unregister()
     assert "Focus Earth; replanned the keys of" in said and "Moon" in said, said
+    assert "; exposure set to -" in said, said                  # the physical photometry's focus exposure (about -2)
     assert "Focus Earth" in again and "replanned" not in again, again
 
 

@@ -100,8 +100,8 @@ class GLU_OT_focus_body(bpy.types.Operator):
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         ev = aims.focus_exposure(context.scene, self.body)
-        exposure = "" if ev is None else f", exposure {ev:+.2f} EV"
-        self.report({"INFO"}, f"Focus {self.body}{exposure}{_keys_note(replanned)}")
+        exposure = "" if ev is None else f"; exposure set to {ev:+.2f} EV"
+        self.report({"INFO"}, f"Focus {self.body}{_keys_note(replanned)}{exposure}")
         return {"FINISHED"}
 
 
