@@ -123,3 +123,56 @@ def test_bad_parameters_name_the_field():
     assert block.shape == (5, 4) and block[1, 3] == 16 and block[3, 0] == pytest.approx(1000.0)
     with pytest.raises(ValueError, match="eye_km"):
         atmosphere.pack(ATM, eye_km=(0, np.inf, 0))
+
+
+def _disc_rays(n, turn_deg, seed=1):
+    """n rays from 6 radii through points uniform over the shell's projected disc, the Sun turn_deg from the
+    eye's direction: (eye, directions, sun, the shell's cosines mu_top, mu_sun and cos(view, Sun))."""
+    top = ATM["top"]
+    rng = np.random.default_rng(seed)
+    eye = np.array([0.0, 0.0, 6 * R])
+    t = np.radians(turn_deg)
+    sun = np.array([np.sin(t), 0.0, np.cos(t)])
+    u = rng.uniform(-1, 1, (4 * n, 2)) * top
+    u = u[np.einsum("ij,ij->i", u, u) < top * top][:n]
+    target = np.c_[u, np.sqrt(top * top - np.einsum("ij,ij->i", u, u))]
+    d = target - eye
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    b = d @ eye
+    p = eye + (-b - np.sqrt(b * b - (eye @ eye - top * top)))[:, None] * d
+    nrm = p / np.linalg.norm(p, axis=1)[:, None]
+    return eye, d, sun, -np.einsum("ij,ij->i", nrm, d), nrm @ sun, d @ sun
+
+
+@pytest.mark.parametrize("turn", [0.0, 50.0, 100.0])
+def test_shell_material_law_against_fine_quadrature(turn):
+    """core.atmosphere.plane_parallel (what the EEVEE/Cycles shell shows) over the Earth's disc from 6 radii:
+    the disc-summed I/F per channel within 6 % of the fine quadrature's (measured 0.3-4.0 %), every ray whose
+    zenith cosine at the ground exceeds 0.3 within 0.04 of the brightest value (measured 0.031); in the limb band
+    the plane-parallel layer is up to 0.35 of the brightest value off (docs/engines.md)."""
+    eye, d, sun, mu_top, mu_sun, c = _disc_rays(48, turn)
+    fine = ref.exact(np.tile(eye, (len(d), 1)), d, sun, ATM, steps=1000)
+    shell = atmosphere.plane_parallel(ATM, mu_top, mu_sun, c)
+    assert np.allclose(shell.sum(0), fine.sum(0), rtol=0.06), (shell.sum(0) / fine.sum(0))
+    ground_mu = np.sqrt(np.maximum(1.0 - atmosphere.shell_constants(ATM)["top_squared"] * (1 - mu_top ** 2), 0.0))
+    inner = ground_mu > 0.3
+    assert inner.sum() >= 30
+    worst = np.abs(shell - fine)[inner].max() / fine.max()
+    assert worst <= 0.04, worst
+
+
+def test_shell_material_law_limits():
+    """Night side 0; above the ground it fades with the tangent height (e^-1 per H_R); optically thin at the
+    zenith: pi (tau_R PR + tau_Ms PM) (1/mu + 1/mu0) mu0/(mu + mu0) to first order = pi (tau_R PR + tau_Ms PM)."""
+    k = atmosphere.shell_constants(ATM)
+    assert np.all(atmosphere.plane_parallel(ATM, [1.0, 0.5, 0.05], [-0.01, -0.5, -1.0], [0.0, 0.3, -0.9]) == 0)
+    top2 = k["top_squared"]
+    grazing = np.sqrt(1.0 - 1.0 / top2)                              # the ray tangent to the ground
+    above = np.sqrt(1.0 - (1.0 + ATM["rayleigh_height"] / R) ** 2 / top2)   # tangent 8 km up
+    at, up = atmosphere.plane_parallel(ATM, [grazing, above], [0.7, 0.7], [0.2, 0.2])
+    assert up == pytest.approx(at * np.exp(-1.0), rel=1e-6)
+    zenith = atmosphere.plane_parallel(ATM, [1.0], [1.0], [-1.0])[0]
+    pr, pm = 3 / (16 * np.pi) * 2, 3 / (8 * np.pi) * (1 - 0.64) * 2 / (2.64 * 1.8 ** 3)
+    thin = np.pi * (np.array(k["tau_rayleigh"]) * pr + k["tau_mie_scattering"] * pm)
+    assert zenith == pytest.approx(thin, rel=0.3)                    # tau up to 0.27: first order only
+    assert zenith[2] > zenith[1] > zenith[0]                         # blue day side

@@ -175,3 +175,41 @@ def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE, eye_km=(
     block[3, 1:3] = lut_size
     block[4, :3] = eye
     return block
+
+
+def shell_constants(params):
+    """What the EEVEE/Cycles shell material (scene/atmosphere_shell.py) needs, all dimensionless: the vertical
+    optical depths tau_R (rgb), tau_Ms and tau_Me (Mie scattering, extinction) = coefficient x scale height,
+    the asymmetry g, (top / radius)^2 and radius / H_R."""
+    p = check(params)
+    return {"tau_rayleigh": tuple(b * p["rayleigh_height"] for b in p["rayleigh"]),
+            "tau_mie_scattering": p["mie_scattering"] * p["mie_height"],
+            "tau_mie_extinction": p["mie_extinction"] * p["mie_height"],
+            "mie_g": p["mie_g"], "top_squared": (p["top"] / p["radius"]) ** 2,
+            "radius_over_height": p["radius"] / p["rayleigh_height"]}
+
+
+def plane_parallel(params, mu_top, mu_sun, cos_theta):
+    """The shell material's I/F (n, 3), the same arithmetic in float64: single scattering in a plane-parallel
+    layer of the vertical optical depths of shell_constants, the scattering mixed in proportion to them,
+
+        I/F = pi (tau_R PR(c) + tau_Ms PM(c)) / tau  mu0 / (mu + mu0)  (1 - exp(-tau (1/mu + 1/mu0))),
+
+    mu0 = max(mu_sun, 0) (the Sun's zenith cosine under the shell's point, no twilight), mu the view ray's zenith
+    cosine where it meets the ground, mu = sqrt(1 - (top/R)^2 (1 - mu_top^2)) from the cosine mu_top at the top
+    of the shell; a ray that passes the ground takes mu = 0 and fades as exp(-h/H_R) with its tangent height h.
+    c = cos(angle between the view ray's direction and the Sun)."""
+    k = shell_constants(params)
+    mu_top, mu_sun, c = (np.atleast_1d(np.asarray(a, dtype=np.float64)) for a in (mu_top, mu_sun, cos_theta))
+    x = k["top_squared"] * (1.0 - mu_top * mu_top)
+    mu = np.maximum(np.sqrt(np.maximum(1.0 - x, 0.0)), 1e-4)[:, None]
+    limb = np.exp(-np.maximum(np.sqrt(x) - 1.0, 0.0) * k["radius_over_height"])[:, None]
+    mu0 = np.maximum(mu_sun, 0.0)[:, None]
+    g = k["mie_g"]
+    pr = 3.0 / (16.0 * np.pi) * (1.0 + c * c)
+    pm = 3.0 / (8.0 * np.pi) * (1 - g * g) * (1 + c * c) / ((2 + g * g) * (1 + g * g - 2 * g * c) ** 1.5)
+    tau_r = np.asarray(k["tau_rayleigh"])[None, :]
+    tau = tau_r + k["tau_mie_extinction"]
+    source = np.pi * (tau_r * pr[:, None] + k["tau_mie_scattering"] * pm[:, None]) / tau
+    slant = -np.expm1(-tau * (1.0 / mu + 1.0 / np.maximum(mu0, 1e-4)))
+    return source * mu0 / (mu + mu0) * slant * limb

@@ -362,12 +362,21 @@ def map_mean(ob):
     return hit
 
 
+def exposed_irradiance(scale_mode):
+    """2^ev * (1 AU / r)^2 as a Simple Expression of the variables ev (the exposure) and d (the Sun-body distance
+    in scene units), r the true distance by the scale's law."""
+    from ..core import photometry, scale
+    if scale_mode == "true":
+        return f"pow(2.0, ev)*pow({photometry.AU_KM / scale.TRUE_KM_PER_UNIT!r}/d, 2.0)"
+    return f"pow(2.0, ev)*pow({scale.COMPRESSED_AU_UNITS!r}/d, {2.0 / scale.DISTANCE_POWER!r})"
+
+
 def sync_photometry(ob, scene, sun, distance_to, scale_mode):
     """The physical photometry's values and drivers in ob's node material (the solar_system preset): the law's
     L, k, alpha_max and phase coefficients, NODE_PHYSICAL following scene.gl_universe.photometry and
     NODE_LIGHT_SCALE = A / map mean * 2^exposure * (1 AU / r)^2, r from the scene distance between `sun` and
     `distance_to` (the body, or the Earth for the Moon in compressed scale) through the scale's law."""
-    from ..core import photometry, scale
+    from ..core import photometry
     body_law = photometry.law(ob.gl_universe.body)
     tree = ob.data.materials[0].node_tree
     nodes = tree.nodes
@@ -379,11 +388,7 @@ def sync_photometry(ob, scene, sun, distance_to, scale_mode):
     for i, c in enumerate(body_law.phase_mag, start=1):
         nodes[f"{NODE_PHASE}{i}"].outputs[0].default_value = c
     a = photometry.albedo_scale(body_law, map_mean(ob))
-    if scale_mode == "true":
-        irradiance = f"pow({photometry.AU_KM / scale.TRUE_KM_PER_UNIT!r}/d, 2.0)"
-    else:
-        irradiance = f"pow({scale.COMPRESSED_AU_UNITS!r}/d, {2.0 / scale.DISTANCE_POWER!r})"
-    add_driver(tree, node_value(NODE_LIGHT_SCALE), f"{a!r}*pow(2.0, ev)*{irradiance}",
+    add_driver(tree, node_value(NODE_LIGHT_SCALE), f"{a!r}*{exposed_irradiance(scale_mode)}",
                {"ev": ("SCENE", scene, "gl_universe.exposure"), "d": ("LOC_DIFF", sun, distance_to)})
     add_driver(tree, node_value(NODE_PHYSICAL), "m", {"m": ("SCENE", scene, "gl_universe.photometry")})
 

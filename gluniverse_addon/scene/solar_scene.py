@@ -5,7 +5,7 @@ from mathutils import Matrix
 
 from ..core import bodies, earth, paths, rotation, scale
 from ..core.frames import rz
-from . import orbit_curves, view_keys
+from . import atmosphere_shell, orbit_curves, view_keys
 from . import rings as saturn_rings
 from .builder import camera, stars
 
@@ -16,6 +16,7 @@ def build(b):
     radii = {n: scale.radius(bodies.get(n).radius_equatorial_km, o["scale"]) for n in bodies.BODY_NAMES}
     systems = {}
     budgets = paths.budgets(o)
+    made = {}
     for name in bodies.BODY_NAMES:
         body = bodies.get(name)
         parent = systems.get("Earth") if name == "Moon" else None
@@ -41,8 +42,12 @@ def build(b):
                     true_radii_km=(body.radius_equatorial_km, body.radius_equatorial_km, body.radius_polar_km))
         if role == "SUN":
             ob.gl_universe.core_radius = r_eq * 0.98
+        made[name] = ob
         if name == "Saturn":            # EEVEE and Cycles: the GL frames draw the rings themselves
             saturn_rings.add_saturn_rings(b, axis, r_eq / body.radius_equatorial_km)
+        if name == "Earth":             # and the atmosphere shell
+            atmosphere_shell.add_earth_atmosphere(b, axis, ob, made["Sun"], r_eq / body.radius_equatorial_km, seg,
+                                                  rings)
         rate = body.rotation.w_rate * o["days_per_frame"]      # degrees per frame
         if rate:
             b.spin(ob, rate, phase_deg=w % 360.0)

@@ -94,12 +94,10 @@ def body_labels(scene, width, height, names):
 
 def gl_frames(scene, width, height):
     """(GL frame, GL frame with the Sun's light colour set to 0): the second holds only the terms
-    that do not depend on the light direction (emissive, global and light ambient). The GL
-    atmosphere is switched off: Blender's engines do not draw it."""
+    that do not depend on the light direction (emissive, global and light ambient). The Earth's
+    atmosphere stays as the scene has it: EEVEE and Cycles draw it too (the "Earth Atmosphere" shell)."""
     from .frames import gl_frame
     g = scene.gl_universe
-    if hasattr(g, "show_atmosphere"):       # EEVEE and Cycles have no atmosphere (docs/engines.md)
-        g.show_atmosphere = False
     full = gl_frame(scene, width, height)
     saved = tuple(g.light_color)
     g.light_color = (0.0, 0.0, 0.0)
