@@ -2,7 +2,7 @@
 
 Fast tests check the lamps, drivers and node materials against values computed here from the
 scene's inputs (positions, kc/kl/kq, obj.gl_universe); slow tests render 160 x 90 frames in every
-engine and compare which pixels of each body are lit (IoU >= 0.9) and how bright (factor 1.5).
+engine and compare which pixels of each body are lit (IoU >= 0.9) and how bright (factor 1.25).
 """
 import math
 
@@ -12,7 +12,7 @@ import pytest
 from support.engine_frames import blender_frame, compare, eevee_engine, gl_frames
 
 IOU_MIN = 0.9
-BRIGHTNESS_FACTOR = 1.5
+BRIGHTNESS_FACTOR = 1.25
 
 
 def _build(preset, **options):
@@ -84,13 +84,43 @@ def test_saturns_rings_take_saturns_lamp():
 
 
 @pytest.mark.bpy
+def test_the_earths_atmosphere_shell_is_owned_hidden_from_gl_and_follows_the_switch():
+    """solar_system: one "Earth Atmosphere" sphere 70 km (in the scene's radius scale) above the Earth, a child of
+    its axis, no shadow, not a body the GL frame draws; hide_render follows show_atmosphere; a rebuild makes
+    one again; the 2016 presets have none."""
+    from gluniverse_addon.core import atmosphere
+    from gluniverse_addon.scene import atmosphere_shell, body_objects
+    for _ in range(2):
+        scene = _build("solar_system")
+    shells = [o for o in scene.objects if o.name.startswith(atmosphere_shell.NAME)]
+    assert [o.name for o in shells] == [atmosphere_shell.NAME]
+    shell, earth = shells[0], scene.objects["Earth"]
+    assert (shell.gl_universe.role, shell.gl_universe.body) == ("OTHER", "Earth")
+    assert shell.parent == earth.parent and atmosphere_shell.NAME not in body_objects(scene)
+    assert not shell.visible_shadow and not shell.visible_diffuse and not shell.visible_glossy
+    g = earth.gl_universe
+    depth = (atmosphere.EARTH["top"] - atmosphere.EARTH["radius"]) * g.radii[0] / g.true_radii_km[0]
+    xs = np.array([v.co.x for v in shell.data.vertices])
+    zs = np.array([v.co.z for v in shell.data.vertices])
+    assert xs.max() == pytest.approx(g.radii[0] + depth, rel=1e-5)
+    assert zs.max() == pytest.approx(g.radii[2] + depth, rel=1e-5)
+    dg = scene.view_layers[0].depsgraph
+    for shown in (False, True):
+        scene.gl_universe.show_atmosphere = shown
+        scene.frame_set(scene.frame_current)
+        assert shell.evaluated_get(dg).hide_render is (not shown)
+    scene = _build("heliocentric")
+    assert not [o for o in scene.objects if o.name.startswith(atmosphere_shell.NAME)]
+
+
+@pytest.mark.bpy
 def test_every_driver_is_a_simple_expression():
     """No driver needs Auto Run Python Scripts (Simple Expressions only)."""
     import bpy
     scene = _build("solar_system")
     scene.frame_set(scene.frame_start)
     drivers = []
-    for idblock in list(bpy.data.lights) + [m.node_tree for m in bpy.data.materials if m.node_tree]:
+    for idblock in list(bpy.data.lights) + list(bpy.data.objects) + [m.node_tree for m in bpy.data.materials if m.node_tree]:
         ad = idblock.animation_data
         drivers += list(ad.drivers) if ad else []
     assert len(drivers) >= 10
@@ -262,7 +292,8 @@ def _aim(scene, body, turn_deg):
 FRAMES = [("heliocentric", 150, None),                 # the preset's camera: the Sun, Venus, the Earth
           ("heliocentric", 150, ("Earth", 50.0)),      # Earth gibbous, the Moon and Jupiter beside it
           ("geocentric", 100, None),                   # the preset's camera: Earth and Moon
-          ("solar_system", 1, ("Earth", 50.0)),        # --camera Earth-like framing, day side
+          ("solar_system", 8, ("Earth", 50.0)),        # --camera Earth-like framing, day side, a week after
+                                                       # the 2024-04-08 eclipse (GL-only at compressed scale)
           ("solar_system", 1, ("Saturn", 30.0))]       # the rings over the globe and their shadow
 
 
