@@ -4,7 +4,9 @@ Radiance factor (I/F) of a surface element, without its map:
 
     r = A * f(alpha) * D(mu0, mu)
     D = L * 2 mu0 / (mu0 + mu) + (1 - L) * mu0^k * mu^(k - 1)        (mu0 > 0 and mu > 0, else 0)
-    f = 10^(-0.4 * sum_i c_i x^i), i = 1..6, x = min(alpha, alpha_max) / pi
+    f = 10^(-0.4 * sum_i c_i x^i) * (1 + w (P(pi - a) - P(pi)) / P(0)), i = 1..8, a = min(alpha, alpha_max),
+    x = a / pi, P(theta) = (1 - g^2) / (1 + g^2 - 2 g cos theta)^1.5 Henyey & Greenstein (1941)'s phase
+    function of the scattering angle theta = pi - a (a forward lobe for g > 0; w = 0: none)
 
 L = 1 is Lommel-Seeliger, L = 0 and k = 1 Lambert, L = 0 Minnaert, 0 < L < 1 McEwen's lunar-Lambert.
 disc_integral() is the disc-integrated I/F of any such law over the lit, visible disc (the
@@ -27,16 +29,25 @@ def disk(mu0, mu, L, k):
     return np.where(lit, value, 0.0)
 
 
-def phase(alpha, coefficients, alpha_max):
+def henyey_greenstein(theta, g):
+    """P(theta) = (1 - g^2) / (1 + g^2 - 2 g cos theta)^1.5 (normalised to 4 pi over the sphere)."""
+    return (1.0 - g * g) / (1.0 + g * g - 2.0 * g * np.cos(theta)) ** 1.5
+
+
+def phase(alpha, coefficients, alpha_max, forward_g=0.0, forward_weight=0.0):
     """f(alpha), alpha in radians (held at alpha_max beyond it)."""
-    x = np.minimum(np.asarray(alpha, dtype=np.float64), alpha_max) / np.pi
+    a = np.minimum(np.asarray(alpha, dtype=np.float64), alpha_max)
+    x = a / np.pi
     magnitudes = sum(c * x ** (i + 1) for i, c in enumerate(coefficients))
-    return 10.0 ** (-0.4 * magnitudes)
+    forward = henyey_greenstein(0.0, forward_g)
+    lobe = 1.0 + forward_weight * (henyey_greenstein(np.pi - a, forward_g) - henyey_greenstein(np.pi, forward_g)) \
+        / forward
+    return 10.0 ** (-0.4 * magnitudes) * lobe
 
 
-def reflectance(mu0, mu, alpha, *, scale, L, k, coefficients, alpha_max):
+def reflectance(mu0, mu, alpha, *, scale, L, k, coefficients, alpha_max, forward_g=0.0, forward_weight=0.0):
     """I/F of the law at one or many points (scale = A)."""
-    return scale * phase(alpha, coefficients, alpha_max) * disk(mu0, mu, L, k)
+    return scale * phase(alpha, coefficients, alpha_max, forward_g, forward_weight) * disk(mu0, mu, L, k)
 
 
 def disc_integral(law, alpha, n=96):

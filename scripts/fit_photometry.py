@@ -4,12 +4,15 @@ The law is glsl_reference.photometry's: I/F = A f(alpha) D(mu0, mu).  Its disc i
 A f(alpha) J(alpha), so f = Phi_ref(alpha) J(0) / J(alpha) with Phi_ref the reference's phase curve
 (Mallama & Hilton 2018 through Skyfield's magnitudelib, Allen 1973 for the Moon); -2.5 log10 f is
 fitted by least squares with a polynomial sum_{i=1..8} c_i x^i, x = alpha / pi (f(0) = 1), over the
-reference's range.  Where an atmosphere shell and the sea's glint add their own light (the Earth) the
+reference's range.  Venus brightens toward inferior conjunction (forward scattering by the cloud-top
+haze, Mallama et al. 2006) faster than any such polynomial can follow over the collapsing crescent: its f
+also carries a Henyey-Greenstein lobe (1 + w (H(alpha) - H(0))), g and w chosen on a grid for the least RMS
+of the polynomial fitted to what the lobe leaves.  Where an atmosphere shell and the sea's glint add their own light (the Earth) the
 diffuse surface gets what they leave: p_s f J / J(0) = p Phi_ref - a(alpha), p_s = p - a(0), with a their
 disc-integrated I/F measured from GL frames (--measure-added: the Earth alone at 0, 10, .. 180 deg, four
 spins averaged, with the shell and the glint and without).  Run: .venv/bin/python
-scripts/fit_photometry.py [--measure-added] [--write]  (--write puts added_disc, alpha_max_deg and
-phase_mag into gluniverse_addon/core/bodies.toml).
+scripts/fit_photometry.py [--measure-added] [--write]  (--write puts added_disc, forward_g, forward_weight,
+alpha_max_deg and phase_mag into gluniverse_addon/core/bodies.toml).
 """
 import re
 import sys
@@ -25,6 +28,7 @@ from gluniverse_addon.core import photometry  # noqa: E402
 from support import magnitudes  # noqa: E402
 
 DEGREE = photometry.PHASE_TERMS
+FORWARD = {"Venus": (np.linspace(0.95, 0.999, 50), np.geomspace(0.1, 1e3, 81))}      # lobes' (g, w) grids
 
 
 def measure_added(body="Earth"):
@@ -68,9 +72,15 @@ def fit(body, atmosphere=None):
     if not np.all(np.isfinite(target)):
         raise SystemExit(f"fit_photometry: {body}'s surface gets no light left at some phase (the shell outshines "
                          "the reference there): shorten its range")
-    c = np.linalg.lstsq(basis, target, rcond=None)[0]
-    res = basis @ c - target
-    return c, float(np.sqrt(np.mean(res ** 2))), float(np.abs(res).max())
+    best = None
+    for g, w in [(g, w) for g in FORWARD[body][0] for w in FORWARD[body][1]] if body in FORWARD else [(0.0, 0.0)]:
+        lobe = ref.phase(np.radians(a), (), np.pi, g, w)
+        c = np.linalg.lstsq(basis, target + 2.5 * np.log10(lobe), rcond=None)[0]
+        res = basis @ c - 2.5 * np.log10(lobe) - target
+        rms = float(np.sqrt(np.mean(res ** 2)))
+        if best is None or rms < best[1]:
+            best = (c, rms, float(np.abs(res).max()), float(g), float(w))
+    return best
 
 
 def main():
@@ -84,12 +94,13 @@ def main():
         text = re.sub(r"(\[Earth\.photometry\]\n(?:(?!added_disc|alpha_max_deg)[^\n]*\n)*)"
                       r"(added_disc = [^\n]*\n)?", lambda m: m.group(1) + line, text, count=1)
     for body in magnitudes.RANGES_DEG:
-        c, rms, worst = fit(body, shells.get(body))
-        lines = (f"alpha_max_deg = {magnitudes.RANGES_DEG[body][1]}\n"
-                 "phase_mag = [" + ", ".join(f"{v:.7e}" for v in c) + "]\n")
+        c, rms, worst, g, w = fit(body, shells.get(body))
+        lines = (f"forward_g = {g:.5f}\nforward_weight = {w:.5f}\n" if body in FORWARD else "") + (
+            f"alpha_max_deg = {magnitudes.RANGES_DEG[body][1]}\n"
+            "phase_mag = [" + ", ".join(f"{v:.7e}" for v in c) + "]\n")
         print(f"# {body}: fit rms {rms:.4f} mag, worst {worst:.4f} mag\n{lines}", end="")
-        text = re.sub(rf"(\[{body}\.photometry\]\n(?:(?!alpha_max_deg)[^\n]*\n)*)alpha_max_deg = [^\n]*\n"
-                      r"phase_mag = [^\n]*\n",
+        text = re.sub(rf"(\[{body}\.photometry\]\n(?:(?!forward_g|alpha_max_deg)[^\n]*\n)*)"
+                      r"(?:forward_g = [^\n]*\nforward_weight = [^\n]*\n)?alpha_max_deg = [^\n]*\nphase_mag = [^\n]*\n",
                       lambda m: m.group(1) + lines, text)
     if "--write" in sys.argv:
         toml.write_text(text)

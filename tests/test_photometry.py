@@ -69,8 +69,26 @@ def test_core_law_matches_the_reference():
     for law in LAWS.values():
         for mu0, mu, a in zip(rng.uniform(-0.2, 1, 200), rng.uniform(-0.2, 1, 200), rng.uniform(0, math.pi, 200)):
             want = ref.reflectance(mu0, mu, a, scale=1.0, L=law.lommel_seeliger, k=law.minnaert_k,
-                                   coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg))
+                                   coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg),
+                                   forward_g=law.forward_g, forward_weight=law.forward_weight)
             assert law.phase(a) * law.disk(mu0, mu) == pytest.approx(float(want), rel=1e-10, abs=1e-300)
+
+
+def test_venus_forward_lobe_is_henyey_greensteins():
+    """The lobe (1 + w (H(alpha) - H(0))) against Henyey & Greenstein's P(pi - alpha) / P(0) in closed form: f(0) = 1
+    exactly, f grows toward inferior conjunction; Venus alone has one (Mallama et al. 2006's brightening beyond
+    about 160 deg), the other bodies' f are their polynomials alone."""
+    venus = LAWS["Venus"]
+    g, w = venus.forward_g, venus.forward_weight
+    assert 0.9 < g < 0.999 and w > 1.0
+    assert venus.phase(0.0) == 1.0
+    for a in np.radians([0.0, 30.0, 90.0, 160.0, 175.0, 179.0]):
+        hg = (1 - g * g) / (1 + g * g - 2 * g * math.cos(math.pi - a)) ** 1.5 / ((1 + g) / (1 - g) ** 2)
+        assert venus.lobe(a) == pytest.approx(hg, rel=1e-12)
+    assert venus.lobe(math.pi) == pytest.approx(1.0, rel=1e-9)          # 1 + g^2 - 2 g cancels to 1.8e-4
+    f = [venus.phase(a) for a in np.radians(np.arange(165.0, 179.5, 0.5))]
+    assert np.all(np.diff(f) > 0.0)
+    assert [n for n, law in LAWS.items() if law.forward_weight] == ["Venus"]
 
 
 def test_geometric_albedos_are_the_fact_sheets():
@@ -136,17 +154,22 @@ def test_phase_angle_and_block_layout():
     assert photometry.phase_angle((1, 0, 0), (0, 5, 0)) == pytest.approx(math.pi / 2)
     law = LAWS["Moon"]
     v = np.frombuffer(photometry.pack(law, 0.7, 0.25), dtype=np.float32)
-    assert v.shape == (16,) and v[0] == 1.0 and v[1] == 1.0 and v[2] == 1.0
+    assert v.shape == (20,) and v[0] == 1.0 and v[1] == 1.0 and v[2] == 1.0
     assert v[3] == np.float32(0.7) and np.allclose(v[4:12], law.phase_mag, rtol=1e-7)
     assert v[12] == np.float32(math.radians(150.0)) and v[13] == np.float32(0.25)
-    assert photometry.REPORT_BLOCK == bytes(64)
+    assert np.all(v[16:] == 0.0)                                      # the Moon: no forward lobe
+    venus = LAWS["Venus"]
+    v = np.frombuffer(photometry.pack(venus, 1.0, 1.0), dtype=np.float32)
+    assert v[16] == np.float32(venus.forward_g) and v[17] == np.float32(venus.forward_weight) and v[18] > 0.0
+    assert photometry.REPORT_BLOCK == bytes(80)
 
 
 def test_bad_photometry_tables_name_the_field():
     good = dict(bodies.photometry_table("Mars"))
     for field, value in (("geometric_albedo", 0.0), ("lommel_seeliger", 1.5), ("minnaert_k", 0.5),
                          ("alpha_max_deg", 181.0), ("phase_mag", [0.0] * 7), ("wind_m_s", -1.0),
-                         ("added_disc", [0.1] * 18), ("added_disc", [0.5] + [0.0] * 18)):
+                         ("added_disc", [0.1] * 18), ("added_disc", [0.5] + [0.0] * 18), ("forward_g", 1.0),
+                         ("forward_weight", -1.0)):
         with pytest.raises(bodies.BodyDataError, match=f"Mars.photometry.{field}"):
             photometry.parse("Mars", dict(good, **{field: value}))
     with pytest.raises(bodies.BodyDataError, match="Mars.photometry: missing"):

@@ -15,6 +15,7 @@ from support import magnitudes
 
 pytestmark = pytest.mark.gpu
 EPS = 2.0 ** -23
+LOBE_EPS = 64.0
 
 
 def _samples(n):
@@ -22,9 +23,11 @@ def _samples(n):
     mu0 = rng.uniform(-0.1, 1.0, n)
     mu = rng.uniform(0.0, 1.0, n)
     alpha = rng.uniform(0.0, math.pi, n)
-    hard_mu0 = [0.0, -1e-30, 1e-7, -1e-7, 1e-4, 1.0, 1.0, 0.5, 1e-3, 1.0]
-    hard_mu = [1.0, 1.0, 0.3, 0.3, 1.0, 1e-3, 1.0, 0.0, 1e-3, 1.0]
-    hard_alpha = [0.0, 0.0, math.pi / 2, math.pi / 2, 1.5, 1.5, 0.0, 1.0, math.pi, math.pi]
+    near = math.pi - np.geomspace(1e-6, 0.3, 400)            # toward inferior conjunction: Venus' forward lobe
+    hard_mu0 = [*rng.uniform(0.0, 0.05, 400), 0.02, 1e-3, 0.0, -1e-30, 1e-7, -1e-7, 1e-4, 1.0, 1.0, 0.5, 1e-3, 1.0]
+    hard_mu = [*rng.uniform(0.0, 0.05, 400), 0.02, 1e-3, 1.0, 1.0, 0.3, 0.3, 1.0, 1e-3, 1.0, 0.0, 1e-3, 1.0]
+    hard_alpha = [*near, math.radians(179.0), math.radians(179.0), 0.0, 0.0, math.pi / 2, math.pi / 2, 1.5, 1.5,
+                  0.0, 1.0, math.pi, math.pi]
     return (np.concatenate([mu0, hard_mu0]).astype(np.float32).astype(np.float64),
             np.concatenate([mu, hard_mu]).astype(np.float32).astype(np.float64),
             np.concatenate([alpha, hard_alpha]).astype(np.float32).astype(np.float64))
@@ -40,13 +43,16 @@ def test_reflectance_matches_the_reference(gpu_ready, body):
     g = gpu_eval_terms.reflectance(mu0, mu, alpha, block)
     c = np.array(law.phase_mag, dtype=np.float32).astype(np.float64)
     amax = float(np.float32(math.radians(law.alpha_max_deg)))
+    fg, fw = float(np.float32(law.forward_g)), float(np.float32(law.forward_weight))
     r = ref.reflectance(mu0, mu, alpha, scale=scale, L=float(np.float32(law.lommel_seeliger)),
-                        k=float(np.float32(law.minnaert_k)), coefficients=c, alpha_max=amax)
+                        k=float(np.float32(law.minnaert_k)), coefficients=c, alpha_max=amax, forward_g=fg,
+                        forward_weight=fw)
+    lobe = ref.phase(alpha, (), amax, fg, fw)
     x = np.minimum(alpha, amax) / math.pi
     spread = sum(abs(ci) * x ** (i + 1) for i, ci in enumerate(c))
     k = law.minnaert_k
     logs = k * np.abs(np.log2(np.maximum(mu0, 1e-38))) + abs(k - 1) * np.abs(np.log2(np.maximum(mu, 1e-38)))
-    tol = 1e-30 + r * (32 * EPS + 4 * EPS * logs + 0.921 * 8 * EPS * spread)
+    tol = 1e-30 + r * (32 * EPS + 4 * EPS * logs + 0.921 * 8 * EPS * spread + LOBE_EPS * EPS * (1.0 - 1.0 / lobe))
     assert np.all(np.isfinite(g))
     assert np.all(g[(mu0 <= 0) | (mu <= 0)] == 0.0)                  # unlit or unseen: nothing
     ratio = np.max(np.abs(g - r) / tol)
@@ -54,7 +60,29 @@ def test_reflectance_matches_the_reference(gpu_ready, body):
     assert ratio <= 1.0, ratio
     # phase 180 deg is held at alpha_max: the same value as there
     assert g[-1] == pytest.approx(float(ref.reflectance(1.0, 1.0, amax, scale=scale, L=law.lommel_seeliger,
-                                                        k=law.minnaert_k, coefficients=c, alpha_max=amax)), rel=1e-3)
+                                                        k=law.minnaert_k, coefficients=c, alpha_max=amax,
+                                                        forward_g=fg, forward_weight=fw)), rel=1e-3)
+
+
+def test_forward_lobe_matches_the_reference(gpu_ready):
+    """Venus' lobe alone (its g and w, no polynomial, Lommel-Seeliger's D: no pow, not held) toward alpha = pi, where
+    1 + g^2 + 2 g cos(alpha) cancels to (1 - g)^2 = 2e-4: |gpu - ref| <= ref (32 eps + LOBE_EPS eps (1 - 1 / lobe)),
+    the lobe's share of f carrying sin(s / 2)'s float32 error squared and raised to 3/2."""
+    import dataclasses
+
+    from glsl_reference.gpu import terms as gpu_eval_terms
+    law = dataclasses.replace(photometry.law("Venus"), phase_mag=(0.0,) * 8, lommel_seeliger=1.0, alpha_max_deg=180.0)
+    mu0, mu, alpha = _samples(20_000)
+    g = gpu_eval_terms.reflectance(mu0, mu, alpha, photometry.pack(law, 1.0, 1.0))
+    fg, fw = float(np.float32(law.forward_g)), float(np.float32(law.forward_weight))
+    amax = float(np.float32(math.radians(law.alpha_max_deg)))
+    r = ref.reflectance(mu0, mu, alpha, scale=1.0, L=1.0, k=1.0, coefficients=(), alpha_max=amax, forward_g=fg,
+                        forward_weight=fw)
+    lobe = ref.phase(alpha, (), amax, fg, fw)
+    excess = (np.abs(g - r) - 32 * EPS * r) / (EPS * r * (1.0 - 1.0 / lobe) + 1e-300)
+    print(f"lobe: worst error beyond 32 eps, in eps of its share: {np.max(excess[r > 0]):.1f}; peak {lobe.max():.1f}")
+    assert np.all(np.abs(g - r) <= 1e-30 + r * (32 * EPS + LOBE_EPS * EPS * (1.0 - 1.0 / lobe)))
+    assert lobe.max() > 10.0
 
 
 def test_glint_and_water_match_the_reference(gpu_ready):

@@ -6,7 +6,10 @@ luminance of 1, times
     A * f(alpha) * D(mu0, mu),   D = L * 2 mu0 / (mu0 + mu) + (1 - L) * mu0^k * mu^(k - 1)
 
 (L = 1: Lommel-Seeliger; L = 0, k = 1: Lambert; L = 0: Minnaert; between: McEwen's lunar-Lambert),
-f(alpha) = 10^(-0.4 sum_i c_i x^i), x = min(alpha, alpha_max) / pi, and A = p / J(0): p the measured
+f(alpha) = 10^(-0.4 sum_i c_i x^i) (1 + w (H(alpha) - H(0))), x = min(alpha, alpha_max) / pi (alpha held at
+alpha_max in H too), H(alpha) = ((1 - g) / sqrt(1 + g^2 + 2 g cos alpha))^3 a Henyey-Greenstein lobe of
+asymmetry g in the scattering angle pi - alpha, normalised to 1 in the forward direction (Venus' cloud-top
+haze; w = 0 elsewhere), and A = p / J(0): p the measured
 geometric albedo, J(0) the disc integral of D at zero phase, so the disc at zero phase has the
 measured brightness (the Earth: p less what its atmosphere shell and sea glint add).  A pixel is 2^exposure * (I/F) * (1 AU / r)^2: irradiance from the true
 heliocentric distance r in every display scale.  docs/lighting.md gives the sources.
@@ -26,7 +29,7 @@ from .constants import AU_KM
 PHASE_TERMS = 8
 EXPOSURE_RANGE = (-24.0, 24.0)
 DEFAULT_EXPOSURE = -2.0                    # stops: a full Earth's brightest 0.5 % of pixels at about 1
-_BLOCK = struct.Struct("=16f")
+_BLOCK = struct.Struct("=20f")
 REPORT_BLOCK = bytes(_BLOCK.size)          # law.x = 0: the report's model (the 2016 presets)
 LUMINANCE = (0.2126, 0.7152, 0.0722)       # linear sRGB (ITU-R BT.709) to luminance, ~ V
 
@@ -43,6 +46,8 @@ class Law:
     glint: float                  # weight of the sea's specular term (Earth), 0: none
     wind_m_s: float               # Cox & Munk's wind speed for the sea's slopes
     added_disc: tuple = ()        # disc-integrated I/F the atmosphere shell and the glint add, 0, 10, .. 180 deg
+    forward_g: float = 0.0        # g of the forward-scattering lobe
+    forward_weight: float = 0.0   # w: the lobe's gain in the exact forward direction, 0: none
 
     @property
     def surface_albedo(self):
@@ -62,11 +67,17 @@ class Law:
 
     def phase(self, alpha):
         """f(alpha), alpha in radians (plain floats)."""
-        x = min(alpha, math.radians(self.alpha_max_deg)) / math.pi
+        a = min(alpha, math.radians(self.alpha_max_deg))
+        x = a / math.pi
         m = 0.0
         for c in reversed(self.phase_mag):
             m = (m + c) * x
-        return 10.0 ** (-0.4 * m)
+        return 10.0 ** (-0.4 * m) * (1.0 + self.forward_weight * (self.lobe(a) - self.lobe(0.0)))
+
+    def lobe(self, alpha):
+        """H(alpha) = ((1 - g) / sqrt(1 + g^2 + 2 g cos alpha))^3: 1 at alpha = pi, (1 - g)^3 / (1 + g)^3 at 0."""
+        g = self.forward_g
+        return ((1.0 - g) / math.sqrt(1.0 + g * g + 2.0 * g * math.cos(alpha))) ** 3
 
     def disk(self, mu0, mu):
         if mu0 <= 0.0 or mu <= 0.0:
@@ -97,7 +108,8 @@ def parse(body, raw):
                alpha_max_deg=_number(body, "alpha_max_deg", raw, 0.0, 180.0),
                near_side=bool(raw.get("near_side", False)), glint=_number(body, "glint", raw, 0.0, 10.0, 0.0),
                wind_m_s=_number(body, "wind_m_s", raw, 0.0, 30.0, 0.0),
-               added_disc=_atmosphere(body, raw))
+               added_disc=_atmosphere(body, raw), forward_g=_number(body, "forward_g", raw, 0.0, 0.999, 0.0),
+               forward_weight=_number(body, "forward_weight", raw, 0.0, 1e4, 0.0))
 
 
 def _atmosphere(body, raw):
@@ -185,10 +197,12 @@ def albedo_scale(body_law, mean_luminance):
 
 
 def block_values(body_law, scale, light_scale):
-    """GluPhotometry's 16 floats: law (1, L, k, scale), c_1..c_8, (alpha_max, light_scale, glint, sigma^2).
+    """GluPhotometry's 20 floats: law (1, L, k, scale), c_1..c_8, (alpha_max, light_scale, glint, sigma^2),
+    lobe (g, w, w H(0), 0).
     scale: albedo_scale(); light_scale: exposure_scale() * irradiance()."""
     return (1.0, body_law.lommel_seeliger, body_law.minnaert_k, scale, *body_law.phase_mag,
-            math.radians(body_law.alpha_max_deg), light_scale, body_law.glint, body_law.slope_variance)
+            math.radians(body_law.alpha_max_deg), light_scale, body_law.glint, body_law.slope_variance,
+            body_law.forward_g, body_law.forward_weight, body_law.forward_weight * body_law.lobe(0.0), 0.0)
 
 
 def pack(body_law, scale, light_scale):

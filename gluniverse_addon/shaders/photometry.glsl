@@ -5,11 +5,15 @@ struct GluPhotometry {
   vec4 phase0; /* c_1 .. c_4 of -2.5 log10 f(alpha), powers of alpha / pi */
   vec4 phase1; /* c_5 .. c_8 */
   vec4 extra;  /* x: alpha_max (rad); y: exposure times (1 AU / r)^2; z: the sea's glint weight; w: slope variance */
+  vec4 lobe;   /* x: g of the forward-scattering lobe; y: its weight w; z: w H(0); w: unused */
 };
 /* glu: functions */
 
 /* I/F of the body's law per unit map colour: A f(alpha) D(mu0, mu),
- * D = L 2 mu0 / (mu0 + mu) + (1 - L) mu0^k mu^(k - 1); 0 unless mu0 > 0 and mu > 0. */
+ * D = L 2 mu0 / (mu0 + mu) + (1 - L) mu0^k mu^(k - 1); 0 unless mu0 > 0 and mu > 0;
+ * f = 10^(-0.4 sum c_i x^i) (1 + w (H(a) - H(0))), a = min(alpha, alpha_max), x = a / pi, and the forward
+ * lobe H = ((1 - g)^2 / ((1 - g)^2 + 4 g sin^2(s / 2)))^1.5, s = pi - a (1 + g^2 + 2 g cos a in a form
+ * without cancellation near a = pi; pi - a from pi's float and its remainder, -8.742278e-8). */
 float glu_reflectance(float mu0, float mu, float alpha, GluPhotometry ph)
 {
   if (mu0 <= 0.0 || mu <= 0.0) {
@@ -18,11 +22,16 @@ float glu_reflectance(float mu0, float mu, float alpha, GluPhotometry ph)
   float L = ph.law.y;
   float k = ph.law.z;
   float d = L * 2.0 * mu0 / (mu0 + mu) + (1.0 - L) * pow(mu0, k) * pow(mu, k - 1.0);
-  float x = min(alpha, ph.extra.x) * 0.31830988618379067;
+  float a = min(alpha, ph.extra.x);
+  float x = a * 0.31830988618379067;
   vec4 c = ph.phase0;
   vec4 e = ph.phase1;
   float m = x * (c.x + x * (c.y + x * (c.z + x * (c.w + x * (e.x + x * (e.y + x * (e.z + x * e.w)))))));
-  return ph.law.w * d * exp2(-1.3287712379549449 * m);     /* 10^(-0.4 m) */
+  float g = ph.lobe.x;
+  float h = sin(0.5 * ((3.1415927 - a) - 8.742278e-8));
+  float t = (1.0 - g) * inversesqrt((1.0 - g) * (1.0 - g) + 4.0 * g * h * h);
+  float lobe = 1.0 + (ph.lobe.y * t * t * t - ph.lobe.z);
+  return ph.law.w * d * exp2(-1.3287712379549449 * m) * lobe;     /* 10^(-0.4 m) */
 }
 
 /* 1 where the map's linear colour is open water, else 0: the Blue Marble's sea is blue-dominated

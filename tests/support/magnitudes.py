@@ -14,11 +14,10 @@ import numpy as np
 from glsl_reference import photometry as ref
 from gluniverse_addon.core import photometry
 
-# The phase angles each reference covers, degrees, as fitted and tested here; Venus's reaches 179 deg, but past
-# 175 the lit crescent is under 0.07 % of the disc and the fitted polynomial cannot follow it; the Earth's
+# The phase angles each reference covers, degrees, as fitted and tested here (Venus to 179 with its forward lobe); the Earth's
 # atmosphere shell and sea glint alone outshine its curve beyond about 135 deg (forward scattering, and the
 # glint's Fresnel rise toward grazing incidence on a map without clouds), so the Earth stops at 130.
-RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 175.0), "Earth": (0.0, 130.0), "Moon": (0.0, 150.0),
+RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 179.0), "Earth": (0.0, 130.0), "Moon": (0.0, 150.0),
               "Mars": (0.0, 120.0), "Jupiter": (0.0, 130.0), "Saturn": (0.0, 150.0), "Uranus": (0.0, 154.0),
               "Neptune": (0.0, 133.0)}
 _H = {"Mercury": -0.613, "Venus": -4.384, "Earth": -3.99, "Mars": -1.601, "Jupiter": -9.395, "Saturn": -8.95,
@@ -66,7 +65,8 @@ def model(name, alpha_deg):
 
     def surface(mu0, mu, a):
         return ref.reflectance(mu0, mu, a, scale=scale, L=law.lommel_seeliger, k=law.minnaert_k,
-                               coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg))
+                               coefficients=law.phase_mag, alpha_max=math.radians(law.alpha_max_deg),
+                               forward_g=law.forward_g, forward_weight=law.forward_weight)
     out = []
     for a in np.radians(alpha_deg):
         q = ref.disc_integral(lambda mu0, mu: surface(mu0, mu, a), a)
