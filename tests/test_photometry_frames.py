@@ -36,6 +36,17 @@ def test_disc_integrated_flux_follows_the_reference_curves(residuals):
     assert np.abs(v - constant).max() <= 0.35, worst
 
 
+def test_venus_to_inferior_conjunction(gpu_ready, residuals):
+    """Venus at 165 to 179 deg (Mallama et al. 2006's brightening, M&H's second branch) with the constant of the
+    views above: each within 0.35 mag, RMS <= 0.2.  Its crescent at 179 deg is 1.5e-4 of the radius wide, thinner
+    than the 96-segment mesh's polygonal limb (5e-4): 384 segments, 1024 x 1024 px."""
+    constant = np.array(list(residuals.values())).mean()
+    venus = pf.residuals(pf.build(segments=384), (165.0, 175.0, 179.0), bodies=("Venus",), size=1024)
+    d = np.array(list(venus.values())) - constant
+    print({k[1]: round(v, 3) for k, v in zip(venus, d)})
+    assert len(d) == 3 and np.sqrt(np.mean(d ** 2)) <= 0.2 and np.abs(d).max() <= 0.35
+
+
 def test_moon_fainter_per_pixel_than_the_earth(gpu_ready):
     """A shared exposure, equal phase (30 deg), both about 1 AU from the Sun: the Earth's lit pixels average
     more than twice the Moon's (geometric albedos 0.434 and 0.12)."""

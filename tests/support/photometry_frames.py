@@ -9,12 +9,13 @@ FILL = 0.8                                          # of the frame's height the 
 SPINS = 4          # frames a quarter turn of the body apart, averaged (the maps are not uniform in longitude)
 
 
-def build(textures=True):
+def build(textures=True, segments=96):
     """The solar_system preset in true scale at the March equinox of 2024 (the Sun over the Earth's equator, so the
     views of the Earth from its equatorial plane at every phase angle see the latitudes its map is normalised
-    for)."""
+    for).  Crescents thinner than the mesh's polygonal limb (1 - cos(pi / segments) of the radius: Venus beyond
+    about 175 deg at 96 segments) need more segments."""
     from gluniverse_addon.scene.build import build_scene
-    return build_scene("solar_system", date="2024-03-20T03:06:00", scale="true", focus="Earth", segments=96,
+    return build_scene("solar_system", date="2024-03-20T03:06:00", scale="true", focus="Earth", segments=segments,
                        rings=48, textures=textures)
 
 
@@ -119,8 +120,8 @@ def moon_flux(scene, alpha):
     return m, a
 
 
-def flux(scene, name, alpha):
-    """Mean over SPINS frames of the flux magnitude at 1 AU (per unit of 2^EV / r^2)."""
+def flux(scene, name, alpha, size=128):
+    """Mean over SPINS frames (size x size px) of the flux magnitude at 1 AU (per unit of 2^EV / r^2)."""
     from gluniverse_addon.core import bodies
     period_days = 360.0 / abs(bodies.get(name).rotation.w_rate)
     spins = SPINS
@@ -128,24 +129,26 @@ def flux(scene, name, alpha):
     for j in range(spins):
         offset = j * period_days / SPINS / scene.gl_universe.days_per_frame
         scene.frame_set(1 + int(offset), subframe=offset - int(offset))
-        d, fov = place_camera(scene, name, alpha)
+        d, fov = place_camera(scene, name, alpha, size=size)
         scale = 2.0 ** scene.gl_universe.exposure * (AU_KM / true_distance_km(scene, name)) ** 2
-        fluxes.append(10 ** (-0.4 * flux_magnitude(frame(scene), d, fov, scale)))
+        fluxes.append(10 ** (-0.4 * flux_magnitude(frame(scene, size), d, fov, scale)))
     scene.frame_set(1)
     return -2.5 * math.log10(np.mean(fluxes))
 
 
-def residuals(scene, phases_deg):
+def residuals(scene, phases_deg, bodies=None, size=128):
     """{(body, alpha): GL flux magnitude - reference V(1, 1, alpha)} over each reference's range (the rings off:
-    Saturn's globe alone, M&H eqs. 11-12)."""
+    Saturn's globe alone, M&H eqs. 11-12); `bodies`: those alone (default: all)."""
     from support import magnitudes
     scene.gl_universe.show_rings = False
     out = {}
     for name, (lo, hi) in magnitudes.RANGES_DEG.items():
+        if bodies is not None and name not in bodies:
+            continue
         for a in phases_deg:
             a = max(a, lo, 4.0 if name == "Moon" else 0.0)       # the Moon: clear of the Earth's penumbra
             if a <= hi:
-                m, a = moon_flux(scene, a) if name == "Moon" else (flux(scene, name, a), a)
+                m, a = moon_flux(scene, a) if name == "Moon" else (flux(scene, name, a, size), a)
                 out[(name, round(a, 1))] = m - magnitudes.absolute(name, a) \
                     - (magnitudes.h_magnitude(name) - magnitudes._H[name])
     return out
