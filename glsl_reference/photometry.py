@@ -11,8 +11,8 @@ Radiance factor (I/F) of a surface element, without its map:
 L = 1 is Lommel-Seeliger, L = 0 and k = 1 Lambert, L = 0 Minnaert, 0 < L < 1 McEwen's lunar-Lambert.
 disc_integral() is the disc-integrated I/F of any such law over the lit, visible disc (the
 phase law's reference quadrature), in photometric latitude and longitude.  glint() is the sea's
-specular I/F (Cox & Munk 1954's isotropic Gaussian slopes, Schlick's Fresnel of water), water() the
-Blue Marble colour test for open water.
+specular I/F (Cox & Munk 1954's isotropic Gaussian slopes, Schlick's Fresnel of water), clear_sky() its
+share seen through broken clouds along both slant paths, water() the Blue Marble colour test for open water.
 """
 from __future__ import annotations
 
@@ -77,6 +77,16 @@ def water(rgb):
     c = np.asarray(rgb, dtype=np.float64)
     r, g, b = c[..., 0], c[..., 1], c[..., 2]
     return ((b > 2 * r) & (b > 1.2 * g) & (b < 0.5)).astype(np.float64)
+
+
+def clear_sky(mu0, mu, clear):
+    """The glint's cloud-free share: the clear-sky fraction `clear` raised to the mean airmass of the two slant
+    paths, exp(ln(clear) (sec(i) + sec(e)) / 2); 0 unless mu0 > 0 and mu > 0."""
+    mu0 = np.asarray(mu0, dtype=np.float64)
+    mu = np.asarray(mu, dtype=np.float64)
+    ok = (mu0 > 0) & (mu > 0)
+    airmass = 0.5 * (1.0 / np.where(ok, mu0, 1.0) + 1.0 / np.where(ok, mu, 1.0))
+    return np.where(ok, np.exp(np.log(clear) * airmass), 0.0)
 
 
 def smith_lambda(mu, slope_variance):

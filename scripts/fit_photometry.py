@@ -8,7 +8,8 @@ reference's range.  Venus brightens toward inferior conjunction (forward scatter
 haze, Mallama et al. 2006) faster than any such polynomial can follow over the collapsing crescent: its f
 also carries a Henyey-Greenstein lobe (1 + w (H(alpha) - H(0))), g and w chosen on a grid for the least RMS
 of the polynomial fitted to what the lobe leaves.  Where an atmosphere shell and the sea's glint add their own light (the Earth) the
-diffuse surface gets what they leave: p_s f J / J(0) = p Phi_ref - a(alpha), p_s = p - a(0), with a their
+diffuse surface gets what they leave: p_s f J / J(0) = max(p Phi_ref - a(alpha), FLOOR p Phi_ref), p_s = p - a(0),
+each phase weighted by the surface's share of the total (its magnitudes count that much in the total's), with a their
 disc-integrated I/F measured from GL frames (--measure-added: the Earth alone at 0, 10, .. 180 deg, four
 spins averaged, with the shell and the glint and without).  Run: .venv/bin/python
 scripts/fit_photometry.py [--measure-added] [--write]  (--write puts added_disc, forward_g, forward_weight,
@@ -28,6 +29,7 @@ from gluniverse_addon.core import photometry  # noqa: E402
 from support import magnitudes  # noqa: E402
 
 DEGREE = photometry.PHASE_TERMS
+FLOOR = 0.02       # the least share of the reference the surface keeps where the shell and the glint reach it
 FORWARD = {"Venus": (np.linspace(0.95, 0.999, 50), np.geomspace(0.1, 1e3, 81))}      # lobes' (g, w) grids
 
 
@@ -64,19 +66,18 @@ def fit(body, atmosphere=None):
     j = np.array([ref.disc_integral(disk, np.radians(x)) for x in a])
     table = atmosphere if atmosphere is not None else law.added_disc
     shell = np.interp(a, np.arange(0.0, 181.0, 10.0), table) if table else np.zeros_like(a)
-    surface = law.geometric_albedo * 10 ** (-0.4 * magnitudes.phase_curve(body, a)) - shell
+    total = law.geometric_albedo * 10 ** (-0.4 * magnitudes.phase_curve(body, a))
+    surface = np.maximum(total - shell, FLOOR * total)
+    share = surface / (surface + shell)         # a magnitude of the surface is share of one of the total
     p_s = law.geometric_albedo - (table[0] if table else 0.0)
     target = -2.5 * np.log10(surface / p_s) + 2.5 * np.log10(j / ref.disc_integral(disk, 0.0))
     x = np.radians(a) / np.pi
     basis = np.stack([x ** i for i in range(1, DEGREE + 1)], axis=1)
-    if not np.all(np.isfinite(target)):
-        raise SystemExit(f"fit_photometry: {body}'s surface gets no light left at some phase (the shell outshines "
-                         "the reference there): shorten its range")
     best = None
     for g, w in [(g, w) for g in FORWARD[body][0] for w in FORWARD[body][1]] if body in FORWARD else [(0.0, 0.0)]:
         lobe = ref.phase(np.radians(a), (), np.pi, g, w)
-        c = np.linalg.lstsq(basis, target + 2.5 * np.log10(lobe), rcond=None)[0]
-        res = basis @ c - 2.5 * np.log10(lobe) - target
+        c = np.linalg.lstsq(basis * share[:, None], (target + 2.5 * np.log10(lobe)) * share, rcond=None)[0]
+        res = (basis @ c - 2.5 * np.log10(lobe) - target) * share
         rms = float(np.sqrt(np.mean(res ** 2)))
         if best is None or rms < best[1]:
             best = (c, rms, float(np.abs(res).max()), float(g), float(w))

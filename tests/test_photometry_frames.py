@@ -47,6 +47,17 @@ def test_venus_to_inferior_conjunction(gpu_ready, residuals):
     assert len(d) == 3 and np.sqrt(np.mean(d ** 2)) <= 0.2 and np.abs(d).max() <= 0.35
 
 
+def test_earth_to_170_deg(gpu_ready, residuals):
+    """The Earth at 150 to 170 deg, where its shell and sea glint (the glint seen through broken clouds along both
+    slant paths) give nearly all its light, with the constant of the views above: each within 0.35 mag, RMS <= 0.2;
+    512 x 512 px (the crescent at 170 deg is 1.5 % of the radius wide)."""
+    constant = np.array(list(residuals.values())).mean()
+    earth = pf.residuals(pf.build(), (150.0, 160.0, 170.0), bodies=("Earth",), size=512)
+    d = np.array(list(earth.values())) - constant
+    print({k[1]: round(v, 3) for k, v in zip(earth, d)})
+    assert len(d) == 3 and np.sqrt(np.mean(d ** 2)) <= 0.2 and np.abs(d).max() <= 0.35
+
+
 def test_moon_fainter_per_pixel_than_the_earth(gpu_ready):
     """A shared exposure, equal phase (30 deg), both about 1 AU from the Sun: the Earth's lit pixels average
     more than twice the Moon's (geometric albedos 0.434 and 0.12)."""

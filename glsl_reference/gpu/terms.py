@@ -110,8 +110,8 @@ def reflectance(mu0, mu, alpha, block):
 
 
 def glint(N, L, V, block):
-    """(n, 2): I/F of the sea's glint (glu_glint) with the block's slope variance, and glu_water(N) (N read
-    as a map colour)."""
+    """(n, 3): I/F of the sea's glint (glu_glint) with the block's slope variance, glu_water(N) (N read
+    as a map colour) and glu_clear_sky(N.L, N.V) with the block's glint weight."""
     N = _rows("N", N)
     n = N.shape[0]
-    return _evaluate("glint", [N, _rows("L", L, n), _rows("V", V, n)], block)[:, :2]
+    return _evaluate("glint", [N, _rows("L", L, n), _rows("V", V, n)], block)[:, :3]

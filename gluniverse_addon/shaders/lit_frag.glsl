@@ -22,7 +22,8 @@ void main()
     float mu = max(dot(N, V), 1e-3);
     float alpha = atan(length(cross(L, V)), dot(L, V));
     float r = glu_reflectance(dot(N, L), mu, alpha, photometry);
-    float glint = (photometry.extra.z > 0.0) ? photometry.extra.z * glu_water(T) * glu_glint(N, L, V, photometry.extra.w)
+    float glint = (photometry.extra.z > 0.0) ? glu_clear_sky(dot(N, L), mu, photometry.extra.z) * glu_water(T) *
+                                               glu_glint(N, L, V, photometry.extra.w)
                                              : 0.0;
     c = lgt.color.rgb * photometry.extra.y * (T * r + glint);
   }

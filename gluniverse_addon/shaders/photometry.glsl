@@ -41,6 +41,17 @@ float glu_water(vec3 T)
   return (T.b > 2.0 * T.r && T.b > 1.2 * T.g && T.b < 0.5) ? 1.0 : 0.0;
 }
 
+/* The share of the sea's glint not hidden by broken clouds: the clear-sky fraction c seen along the Sun's and the
+ * eye's slant paths through the cloud layer, c^((1 / mu0 + 1 / mu) / 2) (c at the sub-solar, sub-observer point;
+ * far less toward the crescent's grazing glint); 0 unless mu0 > 0 and mu > 0. */
+float glu_clear_sky(float mu0, float mu, float c)
+{
+  if (mu0 <= 0.0 || mu <= 0.0) {
+    return 0.0;
+  }
+  return exp2(log2(c) * 0.5 * (1.0 / mu0 + 1.0 / mu));
+}
+
 /* Smith's shadowing-masking term Lambda of Beckmann slopes of mean square m2 for a direction at cos mu from
  * the normal: Walter et al. (2007)'s rational form in a = 1 / (m tan(theta)), 0 from a = 1.6. */
 float glu_smith_lambda(float mu, float m2)

@@ -14,10 +14,9 @@ import numpy as np
 from glsl_reference import photometry as ref
 from gluniverse_addon.core import photometry
 
-# The phase angles each reference covers, degrees, as fitted and tested here (Venus to 179 with its forward lobe); the Earth's
-# atmosphere shell and sea glint alone outshine its curve beyond about 135 deg (forward scattering, and the
-# glint's Fresnel rise toward grazing incidence on a map without clouds), so the Earth stops at 130.
-RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 179.0), "Earth": (0.0, 130.0), "Moon": (0.0, 150.0),
+# The phase angles each reference covers, degrees, as fitted and tested here (Venus to 179 with its forward lobe, the
+# Earth to 170 with its shell and glint, which give nearly all its light beyond 150).
+RANGES_DEG = {"Mercury": (2.0, 170.0), "Venus": (2.0, 179.0), "Earth": (0.0, 170.0), "Moon": (0.0, 150.0),
               "Mars": (0.0, 120.0), "Jupiter": (0.0, 130.0), "Saturn": (0.0, 150.0), "Uranus": (0.0, 154.0),
               "Neptune": (0.0, 133.0)}
 _H = {"Mercury": -0.613, "Venus": -4.384, "Earth": -3.99, "Mars": -1.601, "Jupiter": -9.395, "Saturn": -8.95,
