@@ -1,6 +1,7 @@
 """Disc-integrated brightness of every body against its reference curve: the GL frames (each body alone,
 true scale, 128 x 128 px, four spins averaged; Venus toward inferior conjunction, 165-179 deg, from a 384-segment
-mesh at 1024 x 1024 px, its crescent thinner than the 96-segment limb) and the float64 quadrature of its law,
+mesh at 1024 x 1024 px, its crescent thinner than the 96-segment limb; the Earth at 160-170 deg at 512 x 512 px)
+and the float64 quadrature of its law,
 one constant for all (the GL frames': that of the 128 px views);
 writes docs/bench_photometry.png and prints the markdown table of docs/benchmarks.md's photometry section.
 Run: .venv/bin/python scripts/bench_photometry.py"""
@@ -17,6 +18,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 PHASES_DEG = (2.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0)
 VENUS_CONJUNCTION_DEG = (165.0, 170.0, 175.0, 177.0, 179.0)
+EARTH_CRESCENT_DEG = (160.0, 165.0, 170.0)
 
 
 def main():
@@ -29,6 +31,7 @@ def main():
     gl = pf.residuals(pf.build(), PHASES_DEG)
     c_gl = np.mean(list(gl.values()))
     gl.update(pf.residuals(pf.build(segments=384), VENUS_CONJUNCTION_DEG, bodies=("Venus",), size=1024))
+    gl.update(pf.residuals(pf.build(), EARTH_CRESCENT_DEG, bodies=("Earth",), size=512))
     quad = {}
     for name, (lo, hi) in magnitudes.RANGES_DEG.items():
         a = np.linspace(lo, hi, 90)
