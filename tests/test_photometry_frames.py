@@ -36,6 +36,28 @@ def test_disc_integrated_flux_follows_the_reference_curves(residuals):
     assert np.abs(v - constant).max() <= 0.35, worst
 
 
+def test_venus_to_inferior_conjunction(gpu_ready, residuals):
+    """Venus at 165 to 179 deg (Mallama et al. 2006's brightening, M&H's second branch) with the constant of the
+    views above: each within 0.35 mag, RMS <= 0.2.  Its crescent at 179 deg is 1.5e-4 of the radius wide, thinner
+    than the 96-segment mesh's polygonal limb (5e-4): 384 segments, 1024 x 1024 px."""
+    constant = np.array(list(residuals.values())).mean()
+    venus = pf.residuals(pf.build(segments=384), (165.0, 175.0, 179.0), bodies=("Venus",), size=1024)
+    d = np.array(list(venus.values())) - constant
+    print({k[1]: round(v, 3) for k, v in zip(venus, d)})
+    assert len(d) == 3 and np.sqrt(np.mean(d ** 2)) <= 0.2 and np.abs(d).max() <= 0.35
+
+
+def test_earth_to_170_deg(gpu_ready, residuals):
+    """The Earth at 150 to 170 deg, where its shell and sea glint (the glint seen through broken clouds along both
+    slant paths) give nearly all its light, with the constant of the views above: each within 0.35 mag, RMS <= 0.2;
+    512 x 512 px (the crescent at 170 deg is 1.5 % of the radius wide)."""
+    constant = np.array(list(residuals.values())).mean()
+    earth = pf.residuals(pf.build(), (150.0, 160.0, 170.0), bodies=("Earth",), size=512)
+    d = np.array(list(earth.values())) - constant
+    print({k[1]: round(v, 3) for k, v in zip(earth, d)})
+    assert len(d) == 3 and np.sqrt(np.mean(d ** 2)) <= 0.2 and np.abs(d).max() <= 0.35
+
+
 # Views apart from those scripts/fit_rings.py fitted the surge to (pf.RING_DATES, pf.RING_PHASES_DEG): the 2018, 2022
 # and 2024 oppositions (the rings open 26, 14 and 4 deg), 1 to 6 deg of phase.
 RING_TEST_DATES = ("2018-06-27T00:00:00", "2022-08-14T00:00:00", "2024-09-08T00:00:00")

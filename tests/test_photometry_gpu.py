@@ -15,6 +15,7 @@ from support import magnitudes
 
 pytestmark = pytest.mark.gpu
 EPS = 2.0 ** -23
+LOBE_EPS = 64.0
 
 
 def _samples(n):
@@ -22,9 +23,11 @@ def _samples(n):
     mu0 = rng.uniform(-0.1, 1.0, n)
     mu = rng.uniform(0.0, 1.0, n)
     alpha = rng.uniform(0.0, math.pi, n)
-    hard_mu0 = [0.0, -1e-30, 1e-7, -1e-7, 1e-4, 1.0, 1.0, 0.5, 1e-3, 1.0]
-    hard_mu = [1.0, 1.0, 0.3, 0.3, 1.0, 1e-3, 1.0, 0.0, 1e-3, 1.0]
-    hard_alpha = [0.0, 0.0, math.pi / 2, math.pi / 2, 1.5, 1.5, 0.0, 1.0, math.pi, math.pi]
+    near = math.pi - np.geomspace(1e-6, 0.3, 400)            # toward inferior conjunction: Venus' forward lobe
+    hard_mu0 = [*rng.uniform(0.0, 0.05, 400), 0.02, 1e-3, 0.0, -1e-30, 1e-7, -1e-7, 1e-4, 1.0, 1.0, 0.5, 1e-3, 1.0]
+    hard_mu = [*rng.uniform(0.0, 0.05, 400), 0.02, 1e-3, 1.0, 1.0, 0.3, 0.3, 1.0, 1e-3, 1.0, 0.0, 1e-3, 1.0]
+    hard_alpha = [*near, math.radians(179.0), math.radians(179.0), 0.0, 0.0, math.pi / 2, math.pi / 2, 1.5, 1.5,
+                  0.0, 1.0, math.pi, math.pi]
     return (np.concatenate([mu0, hard_mu0]).astype(np.float32).astype(np.float64),
             np.concatenate([mu, hard_mu]).astype(np.float32).astype(np.float64),
             np.concatenate([alpha, hard_alpha]).astype(np.float32).astype(np.float64))
@@ -40,13 +43,16 @@ def test_reflectance_matches_the_reference(gpu_ready, body):
     g = gpu_eval_terms.reflectance(mu0, mu, alpha, block)
     c = np.array(law.phase_mag, dtype=np.float32).astype(np.float64)
     amax = float(np.float32(math.radians(law.alpha_max_deg)))
+    fg, fw = float(np.float32(law.forward_g)), float(np.float32(law.forward_weight))
     r = ref.reflectance(mu0, mu, alpha, scale=scale, L=float(np.float32(law.lommel_seeliger)),
-                        k=float(np.float32(law.minnaert_k)), coefficients=c, alpha_max=amax)
+                        k=float(np.float32(law.minnaert_k)), coefficients=c, alpha_max=amax, forward_g=fg,
+                        forward_weight=fw)
+    lobe = ref.phase(alpha, (), amax, fg, fw)
     x = np.minimum(alpha, amax) / math.pi
     spread = sum(abs(ci) * x ** (i + 1) for i, ci in enumerate(c))
     k = law.minnaert_k
     logs = k * np.abs(np.log2(np.maximum(mu0, 1e-38))) + abs(k - 1) * np.abs(np.log2(np.maximum(mu, 1e-38)))
-    tol = 1e-30 + r * (32 * EPS + 4 * EPS * logs + 0.921 * 8 * EPS * spread)
+    tol = 1e-30 + r * (32 * EPS + 4 * EPS * logs + 0.921 * 8 * EPS * spread + LOBE_EPS * EPS * (1.0 - 1.0 / lobe))
     assert np.all(np.isfinite(g))
     assert np.all(g[(mu0 <= 0) | (mu <= 0)] == 0.0)                  # unlit or unseen: nothing
     ratio = np.max(np.abs(g - r) / tol)
@@ -54,7 +60,29 @@ def test_reflectance_matches_the_reference(gpu_ready, body):
     assert ratio <= 1.0, ratio
     # phase 180 deg is held at alpha_max: the same value as there
     assert g[-1] == pytest.approx(float(ref.reflectance(1.0, 1.0, amax, scale=scale, L=law.lommel_seeliger,
-                                                        k=law.minnaert_k, coefficients=c, alpha_max=amax)), rel=1e-3)
+                                                        k=law.minnaert_k, coefficients=c, alpha_max=amax,
+                                                        forward_g=fg, forward_weight=fw)), rel=1e-3)
+
+
+def test_forward_lobe_matches_the_reference(gpu_ready):
+    """Venus' lobe alone (its g and w, no polynomial, Lommel-Seeliger's D: no pow, not held) toward alpha = pi, where
+    1 + g^2 + 2 g cos(alpha) cancels to (1 - g)^2 = 2e-4: |gpu - ref| <= ref (32 eps + LOBE_EPS eps (1 - 1 / lobe)),
+    the lobe's share of f carrying sin(s / 2)'s float32 error squared and raised to 3/2."""
+    import dataclasses
+
+    from glsl_reference.gpu import terms as gpu_eval_terms
+    law = dataclasses.replace(photometry.law("Venus"), phase_mag=(0.0,) * 8, lommel_seeliger=1.0, alpha_max_deg=180.0)
+    mu0, mu, alpha = _samples(20_000)
+    g = gpu_eval_terms.reflectance(mu0, mu, alpha, photometry.pack(law, 1.0, 1.0))
+    fg, fw = float(np.float32(law.forward_g)), float(np.float32(law.forward_weight))
+    amax = float(np.float32(math.radians(law.alpha_max_deg)))
+    r = ref.reflectance(mu0, mu, alpha, scale=1.0, L=1.0, k=1.0, coefficients=(), alpha_max=amax, forward_g=fg,
+                        forward_weight=fw)
+    lobe = ref.phase(alpha, (), amax, fg, fw)
+    excess = (np.abs(g - r) - 32 * EPS * r) / (EPS * r * (1.0 - 1.0 / lobe) + 1e-300)
+    print(f"lobe: worst error beyond 32 eps, in eps of its share: {np.max(excess[r > 0]):.1f}; peak {lobe.max():.1f}")
+    assert np.all(np.abs(g - r) <= 1e-30 + r * (32 * EPS + LOBE_EPS * EPS * (1.0 - 1.0 / lobe)))
+    assert lobe.max() > 10.0
 
 
 def test_glint_and_water_match_the_reference(gpu_ready):
@@ -62,7 +90,9 @@ def test_glint_and_water_match_the_reference(gpu_ready):
     specular point, L = -V, grazing N.L and N.V, the unlit side), |gpu - ref| <= 1e-7 + 64 eps (1 + tan^2 / s2)
     ref + 0.0065 ref_without_G (the exponent's argument carries the cosine's float32 error; Walter's rational
     Lambda is within 0.0031 of Smith's exact one in G = 1 / (1 + Lambda + Lambda), twice); water exactly
-    (colours off its thresholds by more than 1e-6 relative)."""
+    (colours off its thresholds by more than 1e-6 relative); glu_clear_sky within ref eps (16 + 4 airmass
+    |log2 c| + 2 |ln c| (1 / mu0^2 + 1 / mu^2)) (exp2 of a product carrying log2's and the reciprocals' rounding,
+    and the float32 dot products' error through 1 / mu)."""
     from glsl_reference.gpu import terms as gpu_eval_terms
     law = photometry.law("Earth")
     s2 = float(np.float32(law.slope_variance))
@@ -93,6 +123,15 @@ def test_glint_and_water_match_the_reference(gpu_ready):
     assert ratio <= 1.0
     assert out[-5, 0] == pytest.approx(0.02 / (4 * s2), rel=1e-5)      # the specular point, normal incidence: G = 1
     assert np.all(out[-4:-1, 0] == 0.0)                                # unlit, eye below the horizon
+    clear = float(np.float32(law.glint))
+    mu0, mu = np.sum(N * L, axis=1), np.sum(N * V, axis=1)
+    sky = ref.clear_sky(mu0, mu, clear)
+    airmass = 0.5 * (1 / np.maximum(np.abs(mu0), 1e-30) + 1 / np.maximum(np.abs(mu), 1e-30))
+    reciprocal = 1 / np.maximum(mu0 * mu0, 1e-30) + 1 / np.maximum(mu * mu, 1e-30)      # N.L, N.V's float32 dots
+    sky_tol = 1e-30 + sky * EPS * (16.0 + 4.0 * airmass * abs(math.log2(clear)) + 2.0 * abs(math.log(clear)) * reciprocal)
+    print(f"clear sky: worst error / tolerance {np.max(np.abs(out[:, 2] - sky) / sky_tol):.3f}")
+    assert np.all(np.abs(out[:, 2] - sky) <= sky_tol)
+    assert out[-5, 2] == pytest.approx(clear, rel=1e-6) and np.all(out[(mu0 <= 0) | (mu <= 0), 2] == 0.0)
     colours = rng.uniform(0, 0.6, size=(n, 3))
     w = ref.water(colours)
     b, rr, g = colours[:, 2], colours[:, 0], colours[:, 1]
