@@ -119,7 +119,7 @@ def test_bad_parameters_name_the_field():
         atmosphere.pack(ATM, samples=0)
     with pytest.raises(ValueError, match="atmosphere.mie_height: missing"):
         atmosphere.pack({k: v for k, v in ATM.items() if k != "mie_height"})
-    block = atmosphere.pack(ATM, 16, scale=1e-3)
+    block = np.frombuffer(atmosphere.pack(ATM, 16, scale=1e-3), np.float32).reshape(5, 4)
     assert block.shape == (5, 4) and block[1, 3] == 16 and block[3, 0] == pytest.approx(1000.0)
     with pytest.raises(ValueError, match="eye_km"):
         atmosphere.pack(ATM, eye_km=(0, np.inf, 0))

@@ -36,40 +36,26 @@ def test_packers_give_the_same_block_for_every_kind_of_vector():
     centre, pole = (0.25, -3.0, -40.0), (0.0, 0.6, 0.8)
     want = rings.pack(centre, pole, 1.0, 0.9, 1.2, 2.3, 1e-3)
     for kind in (list, np.array, lambda v: tuple(np.float64(c) for c in v)):
-        assert np.array_equal(rings.pack(kind(centre), kind(pole), 1.0, 0.9, 1.2, 2.3, 1e-3), want)
-        assert np.array_equal(limb.pack(0.01, centre=kind(centre)), limb.pack(0.01, centre=centre))
-    assert want[0, :3].tolist() == [np.float32(c) for c in centre] and want.dtype == np.float32
+        assert rings.pack(kind(centre), kind(pole), 1.0, 0.9, 1.2, 2.3, 1e-3) == want
+        assert limb.pack(0.01, centre=kind(centre)) == limb.pack(0.01, centre=centre)
+    assert np.frombuffer(want, np.float32)[:3].tolist() == [np.float32(c) for c in centre]
 
 
-def test_ring_and_limb_block_bytes_round_as_numpy_does():
-    """The draw packs rings.block_values and limb.block_values with struct ('f': the C cast to float, round to nearest); NumPy's
-    float32 cast of the same float64 values rounds the same way, on values that need rounding."""
-    import struct
+def test_ring_and_limb_blocks_round_to_nearest_float32():
+    """The packers cast float64 values to float32 with struct ('f': the C cast, round to nearest), as NumPy's
+    float32 cast does, on values that need rounding (tests/test_block_layouts.py: where each value goes)."""
     rng = np.random.default_rng(7)
     for _ in range(200):
         centre = tuple((rng.standard_normal(3) * 10.0 ** rng.uniform(-3, 6)).tolist())
         pole = rng.standard_normal(3)
         pole = tuple((pole / np.linalg.norm(pole)).tolist())
         a = float(rng.uniform(0.1, 10.0))
-        args = (centre, pole, a, a * 0.9, a * 1.2, a * 2.3, float(rng.uniform(0.0, 0.09)))
-        assert struct.pack("=16f", *rings.block_values(*args)) == rings.pack(*args).tobytes()
-        glare = (float(rng.uniform(1e-4, 0.5)), float(rng.uniform(0.0, 1.0)), float(rng.uniform(1.5, 20.0)), centre)
-        assert struct.pack("=32f", *limb.block_values(*glare)) == limb.pack(*glare).tobytes()
-
-
-def test_ring_and_limb_blocks_are_laid_out_as_their_glsl_structs():
-    """GluRings (rings.glsl): centre | pole, Sun angular radius | a, c, r_in, r_out | texels.  GluLimb (limb.glsl):
-    the colour coefficients C_k (rgb), k = 0..5 | Sun angular radius, glare strength, extent | centre, its radius
-    |centre| sin(angular radius).  The values are written out here; the coefficients sum to the centre's colour."""
-    got = rings.pack((1.0, 2.0, -3.0), (0.0, 0.6, 0.8), 1.0, 0.9, 1.2, 2.3, 1e-3, texels=512)
-    np.testing.assert_array_equal(got, np.float32([[1, 2, -3, 0], [0, 0.6, 0.8, 1e-3], [1, 0.9, 1.2, 2.3],
-                                                   [512, 0, 0, 0]]))
-    got = limb.pack(4.65e-3, 0.25, 6.0, centre=(0.5, -1.0, -200.0))
-    radius = math.sqrt(0.25 + 1.0 + 200.0 ** 2) * math.sin(4.65e-3)
-    np.testing.assert_array_equal(got[6:], np.float32([[4.65e-3, 0.25, 6.0, 0], [0.5, -1.0, -200.0, radius]]))
-    assert not got[:6, 3].any()
-    np.testing.assert_allclose(got[:6, :3].sum(axis=0), limb.colour(1.0)[0], rtol=1e-6)
-    np.testing.assert_allclose(got[:6, :3], limb.colour_coefficients(), rtol=1e-6)
+        sun = float(rng.uniform(0.0, 0.09))
+        got = np.frombuffer(rings.pack(centre, pole, a, a * 0.9, a * 1.2, a * 2.3, sun), np.float32)
+        assert got[:11].tolist() == np.float32([*centre, 0.0, *pole, sun, a, a * 0.9, a * 1.2]).tolist()
+        glare = (float(rng.uniform(1e-4, 0.5)), float(rng.uniform(0.0, 1.0)), float(rng.uniform(1.5, 20.0)))
+        got = np.frombuffer(limb.pack(*glare, centre), np.float32)
+        assert got[24:31].tolist() == np.float32([*glare, 0.0, *centre]).tolist()
 
 
 def test_project_bodies_with_the_eye_just_above_a_surface():

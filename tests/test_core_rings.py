@@ -307,7 +307,8 @@ def test_physical_phase_law():
 
 def test_report_block_keeps_the_lambert_sphere():
     """Without a law the block's table.yzw are 0 (the report's phase law); with one they carry (P0, B0, h)."""
-    block = rings.pack((0, 0, 0), (0, 0, 1), 1, 0.9, 1.2, 2.3, 1e-3)
+    block = np.frombuffer(rings.pack((0, 0, 0), (0, 0, 1), 1, 0.9, 1.2, 2.3, 1e-3), np.float32).reshape(4, 4)
     assert np.all(block[3, 1:] == 0.0)
     law = rings.physical_law()
-    assert np.allclose(rings.pack((0, 0, 0), (0, 0, 1), 1, 0.9, 1.2, 2.3, 1e-3, law=law)[3, 1:], law, rtol=1e-7)
+    block = np.frombuffer(rings.pack((0, 0, 0), (0, 0, 1), 1, 0.9, 1.2, 2.3, 1e-3, law=law), np.float32).reshape(4, 4)
+    assert np.allclose(block[3, 1:], law, rtol=1e-7)

@@ -147,8 +147,22 @@ def test_shadow_blocks_of_a_frame_come_from_its_windows_pre_pass():
         assert np.array_equal(blocks["Earth"], want)
 
 
-def test_the_glare_quad_is_the_term_shaders_quad():
-    from gluniverse_addon.draw import term_shaders, terms
+def glare_quad(centre, radius, extent):
+    """The glare quad in float64 NumPy: the eye-facing square about the centre, half-width |c| tan(1.05 r X)."""
+    c = np.asarray(centre, dtype=np.float64)
+    dist = np.linalg.norm(c)
+    f = c / dist
+    s = np.cross(f, [0.0, 1.0, 0.0] if abs(f[1]) < 0.9 else [1.0, 0.0, 0.0])
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    half = dist * np.tan(min(1.5, radius * extent * 1.05))
+    return np.float32([c + half * (i * s + j * u) for i, j in ((-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1))])
+
+
+def test_the_glare_quad_faces_the_eye_around_the_sun():
+    """term_shaders.glare_vertices (plain floats) against the quad built with NumPy here: the same float32
+    vertices over centres from 1e-3 to 1e9, near the up vector's switch, and a strided column."""
+    from gluniverse_addon.draw import term_shaders
     rng = np.random.default_rng(11)
     centres = np.concatenate([rng.normal(size=(200, 3)) * rng.uniform(1e-3, 1e9, (200, 1)),
                               [[0.0, -50.0, 1.0], [0.0, 0.0, -1.0], [-0.0, 3.0, -0.0], [1e-300, 1.0, 0.0]]])
@@ -156,9 +170,9 @@ def test_the_glare_quad_is_the_term_shaders_quad():
     strided[:3, 3] = (3.0e-3, -1.7, -25.0)                 # as the draw passes it: a column of a matrix
     for centre in [*centres, strided[:3, 3]]:
         for radius in (1e-6, 0.004, 0.3):
-            want = term_shaders.glare_vertices(centre, radius, 4.0)
-            got = terms.glare_vertices(centre, radius, 4.0)
-            assert got.dtype == want.dtype and np.array_equal(got, want), (centre, radius)
+            got = term_shaders.glare_vertices(centre, radius, 4.0)
+            want = glare_quad(centre, radius, 4.0)
+            assert got.dtype == np.float32 and np.array_equal(got, want), (centre, radius)
 
 
 def test_the_atmosphere_block_is_pack_of_the_eye_and_the_view_block_is_term_shaders():
@@ -173,7 +187,7 @@ def test_the_atmosphere_block_is_pack_of_the_eye_and_the_view_block_is_term_shad
         samples, scale = (8, 1.0) if i % 2 else (16, 10.0 ** rng.uniform(-7, 2))
         if i == 150:
             params = dict(atmosphere.EARTH, radius=6000.0, top=6100.0)     # another medium: other rows
-        want = atmosphere.pack(params, samples, scale=scale, eye_km=-c / scale).tobytes()
+        want = atmosphere.pack(params, samples, scale=scale, eye_km=-c / scale)
         assert terms.atmosphere_block(params, samples, scale, c) == want, i
         rows = rng.normal(size=(4, 4)) * 10.0 ** rng.uniform(-20, 20)
         proj = rng.normal(size=(4, 4))
@@ -197,7 +211,7 @@ def test_the_light_block_is_pack_light_of_the_scenes_light():
         if i == 150:                                        # an edit: the next block follows it
             g.light_color, g.kq, g.shading_model = (0.2, 0.4, 1.0), 0.5, "blinn"
         want = lighting.pack_light(scene_draw.light_dict(scene, p), g.global_ambient, g.shading_model, np.zeros(3))
-        assert scene_draw._light_block(scene, p) == want.tobytes()
+        assert scene_draw._light_block(scene, p) == want
     with pytest.raises(ValueError, match="light.position"):
         scene_draw._light_block(scene, (0.0, float("nan"), 1.0))
     g.kc = 0.0                                              # kc = kl = kq = 0 is refused, as pack_light does

@@ -51,11 +51,8 @@ def test_glare_sized_in_sun_radii_and_off_by_default():
     assert np.allclose(g, ref.glare(theta, R, 0.05, 4.0), atol=1e-15)
 
 
-def test_pack_layout_and_bad_inputs():
-    block = limb.pack(4.65e-3, 0.05, 4.0)
-    assert block.shape == (8, 4) and block.dtype == np.float32
-    assert np.allclose(block[:6, :3], limb.colour_coefficients(), rtol=1e-6)
-    assert np.allclose(limb.pack(4.65e-3, darkening=False)[:6, :3], [limb.colour(0.0, darkening=False)[0]] + [[0] * 3] * 5)
+def test_pack_rejects_bad_inputs():
+    """(The block's layout: tests/test_block_layouts.py.)"""
     for kwargs, field in ((dict(sun_radius_rad=0.0), "sun_radius_rad"), (dict(sun_radius_rad=1.6), "sun_radius_rad"),
                           (dict(sun_radius_rad=1e-3, glare_strength=-1), "glare_strength"),
                           (dict(sun_radius_rad=1e-3, glare_strength=0.1, glare_extent=1.0), "glare_extent")):

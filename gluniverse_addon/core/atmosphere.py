@@ -19,8 +19,11 @@ glsl_reference/atmosphere.py integrates the same equation finely and measures th
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
+
+from . import floats
 
 # Earth (km, 1/km).  Rayleigh scattering at 680 / 550 / 440 nm, H_R = 8 km; Mie scattering 3.996e-3,
 # extinction 4.44e-3 (single-scattering albedo 0.9), H_M = 1.2 km, g = 0.8: Bruneton 2017,
@@ -153,28 +156,38 @@ def transmittance_lut(params, size=LUT_SIZE):
     return table.reshape(nr, nm, 4)
 
 
-def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE, eye_km=(0.0, 0.0, 0.0)):
-    """The GluAtmosphere uniform block (shaders/atmosphere.glsl), float32 (5, 4).
+_BLOCK = struct.Struct("=20f")   # GluAtmosphere: vec4 radii, rayleigh, mie, scale, eye (std140: 16 bytes each)
 
-    scale: shading-space units per km (origins passed to the shader are in km after dividing by it);
-    lut_size: (x_mu, x_r) texels of the table from transmittance_lut(); eye_km: the eye relative to
-    the planet's centre in km, in the shading space's axes (subtracted in float64 by the caller)."""
+
+def medium(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE):
+    """GluAtmosphere's rows that do not move with the eye (radii, rayleigh, mie, scale), checked, as 16 floats
+    for block(): the draw makes them once per medium, sample count and scale."""
     p = _checked(params)
     if not (isinstance(samples, (int, np.integer)) and 1 <= samples <= MAX_SAMPLES):
         raise ValueError(f"samples: must be an integer in [1, {MAX_SAMPLES}], got {samples!r}")
     if not (np.isfinite(scale) and scale > 0):
         raise ValueError(f"scale: must be a finite number > 0, got {scale!r}")
-    eye = np.asarray(eye_km, dtype=np.float64)
-    if eye.shape != (3,) or not all(map(math.isfinite, eye.tolist())):
+    r0, r1, r2 = (float(v) for v in p["rayleigh"])
+    return (float(p["radius"]), float(p["top"]), float(p["rayleigh_height"]), float(p["mie_height"]),
+            r0, r1, r2, float(samples), float(p["mie_scattering"]), float(p["mie_extinction"]), float(p["mie_g"]), 0.0,
+            1.0 / scale, float(lut_size[0]), float(lut_size[1]), 0.0)
+
+
+def block(medium_rows, eye_km):
+    """The GluAtmosphere uniform block as float32 bytes: medium()'s rows, then the eye relative to the planet's
+    centre in km, in the shading space's axes (subtracted in float64 by the caller)."""
+    e = floats.xyz(eye_km)
+    if len(e) != 3 or not all(map(math.isfinite, e)):
         raise ValueError(f"eye_km: expected 3 finite numbers, got {eye_km!r}")
-    block = np.zeros((5, 4), dtype=np.float32)
-    block[0] = (p["radius"], p["top"], p["rayleigh_height"], p["mie_height"])
-    block[1, :3], block[1, 3] = p["rayleigh"], samples
-    block[2] = (p["mie_scattering"], p["mie_extinction"], p["mie_g"], 0.0)
-    block[3, 0] = 1.0 / scale
-    block[3, 1:3] = lut_size
-    block[4, :3] = eye
-    return block
+    return _BLOCK.pack(*medium_rows, e[0], e[1], e[2], 0.0)
+
+
+def pack(params, samples=DEFAULT_SAMPLES, scale=1.0, lut_size=LUT_SIZE, eye_km=(0.0, 0.0, 0.0)):
+    """The GluAtmosphere uniform block (shaders/atmosphere.glsl), block(medium(...), eye_km).
+
+    scale: shading-space units per km (origins passed to the shader are in km after dividing by it);
+    lut_size: (x_mu, x_r) texels of the table from transmittance_lut()."""
+    return block(medium(params, samples, scale, lut_size), eye_km)
 
 
 def shell_constants(params):

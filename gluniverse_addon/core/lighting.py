@@ -5,6 +5,9 @@ Validation errors name the field and the allowed range.
 """
 from __future__ import annotations
 
+import math
+import struct
+
 import numpy as np
 
 MODELS = ("blinn", "phong")
@@ -94,28 +97,50 @@ def check_model(model):
     return model
 
 
-def pack_light(light, global_ambient, model, eye):
-    """The light block as float32, with a point light's position made eye-relative in float64."""
+_LIGHT = struct.Struct("=24f")   # GluLight: vec4 position, ambient, color, attenuation, global_ambient, model
+
+
+def light_rows(light, global_ambient, model):
+    """GluLight's rows after the position (ambient, color, attenuation, global_ambient, model), checked, as 20
+    floats for light_block(): the draw makes them once per set of light settings."""
     light = check_light(light)
     ga = _triple("global_ambient", global_ambient, colour=True)
+    a, c = light["ambient"], light["color"]
+    return (float(a[0]), float(a[1]), float(a[2]), 0.0, float(c[0]), float(c[1]), float(c[2]), 0.0,
+            float(light["kc"]), float(light["kl"]), float(light["kq"]), 0.0, float(ga[0]), float(ga[1]), float(ga[2]),
+            0.0, 1.0 if check_model(model) == "phong" else 0.0, 0.0, 0.0, 0.0)
+
+
+def light_block(position, directional, rows):
+    """The GluLight uniform block as float32 bytes: position (a point light's made eye-relative by the caller,
+    in float64) with w = 1 for a directional light, then light_rows()."""
+    if len(position) != 3 or not all(map(math.isfinite, position)):
+        raise ValueError("light.position: every component must be finite")
+    return _LIGHT.pack(*position, 1.0 if directional else 0.0, *rows)
+
+
+def pack_light(light, global_ambient, model, eye):
+    """The light block as float32 bytes, with a point light's position made eye-relative in float64."""
+    light = check_light(light)
+    rows = light_rows(light, global_ambient, model)
     eye = _triple("eye", eye, colour=False)
-    block = np.zeros((6, 4), dtype=np.float64)
-    if light["directional"]:
-        block[0, :3], block[0, 3] = light["position"], 1.0
-    else:
-        block[0, :3] = light["position"] - eye
-    block[1, :3] = light["ambient"]
-    block[2, :3] = light["color"]
-    block[3, :3] = light["kc"], light["kl"], light["kq"]
-    block[4, :3] = ga
-    block[5, 0] = 1.0 if check_model(model) == "phong" else 0.0
-    return block.astype(np.float32).ravel()
+    position = light["position"] if light["directional"] else light["position"] - eye
+    return light_block(tuple(float(v) for v in position), light["directional"], rows)
+
+
+_MATERIAL = struct.Struct("=16f")   # GluMaterial: vec4 emissive, ambient, diffuse, specular (w: shininess)
+
+
+def material_block(emissive, ambient, diffuse, specular, shininess):
+    """The GluMaterial uniform block as float32 bytes, of values already in range (check_material's, or the
+    draw's PropertyGroup values, which their own limits keep in range)."""
+    e, a, d, s = emissive, ambient, diffuse, specular
+    return _MATERIAL.pack(e[0], e[1], e[2], 0.0, a[0], a[1], a[2], 0.0, d[0], d[1], d[2], 0.0, s[0], s[1], s[2],
+                          shininess)
 
 
 def pack_material(material):
+    """The GluMaterial block of a material dict, checked."""
     m = check_material(material)
-    block = np.zeros((4, 4), dtype=np.float64)
-    for row, key in enumerate(("emissive", "ambient", "diffuse", "specular")):
-        block[row, :3] = m[key]
-    block[3, 3] = m["shininess"]
-    return block.astype(np.float32).ravel()
+    return material_block(*(tuple(float(v) for v in m[k]) for k in ("emissive", "ambient", "diffuse", "specular")),
+                          m["shininess"])

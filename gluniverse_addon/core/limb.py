@@ -18,6 +18,7 @@ blackbody's, since every wavelength's factor averages to 1 over the disc) has lu
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 
@@ -127,19 +128,13 @@ def _normalised_values(darkening):
 
 
 _rows = {}
+_BLOCK = struct.Struct("=32f")   # GluLimb: vec4 a0..a5, glare, centre (std140: 16 bytes each)
 
 
 def pack(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0, -1.0), darkening=True):
-    """The GluLimb uniform block (shaders/limb.glsl), float32 (8, 4): the colour coefficients C_k (rgb),
-    then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0), then the
+    """The GluLimb uniform block (shaders/limb.glsl) as float32 bytes, checked: the colour coefficients C_k
+    (rgb, 0), then (Sun angular radius rad, glare strength at the limb, glare extent in Sun radii, 0), then the
     Sun's centre in view space and (w) its radius in the same units, |centre| sin(sun_radius_rad)."""
-    return np.array(block_values(sun_radius_rad, glare_strength, glare_extent, centre, darkening),
-                    dtype=np.float32).reshape(8, 4)
-
-
-def block_values(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0.0, 0.0, -1.0), darkening=True):
-    """pack()'s 32 values, checked, as float64 Python floats in the block's order (the draw casts them to float32
-    with struct, the same rounding, without NumPy's per-call cost each frame)."""
     # Range checks with plain floats (NaN fails every comparison): the draw packs a block each frame.
     if not 0.0 < sun_radius_rad < 0.5 * math.pi:
         raise ValueError(f"sun_radius_rad: must be in (0, pi/2), got {sun_radius_rad!r}")
@@ -153,8 +148,8 @@ def block_values(sun_radius_rad, glare_strength=0.0, glare_extent=4.0, centre=(0
     if len(xyz) != 3 or not all(map(math.isfinite, xyz)) or not any(xyz):
         raise ValueError(f"centre: expected 3 finite numbers, not all 0, got {centre!r}")
     radius = math.sqrt(xyz[0] * xyz[0] + xyz[1] * xyz[1] + xyz[2] * xyz[2]) * math.sin(sun_radius_rad)
-    return _normalised_values(bool(darkening)) + (float(sun_radius_rad), float(glare_strength), float(glare_extent),
-                                                  0.0, xyz[0], xyz[1], xyz[2], radius)
+    return _BLOCK.pack(*_normalised_values(bool(darkening)), float(sun_radius_rad), float(glare_strength),
+                       float(glare_extent), 0.0, xyz[0], xyz[1], xyz[2], radius)
 
 
 def glare(theta, sun_radius_rad, strength, extent):

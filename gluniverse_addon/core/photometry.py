@@ -196,17 +196,13 @@ def albedo_scale(body_law, mean_luminance):
     return body_law.surface_albedo / (body_law.full_disc * mean_luminance)
 
 
-def block_values(body_law, scale, light_scale):
-    """GluPhotometry's 20 floats: law (1, L, k, scale), c_1..c_8, (alpha_max, light_scale, glint, sigma^2),
-    lobe (g, w, w H(0), 0).
-    scale: albedo_scale(); light_scale: exposure_scale() * irradiance()."""
-    return (1.0, body_law.lommel_seeliger, body_law.minnaert_k, scale, *body_law.phase_mag,
-            math.radians(body_law.alpha_max_deg), light_scale, body_law.glint, body_law.slope_variance,
-            body_law.forward_g, body_law.forward_weight, body_law.forward_weight * body_law.lobe(0.0), 0.0)
-
-
 def pack(body_law, scale, light_scale):
-    return _BLOCK.pack(*block_values(body_law, scale, light_scale))
+    """The GluPhotometry uniform block as float32 bytes: law (1, L, k, scale), c_1..c_8, (alpha_max, light_scale,
+    glint, sigma^2), lobe (g, w, w H(0), 0).
+    scale: albedo_scale(); light_scale: exposure_scale() * irradiance()."""
+    return _BLOCK.pack(1.0, body_law.lommel_seeliger, body_law.minnaert_k, scale, *body_law.phase_mag,
+                       math.radians(body_law.alpha_max_deg), light_scale, body_law.glint, body_law.slope_variance,
+                       body_law.forward_g, body_law.forward_weight, body_law.forward_weight * body_law.lobe(0.0), 0.0)
 
 
 def phase_angle(sun_from_body, eye_from_body):

@@ -24,6 +24,7 @@ the albedos kept as published (docs/lighting.md "Saturn's rings").
 from __future__ import annotations
 
 import math
+import struct
 
 import numpy as np
 
@@ -251,7 +252,8 @@ def planet_shadow_on_ring(P, L, n, a, c, sun_radius_rad):
     return np.where(dist > 1.0, 1.0 - hidden, 0.0)
 
 
-NO_RINGS = np.zeros((4, 4), dtype=np.float32)   # a GluRings block for bodies without rings: no shadow
+_BLOCK = struct.Struct("=16f")   # GluRings: vec4 centre, pole, radii, table (std140: 16 bytes each)
+NO_RINGS = bytes(_BLOCK.size)     # a GluRings block for bodies without rings: no shadow
 
 
 def _vec3(name, v):
@@ -263,18 +265,11 @@ def _vec3(name, v):
 
 
 def pack(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS, law=None):
-    """The GluRings uniform block (shaders/rings.glsl), float32 (4, 4).
+    """The GluRings uniform block (shaders/rings.glsl) as float32 bytes, checked.
 
     centre: Saturn's centre in the shading space (eye-relative), pole_dir: unit pole in that space,
     a, c, r_in, r_out: lengths in that space's unit; law: physical_law() for the physical photometry's
     phase law, None for the Lambert sphere's (the report's)."""
-    return np.array(block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels, law),
-                    dtype=np.float32).reshape(4, 4)
-
-
-def block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TABLE_TEXELS, law=None):
-    """pack()'s 16 values, checked, as float64 Python floats in the block's order (the draw casts them to
-    float32 with struct, the same rounding, without NumPy's per-call cost each frame)."""
     x, y, z = _vec3("centre", centre)
     px, py, pz = _vec3("pole", pole_dir)
     if abs(math.sqrt(px * px + py * py + pz * pz) - 1.0) > 1e-6:
@@ -284,5 +279,5 @@ def block_values(centre, pole_dir, a, c, r_in, r_out, sun_radius_rad, texels=TAB
     if not (0.0 <= sun_radius_rad < 0.1):
         raise ValueError(f"sun_radius_rad: must be in [0, 0.1), got {sun_radius_rad!r}")
     p0, b0, h = (0.0, 0.0, 0.0) if law is None else law
-    return (x, y, z, 0.0, px, py, pz, float(sun_radius_rad), float(a), float(c), float(r_in), float(r_out),
-            float(texels), p0, b0, h)
+    return _BLOCK.pack(x, y, z, 0.0, px, py, pz, float(sun_radius_rad), float(a), float(c), float(r_in),
+                       float(r_out), float(texels), p0, b0, h)

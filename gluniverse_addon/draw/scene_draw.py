@@ -35,9 +35,7 @@ def material_dict(ob):
             "specular": tuple(g.specular), "shininess": g.shininess}
 
 
-_VEC3 = struct.Struct("=3f")
 _VEC4 = struct.Struct("=4f")
-_MATERIAL = struct.Struct("=16f")
 _ZERO4 = bytes(16)
 
 
@@ -70,22 +68,19 @@ class _Ubos:
 
 
 def _light_block(scene, sun_view):
-    """pack_light(light_dict(scene, sun_view), ...) with the validation and packing of what is not the
-    Sun's place done once per set of values (the scene's light settings)."""
+    """pack_light(light_dict(scene, sun_view), ...) with the validation of what is not the Sun's place done once
+    per set of values (the scene's light settings)."""
     g = scene.gl_universe
     key = (tuple(g.light_ambient[:]), tuple(g.light_color[:]), g.kc, g.kl, g.kq, tuple(g.global_ambient[:]),
            g.shading_model)
-    rest = CACHE.light.get(key)
-    if rest is None:
+    rows = CACHE.light.get(key)
+    if rows is None:
         if len(CACHE.light) > 8:
             CACHE.light.clear()
         light = {"position": np.zeros(3), "ambient": key[0], "color": key[1], "kc": key[2], "kl": key[3],
                  "kq": key[4], "directional": False}
-        rest = CACHE.light[key] = params.pack_light(light, key[5], key[6], np.zeros(3)).tobytes()[12:]
-    x, y, z = floats.xyz(sun_view)
-    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-        raise ValueError("light.position: every component must be finite")
-    return _VEC3.pack(x, y, z) + rest          # pack_light: the position less the eye (the origin), float32
+        rows = CACHE.light[key] = params.light_rows(light, key[5], key[6])
+    return params.light_block(floats.xyz(sun_view), False, rows)   # the position less the eye (the origin)
 
 
 def draw_scene(scene, depsgraph, view_matrix, projection_matrix, *, encode_srgb=False, for_render=True,
@@ -296,8 +291,7 @@ def _body_plan(shader, ob, model_view, common, key, shadow_ubo, term=None, ring_
     made = ubos.bodies.get(key)
     if made is None or made[0] != values:
         e, a, d, s, n, t, r = values
-        made = ubos.bodies[key] = (values, ubos.get(("material", key), _MATERIAL.pack(*e, 0.0, *a, 0.0, *d, 0.0,
-                                                                                         *s, n)),
+        made = ubos.bodies[key] = (values, ubos.get(("material", key), params.material_block(e, a, d, s, n)),
                                    _VEC4.pack(t[0] / r[0], t[1] / r[1], t[2] / r[2], 0.0) if eclipsed else _ZERO4)
     projection_bytes, light_ubo, target = common
     xf = M.col_major(model_view) + projection_bytes + M.normal_block(model_view) + target + made[2]

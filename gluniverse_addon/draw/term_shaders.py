@@ -104,20 +104,29 @@ def glare_draw_shader():
     return _draw_info("glu_glare_iface", "limb.glsl", "GluLimb", "u_limb", None, "glare_frag.glsl")
 
 
+_CORNERS = ((-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0))
+
+
 def glare_vertices(centre_view, sun_radius_rad, extent):
-    """Two triangles (6, 3) in view space: a quad facing the eye around the Sun's centre, large
-    enough to hold the glare out to `extent` Sun radii."""
+    """Two triangles (6, 3) float32 in view space: a quad facing the eye around the Sun's centre, large
+    enough to hold the glare out to `extent` Sun radii.  Float64 arithmetic on plain floats (a moving Sun
+    needs a new quad every frame, and NumPy's per-call cost on 3-vectors is larger than the sums)."""
+    import math
+
     import numpy as np
-    c = np.asarray(centre_view, dtype=np.float64)
-    dist = np.linalg.norm(c)
-    f = c / dist
-    up = np.array([0.0, 1.0, 0.0]) if abs(f[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    s = np.cross(f, up)
-    s /= np.linalg.norm(s)
-    u = np.cross(s, f)
-    half = dist * np.tan(min(1.5, sun_radius_rad * extent * 1.05))
-    corners = [c + half * (i * s + j * u) for i, j in ((-1, -1), (1, -1), (1, 1), (-1, -1), (1, 1), (-1, 1))]
-    return np.asarray(corners, dtype=np.float32)
+
+    from ..core import floats
+    c0, c1, c2 = floats.xyz(centre_view)
+    dist = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+    f0, f1, f2 = c0 / dist, c1 / dist, c2 / dist
+    b0, b1, b2 = (0.0, 1.0, 0.0) if abs(f1) < 0.9 else (1.0, 0.0, 0.0)
+    s0, s1, s2 = f1 * b2 - f2 * b1, f2 * b0 - f0 * b2, f0 * b1 - f1 * b0          # f x up
+    n = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    s0, s1, s2 = s0 / n, s1 / n, s2 / n
+    u0, u1, u2 = s1 * f2 - s2 * f1, s2 * f0 - s0 * f2, s0 * f1 - s1 * f0          # s x f
+    half = dist * math.tan(min(1.5, sun_radius_rad * extent * 1.05))
+    return np.array([(c0 + half * (x * s0 + y * u0), c1 + half * (x * s1 + y * u1), c2 + half * (x * s2 + y * u2))
+                     for x, y in _CORNERS], dtype=np.float32)
 
 
 def view_block(model_view, projection, encode_srgb):

@@ -9,7 +9,6 @@ Sun's angular radius from the true distance.  The 2016 scenes have none of them.
 from __future__ import annotations
 
 import math
-import struct
 
 import numpy as np
 
@@ -67,28 +66,8 @@ def _remember(name, key, make):
     return value
 
 
-_CORNERS = ((-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (-1.0, 1.0))
-
-
-def glare_vertices(centre_view, sun_radius_rad, extent):
-    """term_shaders.glare_vertices, the same float64 arithmetic in the same order on plain floats (NumPy's
-    per-call overhead on 3-vectors cost 40 us, and a moving Sun needs a new quad every frame).  Same
-    float32 vertices (tests/test_draw_state.py)."""
-    c0, c1, c2 = floats.xyz(centre_view)
-    dist = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
-    f0, f1, f2 = c0 / dist, c1 / dist, c2 / dist
-    b0, b1, b2 = (0.0, 1.0, 0.0) if abs(f1) < 0.9 else (1.0, 0.0, 0.0)
-    s0, s1, s2 = f1 * b2 - f2 * b1, f2 * b0 - f0 * b2, f0 * b1 - f1 * b0          # np.cross's terms
-    n = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
-    s0, s1, s2 = s0 / n, s1 / n, s2 / n
-    u0, u1, u2 = s1 * f2 - s2 * f1, s2 * f0 - s0 * f2, s0 * f1 - s1 * f0
-    half = dist * math.tan(min(1.5, sun_radius_rad * extent * 1.05))
-    return np.array([(c0 + half * (x * s0 + y * u0), c1 + half * (x * s1 + y * u1), c2 + half * (x * s2 + y * u2))
-                     for x, y in _CORNERS], dtype=np.float32)
-
-
 def ring_block(scene, saturn_ob, saturn_mv, frame):
-    """GluRings for Saturn in view space (scene units) as bytes (rings.pack's float32 values), or rings.NO_RINGS
+    """GluRings for Saturn in view space (scene units), rings.pack's bytes, or rings.NO_RINGS
     when there is no Saturn; the physical photometry's phase law (rings.physical_law) where it draws the scene.
     saturn_mv: Saturn's model-view (draw.matrices backend), as its body is drawn with."""
     if saturn_ob is None:
@@ -102,14 +81,13 @@ def ring_block(scene, saturn_ob, saturn_mv, frame):
         a, c, r_in, r_out = rings.radii_km()
         x, y, z = M.column(saturn_mv, 2)
         n = math.sqrt(x * x + y * y + z * z)                  # M.axes' unit pole, on floats
-        return _BLOCK16.pack(*rings.block_values(M.point(saturn_mv), (x / n, y / n, z / n), a * s, c * s, r_in * s,
-                                                 r_out * s, bodies.get("Sun").radius_equatorial_km
-                                                 / math.sqrt(sx * sx + sy * sy + sz * sz), law=law))
+        return rings.pack(M.point(saturn_mv), (x / n, y / n, z / n), a * s, c * s, r_in * s, r_out * s,
+                          bodies.get("Sun").radius_equatorial_km / math.sqrt(sx * sx + sy * sy + sz * sz), law=law)
     return _remember("rings", (raw_bytes(saturn_mv), s, sx, sy, sz, law), make)
 
 
 def limb_block(sun_ob, sun_mv, darkening=True):
-    """GluLimb of the Sun as the camera sees it, as bytes (limb.pack's float32 values; glare off: the reference
+    """GluLimb of the Sun as the camera sees it, limb.pack's bytes (glare off: the reference
     checks have none); darkening=False: the flat disc-mean colour.
     sun_mv: the Sun's model-view (draw.matrices backend)."""
     radius = sun_ob.gl_universe.radius
@@ -119,8 +97,7 @@ def limb_block(sun_ob, sun_mv, darkening=True):
         x, y, z = centre
         dist = math.sqrt(x * x + y * y + z * z)
         angle = math.asin(min(radius / dist, 1.0)) if dist > 0 else 0.5
-        return _BLOCK32.pack(*limb.block_values(min(angle, 1.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0),
-                                                darkening=darkening))
+        return limb.pack(min(angle, 1.5), centre=centre if dist > 0 else (0.0, 0.0, -1.0), darkening=darkening)
     # The centre depends on the Sun's translation only (its spin changes the matrix every frame).
     return _remember("limb", (centre, radius, darkening), make)
 
@@ -135,24 +112,16 @@ def view_bytes(model_view, projection_bytes, encode_srgb):
         target_block(encode_srgb)
 
 
-_VEC4 = struct.Struct("=4f")
-_BLOCK16 = struct.Struct("=16f")
-_BLOCK32 = struct.Struct("=32f")
-
-
 def atmosphere_block(params, samples, scale, centre):
-    """atmosphere.pack(params, samples, scale=scale, eye_km=-centre / scale) as bytes, the part that is not
-    the eye packed once per medium, sample count and scale (the eye moves every frame)."""
+    """atmosphere.pack(params, samples, scale=scale, eye_km=-centre / scale): the medium's rows made once per
+    medium, sample count and scale, the eye each frame (it moves every frame)."""
     key = (params["radius"], params["top"], samples, scale)
-    head = CACHE.atmosphere_heads.get(key)
-    if head is None:
+    rows = CACHE.atmosphere_heads.get(key)
+    if rows is None:
         if len(CACHE.atmosphere_heads) > 8:
             CACHE.atmosphere_heads.clear()
-        head = CACHE.atmosphere_heads[key] = atmosphere.pack(params, samples, scale=scale).tobytes()[:-16]
-    e = [-c / scale for c in floats.xyz(centre)]
-    if not all(map(math.isfinite, e)):
-        raise ValueError(f"eye_km: expected 3 finite numbers, got {e!r}")
-    return head + _VEC4.pack(e[0], e[1], e[2], 0.0)
+        rows = CACHE.atmosphere_heads[key] = atmosphere.medium(params, samples, scale=scale)
+    return atmosphere.block(rows, [-c / scale for c in floats.xyz(centre)])
 
 
 def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos, *, encode_srgb, for_render,
@@ -208,8 +177,8 @@ def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, u
             if radius * GLARE_EXTENT < 1.5:
                 shader = term_shaders.glare_draw_shader()
                 quad, glare_block = _remember("glare", (centre, radius, g.sun_glare), lambda: (
-                    batches.triangles({"pos": glare_vertices(centre, radius, GLARE_EXTENT)}),
-                    _BLOCK32.pack(*limb.block_values(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre))))
+                    batches.triangles({"pos": term_shaders.glare_vertices(centre, radius, GLARE_EXTENT)}),
+                    limb.pack(min(radius, 0.5), g.sun_glare, GLARE_EXTENT, centre=centre)))
                 steps.append(("ADDITIVE_PREMULT", "NONE", shader, quad,
                               [("tv", ubos.get("glare tv", view_bytes(None, projection_bytes, encode_srgb))),
                                ("u_limb", ubos.get("glare", glare_block)), ("lgt_block", light_ubo)], []))
