@@ -177,7 +177,7 @@ def block(medium_rows, eye_km):
     """The GluAtmosphere uniform block as float32 bytes: medium()'s rows, then the eye relative to the planet's
     centre in km, in the shading space's axes (subtracted in float64 by the caller)."""
     e = floats.xyz(eye_km)
-    if len(e) != 3 or not all(map(math.isfinite, e)):
+    if len(e) != 3 or not (math.isfinite(e[0]) and math.isfinite(e[1]) and math.isfinite(e[2])):
         raise ValueError(f"eye_km: expected 3 finite numbers, got {eye_km!r}")
     return _BLOCK.pack(*medium_rows, e[0], e[1], e[2], 0.0)
 

@@ -114,9 +114,10 @@ def light_rows(light, global_ambient, model):
 def light_block(position, directional, rows):
     """The GluLight uniform block as float32 bytes: position (a point light's made eye-relative by the caller,
     in float64) with w = 1 for a directional light, then light_rows()."""
-    if len(position) != 3 or not all(map(math.isfinite, position)):
+    if len(position) != 3 or not (math.isfinite(position[0]) and math.isfinite(position[1])
+                                  and math.isfinite(position[2])):
         raise ValueError("light.position: every component must be finite")
-    return _LIGHT.pack(*position, 1.0 if directional else 0.0, *rows)
+    return _LIGHT.pack(position[0], position[1], position[2], 1.0 if directional else 0.0, *rows)
 
 
 def pack_light(light, global_ambient, model, eye):

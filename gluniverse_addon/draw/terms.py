@@ -121,7 +121,7 @@ def atmosphere_block(params, samples, scale, centre):
         if len(CACHE.atmosphere_heads) > 8:
             CACHE.atmosphere_heads.clear()
         rows = CACHE.atmosphere_heads[key] = atmosphere.medium(params, samples, scale=scale)
-    return atmosphere.block(rows, [-c / scale for c in floats.xyz(centre)])
+    return atmosphere.block(rows, tuple(-c / scale for c in floats.xyz(centre)))
 
 
 def prepare_transparent(scene, objs, model_views, projection_bytes, light_ubo, ubos, *, encode_srgb, for_render,
