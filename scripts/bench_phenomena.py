@@ -46,7 +46,7 @@ def bench_shadows(rep, quick, plot):
     from gluniverse_addon.core import shadows
     from gluniverse_addon.draw import shadow_state
     from gluniverse_addon.draw.cache import CACHE
-    from gluniverse_addon.scene import build_scene, frame_to_jd
+    from gluniverse_addon.scene import body_objects, build_scene, frame_to_jd
     repeat = 3 if quick else 7
     scene = build_scene("solar_system", date="2024-04-08T18:17:20Z", frame_end=240, days_per_frame=1 / 1440)
     _aim(scene, "Earth", 3.0, sun_side=0.9)
@@ -59,14 +59,15 @@ def bench_shadows(rep, quick, plot):
     finally:
         shadow_state.blocks = saved
     jd = frame_to_jd(scene, 1)
+    shown = tuple(body_objects(scene))
     cold, warm = [], []
     for _ in range(repeat):
         CACHE.clear()
         t0 = time.perf_counter()
-        shadow_state.blocks(scene, 1.0, lambda body: np.eye(3))      # a window's first frame
+        shadow_state.blocks(scene, 1.0, lambda body: np.eye(3), shown)      # a window's first frame
         t1 = time.perf_counter()
         for f in range(2, 34):                                       # the next new frames of that window
-            shadow_state.blocks(scene, float(f), lambda body: np.eye(3))
+            shadow_state.blocks(scene, float(f), lambda body: np.eye(3), shown)
         cold.append(t1 - t0)
         warm.append((time.perf_counter() - t1) / 32)
     first_ms, next_ms = statistics.median(cold) * 1000, statistics.median(warm) * 1000

@@ -40,9 +40,14 @@ def test_focus_body_sets_the_bodys_exposure_in_physical_photometry_only():
     g = scene.gl_universe
     g.photometry = "physical"
     aims.focus(scene, "Saturn")
-    r_au = np.linalg.norm(ephemeris.position("Saturn", frame_to_jd(scene, scene.frame_current))) / AU_KM
+    r_au = np.linalg.norm(ephemeris.position("Saturn", frame_to_jd(scene, g.epoch_frame))) / AU_KM
     assert 9.0 < r_au < 10.1
     assert abs(g.exposure - (-2.0 + math.log2(r_au ** 2 * P["Earth"] / P["Saturn"]))) < 1e-5
+    at_epoch = g.exposure
+    scene.frame_set(3)                                             # a farm chunk aims on its own first frame
+    g.exposure = -2.0
+    aims.focus(scene, "Saturn")
+    assert g.exposure == at_epoch                                  # the epoch's value: every chunk the same
     g.exposure = -2.0
     aims.focus(scene, "Saturn", exposure=False)                   # --exposure given on the command line
     aims.focus(scene, "Sun")

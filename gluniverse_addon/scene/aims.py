@@ -23,12 +23,12 @@ def focus_offset(radius):
 
 def focus_exposure(scene, body):
     """The fixed exposure Focus Body sets for `body`: core.photometry.focus_exposure at its true heliocentric
-    position on the scene's current frame; None where it sets none (the report's photometry, so the 2016
-    presets; auto exposure; the Sun)."""
+    position at the scene's epoch frame (not the current frame: every chunk of a farm run sets the same
+    value); None where it sets none (the report's photometry, so the 2016 presets; auto exposure; the Sun)."""
     g = scene.gl_universe
     if g.preset != "solar_system" or g.photometry != "physical" or g.auto_exposure or body == "Sun":
         return None
-    jd = frame_to_jd(scene, scene.frame_current + scene.frame_subframe)
+    jd = frame_to_jd(scene, g.epoch_frame)
     return photometry.focus_exposure(body, ephemeris.position(body, jd))
 
 
