@@ -36,10 +36,9 @@ from gluniverse_addon.render import checks  # noqa: E402
 from gluniverse_addon.render.checks import check_gpu  # noqa: E402,F401  (tests call it)
 from gluniverse_addon.render.arguments import number, parse_frames, parse_resolution  # noqa: E402
 from gluniverse_addon.render.errors import FrameError, Interrupted, RunError, UsageError  # noqa: E402
-from gluniverse_addon.render.png import encode_png  # noqa: E402,F401  (scripts/bench.py times these two)
 from gluniverse_addon.render.progress import Progress  # noqa: E402
 from gluniverse_addon.render.signals import StopFlag  # noqa: E402
-from gluniverse_addon.render.srgb import blender_dither, linear_to_srgb8  # noqa: E402,F401
+from gluniverse_addon.render.srgb import blender_dither, linear_to_srgb8  # noqa: E402,F401  (tests call these)
 
 from gluniverse_addon.core.options import (  # noqa: E402
     DEFAULT_DATE, DEFAULT_FPS, MAX_DAYS_PER_FRAME, MIN_DAYS_PER_FRAME)
