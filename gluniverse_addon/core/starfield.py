@@ -20,7 +20,6 @@ import zipfile
 
 import numpy as np
 
-from .constants import J2000 as JD_J2000  # noqa: F401  (the sky's epoch, read as starfield.JD_J2000)
 from .constants import OBLIQUITY_J2000
 
 CATALOGUE_EPOCH_JD = 2457389.0                 # J2016.0 (Gaia DR3 reference epoch)

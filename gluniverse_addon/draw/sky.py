@@ -16,6 +16,7 @@ import warnings
 import numpy as np
 
 from ..core import starfield
+from ..core.constants import J2000
 from . import frame_state
 from .cache import CACHE
 from .matrices import ops as M
@@ -59,7 +60,7 @@ def _epoch(scene, frame=None):
         from ..scene import frame_to_jd
         return frame_to_jd(scene, scene.frame_current + scene.frame_subframe if frame is None else frame)
     except (ValueError, KeyError, AttributeError):
-        return starfield.JD_J2000
+        return J2000
 
 
 _NOT_GIVEN = object()
@@ -167,7 +168,7 @@ def _fixed_stars():
     hit = CACHE.sky.get("fixed stars")
     if hit is None or hit[0] is not data:
         fixed = np.nonzero(~moving)[0]
-        u = _directions(data, fixed, starfield.JD_J2000)
+        u = _directions(data, fixed, J2000)
         tiles = _tile_index(u)
         order = np.argsort(tiles, kind="stable")        # the catalogue is sorted by V: kept per tile
         vmag = data["vmag"].astype(np.float64)[fixed][order]
@@ -191,7 +192,7 @@ def _moving_stars(epoch_year):
         idx = np.nonzero(moving)[0]
         vbo = None
         if len(idx):
-            u = _directions(data, idx, starfield.JD_J2000 + (epoch_year - 2000.0) * 365.25)
+            u = _directions(data, idx, J2000 + (epoch_year - 2000.0) * 365.25)
             vbo = _star_quads(u, flux[idx])
         hit = CACHE.sky[key] = (data, vbo, data["vmag"].astype(np.float64)[idx])
     return hit[1:]
@@ -351,7 +352,7 @@ def _epoch_year(scene, frame):
             pass
     if jd is None:
         jd = _epoch(scene, frame)
-    return round(2000.0 + (jd - starfield.JD_J2000) / 365.25)
+    return round(2000.0 + (jd - J2000) / 365.25)
 
 
 def draw_sky(scene, view, projection, size, *, encode_srgb, frame=None, sky_object=_NOT_GIVEN):
